@@ -1,0 +1,98 @@
+"""Offscreen rendering: frames as arrays from named cameras; MP4 writing.
+
+Uses ``MUJOCO_GL`` (``egl`` by default, ``osmesa`` as fallback). Library functions return
+frames (H, W, 3) uint8; only ``write_video`` writes a file, when the caller asks.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.errors import RenderError
+
+
+def ensure_gl_backend() -> str:
+    """Pick an offscreen GL backend before MuJoCo's first context; returns its name.
+
+    Keeps ``MUJOCO_GL`` when set; otherwise tries EGL, then OSMesa. Raises RenderError with
+    the packages to install when neither can create a context.
+    """
+    if "MUJOCO_GL" in os.environ:
+        return os.environ["MUJOCO_GL"]
+    for backend in ("egl", "osmesa"):
+        os.environ["MUJOCO_GL"] = backend
+        try:
+            _probe_context()
+            return backend
+        except Exception:  # noqa: BLE001 - any failure means: try the next backend
+            continue
+    del os.environ["MUJOCO_GL"]
+    raise RenderError(
+        "no offscreen OpenGL: install Mesa EGL (apt-get install libegl1 libegl-mesa0 "
+        "libgl1-mesa-dri) or OSMesa (libosmesa6) and set MUJOCO_GL=egl or osmesa"
+    )
+
+
+def _probe_context() -> None:
+    model = mujoco.MjModel.from_xml_string("<mujoco/>")
+    with mujoco.Renderer(model, 8, 8):
+        pass
+
+
+class FrameRenderer:
+    """Renders named cameras of one model; use as a context manager (closes the GL context).
+
+    Args:
+        model: the compiled scene.
+        width, height: frame size [px].
+    """
+
+    def __init__(self, model: mujoco.MjModel, width: int = 640, height: int = 480):
+        ensure_gl_backend()
+        self._model = model
+        try:
+            self._renderer = mujoco.Renderer(model, height, width)
+        except Exception as exc:
+            raise RenderError(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: {exc}") from exc
+
+    def render(self, data: mujoco.MjData, camera: str | int = -1) -> np.ndarray:
+        """Frame (H, W, 3) uint8 of ``data`` (after mj_forward) from ``camera``."""
+        self._renderer.update_scene(data, camera=camera)
+        return self._renderer.render().copy()
+
+    def close(self) -> None:
+        self._renderer.close()
+
+    def __enter__(self) -> FrameRenderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def write_image(path: Path, frame: np.ndarray) -> Path:
+    """Write one frame as PNG/JPEG (by suffix)."""
+    import imageio.v3 as iio
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    iio.imwrite(path, frame)
+    return path
+
+
+def write_video(path: Path, frames: list[np.ndarray], fps: int = 30) -> Path:
+    """Write frames (each (H, W, 3) uint8) as an H.264 MP4 with imageio-ffmpeg."""
+    import imageio
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with imageio.get_writer(
+        path, fps=fps, codec="libx264", quality=7, macro_block_size=8
+    ) as writer:
+        for frame in frames:
+            writer.append_data(frame)
+    return path

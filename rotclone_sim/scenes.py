@@ -1,0 +1,223 @@
+"""Scene composition with dm_control.mjcf: arm + fork + table + cutting board + slice.
+
+World frame: the arm's base frame (z up), the table top at z = 0 with the arm mounted on
+it at the origin. The board (``BOARD_SIZE``) lies on the table under the slice, whose
+centre is at ``(x, y, SLICE_CENTER_Z)``. The fork is attached at the arm's ``flange`` site
+through ``RobotSpec.T_flange_mount``; its names get the prefix ``fork/``.
+
+Slice kinds: ``"flex"`` (the soft flexcomp of ``rotclone_sim.tomato``, for physics),
+``"rigid"`` (a cylinder geom ``slice_proxy`` of the same size, for fast planning contacts),
+``None`` (no slice).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Literal
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from rotclone_sim.errors import SceneError
+from rotclone_sim.fork import build_fork_mjcf
+from rotclone_sim.robots import ASSETS_DIR, SCENES_DIR, RobotSpec, get_robot
+from rotclone_sim.transforms import make_transform, quat_wxyz
+
+SliceKind = Literal["flex", "rigid"] | None
+
+TABLE_HALF_EXTENT = 1.2
+"""Half side of the square table top [m]: covers slice locations in [-1, 1] m."""
+TABLE_THICKNESS = 0.04
+BOARD_SIZE = (0.20, 0.20, 0.012)
+"""Cutting board, full extents (x, y, z) [m]."""
+BOARD_TOP_Z = BOARD_SIZE[2]
+SLICE_DIAMETER = 0.066
+SLICE_THICKNESS = 0.008
+SLICE_CENTER_Z = BOARD_TOP_Z + SLICE_THICKNESS / 2
+"""Height of the slice centre (mid-thickness) resting on the board [m]."""
+DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.25, 0.0)}
+"""Slice location (x, y) [m] of the exported ``scenes/<robot>_tomato.xml`` files."""
+MESH_DIR = ASSETS_DIR / "meshes"
+
+
+def _attach_fork(root: mjcf.RootElement, spec: RobotSpec) -> None:
+    """Attach the fork model at the flange site, through the mounting transform."""
+    flange = root.find("site", "flange")
+    if flange is None:
+        raise SceneError(f"{spec.mjcf_path}: no site named 'flange'; add it to the robot model")
+    T_body_flange = make_transform(_quat_to_mat(flange.quat), flange.pos)
+    T_body_mount = T_body_flange @ spec.T_flange_mount
+    mount = flange.parent.add(
+        "site",
+        name="fork_mount",
+        pos=T_body_mount[:3, 3],
+        quat=quat_wxyz(T_body_mount[:3, :3]),
+        group=5,
+    )
+    mount.attach(build_fork_mjcf(str(MESH_DIR)))
+
+
+def _quat_to_mat(quat) -> np.ndarray:
+    """(3, 3) rotation of an MJCF quat attribute (w x y z); identity when unset."""
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, np.asarray((1, 0, 0, 0) if quat is None else quat, float))
+    return R.reshape(3, 3)
+
+
+def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
+    root.asset.add(
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        width=512,
+        height=512,
+        rgb1=(0.25, 0.27, 0.30),
+        rgb2=(0.20, 0.22, 0.25),
+    )
+    root.asset.add("material", name="floor", texture="grid", texrepeat=(8, 8), reflectance=0.1)
+    root.asset.add("material", name="table", rgba=(0.55, 0.45, 0.35, 1))
+    root.asset.add("material", name="board", rgba=(0.35, 0.55, 0.85, 1))
+    world = root.worldbody
+    world.add("light", name="key", pos=(0.3, -0.6, 2.0), dir=(-0.1, 0.3, -1), castshadow=True)
+    world.add("light", name="fill", pos=(-1.0, 1.0, 1.5), dir=(0.5, -0.5, -1), diffuse=(0.3,) * 3)
+    world.add(
+        "geom",
+        name="floor",
+        type="plane",
+        size=(3, 3, 0.1),
+        pos=(0, 0, -0.75),
+        material="floor",
+        contype=0,
+        conaffinity=0,
+    )
+    world.add(
+        "geom",
+        name="table",
+        type="box",
+        material="table",
+        size=(TABLE_HALF_EXTENT, TABLE_HALF_EXTENT, TABLE_THICKNESS / 2),
+        pos=(0, 0, -TABLE_THICKNESS / 2),
+    )
+    leg = TABLE_HALF_EXTENT - 0.06
+    for i, (sx, sy) in enumerate([(1, 1), (1, -1), (-1, 1), (-1, -1)]):
+        world.add(
+            "geom",
+            name=f"table_leg_{i}",
+            type="box",
+            size=(0.03, 0.03, 0.355),
+            pos=(sx * leg, sy * leg, -0.395),
+            material="table",
+            contype=0,
+            conaffinity=0,
+        )
+    board = world.add("body", name="board", pos=(slice_xy[0], slice_xy[1], BOARD_TOP_Z / 2))
+    board.add(
+        "geom",
+        name="board",
+        type="box",
+        size=np.array(BOARD_SIZE) / 2,
+        material="board",
+        friction=(0.5, 0.005, 0.0001),
+    )
+
+
+def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
+    """``pickup``: a close three-quarter view of the board; ``side``: a wider side view."""
+    x, y = slice_xy
+    heading = np.arctan2(y, x)  # look at the slice from beyond it, facing the robot
+    away = np.array([np.cos(heading), np.sin(heading)])
+    left = np.array([-away[1], away[0]])
+    p = np.array([x, y]) + 0.45 * away + 0.35 * left
+    root.worldbody.add(
+        "camera", name="pickup", pos=(p[0], p[1], 0.40), mode="targetbody", target="board"
+    )
+    s = np.array([x, y]) - 1.1 * left
+    root.worldbody.add(
+        "camera", name="side", pos=(s[0], s[1], 0.45), mode="targetbody", target="board"
+    )
+
+
+def build_scene(
+    robot: str = "ur5",
+    slice_xy: tuple[float, float] | None = None,
+    slice_kind: SliceKind = "flex",
+    tomato: str = "firm",
+) -> mjcf.RootElement:
+    """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
+
+    Args:
+        robot: 'ur5' or 'niryo_one'.
+        slice_xy: slice centre on the table; ``DEFAULT_SLICE_XY[robot]`` when None.
+        slice_kind: 'flex', 'rigid' or None (see the module docstring).
+        tomato: preset name of ``rotclone_sim.tomato`` for a 'flex' slice.
+    Returns:
+        The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
+    """
+    spec = get_robot(robot)
+    xy = DEFAULT_SLICE_XY[robot] if slice_xy is None else tuple(float(v) for v in slice_xy)
+    if not all(np.isfinite(xy)) or max(abs(v) for v in xy) > TABLE_HALF_EXTENT - 0.1:
+        raise SceneError(
+            f"slice_xy: {xy} is off the table; use |x|, |y| <= {TABLE_HALF_EXTENT - 0.1} m"
+        )
+    root = mjcf.from_path(str(spec.mjcf_path))
+    root.model = f"{robot}_tomato"
+    root.visual.headlight.set_attributes(ambient=(0.3,) * 3, diffuse=(0.4,) * 3)
+    getattr(root.visual, "global").set_attributes(offwidth=1280, offheight=960)
+    _attach_fork(root, spec)
+    _add_table_and_board(root, xy)
+    _add_cameras(root, xy)
+    center = (xy[0], xy[1], SLICE_CENTER_Z)
+    if slice_kind == "rigid":
+        root.worldbody.add(
+            "geom",
+            name="slice_proxy",
+            type="cylinder",
+            pos=center,
+            size=(SLICE_DIAMETER / 2, SLICE_THICKNESS / 2),
+            rgba=(0.85, 0.2, 0.15, 1),
+        )
+    elif slice_kind == "flex":
+        from rotclone_sim import tomato as tomato_mod
+
+        root.option.set_attributes(**tomato_mod.PHYSICS_OPTIONS)
+        tomato_mod.add_slice(root, center, tomato_mod.get_preset(tomato))
+    elif slice_kind is not None:
+        raise SceneError(f"slice_kind: {slice_kind!r}; use 'flex', 'rigid' or None")
+    return root
+
+
+def compile_scene(root: mjcf.RootElement) -> mujoco.MjModel:
+    """Compile an mjcf root into an MjModel (assets passed in memory)."""
+    return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+
+
+def load_scene(
+    robot: str = "ur5",
+    slice_xy: tuple[float, float] | None = None,
+    slice_kind: SliceKind = "flex",
+    tomato: str = "firm",
+) -> mujoco.MjModel:
+    """``compile_scene(build_scene(...))``."""
+    return compile_scene(build_scene(robot, slice_xy, slice_kind, tomato))
+
+
+def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
+    """Write ``<out_dir>/<model>.xml``, its meshes referenced in ``assets/meshes`` in place.
+
+    Raises SceneError when a mesh of the model is not among the files of ``make assets``.
+    """
+    out_dir = Path(out_dir)
+    xml = root.to_xml_string(precision=17)
+    for filename, payload in root.get_assets().items():
+        stem = filename.split("-")[0]
+        matches = [p for p in MESH_DIR.rglob(f"{stem}.*") if p.read_bytes() == payload]
+        if not matches:
+            raise SceneError(f"{filename}: mesh not found in {MESH_DIR}; run `make assets`")
+        rel = Path(os.path.relpath(matches[0], out_dir)).as_posix()
+        xml = xml.replace(f'file="{filename}"', f'file="{rel}"')
+    path = out_dir / f"{root.model}.xml"
+    path.write_text(xml)
+    return path
