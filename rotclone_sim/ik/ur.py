@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotclone_sim.transforms import invert
-from rotclone_sim.ur5_dh import A, ALPHA, D, dh_transform, forward
+from rotclone_sim.ur5_dh import ALPHA, A, D, dh_transform, forward
 
 N_BRANCHES = 8
 _SINGULAR_SIN5 = 1e-9
