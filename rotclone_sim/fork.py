@@ -30,6 +30,9 @@ TINE_OFFSETS = (-0.0095, -0.00317, 0.00317, 0.0095)
 """Tine centre lines along the width (x) [m]: 3 mm tines, 3.3 mm gaps, 22 mm head."""
 HANDLE_RADIUS = 0.003
 """Collision radius of the handle capsule [m]."""
+NECK_LENGTH = 0.035
+"""The last part of the handle before the bend [m]: it lifts the slice's edge when the
+tines lie flat under it, so it belongs to the head."""
 MASS = 0.050
 """Total mass [kg]."""
 
@@ -44,8 +47,8 @@ T_MOUNT_TIP = make_transform(R_MOUNT_TIP, BEND_POINT_F + TINE_LENGTH * R_MOUNT_T
 def build_fork_mjcf(mesh_dir: str):
     """The fork as a dm_control ``mjcf.RootElement`` (model ``fork``, one body ``fork``).
 
-    Geoms: ``handle`` and ``palm`` (class ``collision``), ``tine_0`` .. ``tine_3`` (class
-    ``tine``: collision geoms that the pickup lets enter the slice), one visual mesh.
+    Geoms (the fork head, which the pickup lets touch the slice: ``neck``, ``palm`` and
+    ``tine_0`` .. ``tine_3`` of class ``tine``; the rest: ``handle``), one visual mesh.
     Sites: ``mount`` (frame F) and ``tip`` (the tip frame). Args: mesh_dir, the folder
     holding ``fork.stl`` (``make assets`` writes it).
     """
@@ -67,14 +70,18 @@ def build_fork_mjcf(mesh_dir: str):
 
     body = root.worldbody.add("body", name="fork")
     body.add("geom", dclass="visual", mesh="fork", rgba=(0.82, 0.83, 0.86, 1))
-    p0 = np.array([0.0, 0.0, 0.006])
-    body.add(
-        "geom",
-        name="handle",
-        dclass="collision",
-        size=(HANDLE_RADIUS,),
-        fromto=np.concatenate([p0, BEND_POINT_F - 0.004 * R_MOUNT_TIP[:, 2]]),
-    )
+    neck_start = BEND_POINT_F - np.array([0.0, 0.0, NECK_LENGTH])
+    for name, start, end in (
+        ("handle", np.array([0.0, 0.0, 0.006]), neck_start),
+        ("neck", neck_start, BEND_POINT_F - np.array([0.0, 0.0, 0.004])),
+    ):
+        body.add(
+            "geom",
+            name=name,
+            dclass="collision",
+            size=(HANDLE_RADIUS,),
+            fromto=np.concatenate([start, end]),
+        )
     body.add(
         "geom",
         name="palm",
@@ -89,7 +96,7 @@ def build_fork_mjcf(mesh_dir: str):
         tip_pt = root_pt + (TINE_LENGTH - TINE_RADIUS) * R_MOUNT_TIP[:, 2]
         body.add("geom", name=f"tine_{i}", dclass="tine", fromto=np.concatenate([root_pt, tip_pt]))
     # Mass: 50 g, spread as a slender rod along the handle (centre of mass mid-fork).
-    com = (T_MOUNT_TIP[:3, 3] + np.zeros(3)) / 2
+    com = T_MOUNT_TIP[:3, 3] / 2
     length = float(np.linalg.norm(T_MOUNT_TIP[:3, 3]))
     i_perp = MASS * length**2 / 12
     body.add("inertial", pos=com, mass=MASS, diaginertia=(i_perp, i_perp, MASS * 0.006**2 / 2))

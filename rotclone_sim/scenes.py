@@ -6,7 +6,8 @@ centre is at ``(x, y, SLICE_CENTER_Z)``. The fork is attached at the arm's ``fla
 through ``RobotSpec.T_flange_mount``; its names get the prefix ``fork/``.
 
 Slice kinds: ``"flex"`` (the soft flexcomp of ``rotclone_sim.tomato``, for physics),
-``"rigid"`` (a cylinder geom ``slice_proxy`` of the same size, for fast planning contacts),
+``"rigid"`` (a cylinder geom ``slice_proxy`` of the same size on the board body, for fast
+planning contacts),
 ``None`` (no slice).
 """
 
@@ -171,11 +172,11 @@ def build_scene(
     _add_cameras(root, xy)
     center = (xy[0], xy[1], SLICE_CENTER_Z)
     if slice_kind == "rigid":
-        root.worldbody.add(
+        root.find("body", "board").add(
             "geom",
             name="slice_proxy",
             type="cylinder",
-            pos=center,
+            pos=(0, 0, SLICE_CENTER_Z - BOARD_TOP_Z / 2),
             size=(SLICE_DIAMETER / 2, SLICE_THICKNESS / 2),
             rgba=(0.85, 0.2, 0.15, 1),
         )
