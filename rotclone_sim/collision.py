@@ -2,11 +2,11 @@
 
 The planning scene is the composed scene with the rigid slice proxy (``slice_kind="rigid"``).
 Allowed-contact rule: the fork head (tines ``fork/tine_*``, ``fork/palm`` and ``fork/neck``,
-the 35 mm of handle before the bend) may touch the slice, since the pickup needs it; every other contact is a collision: arm links among
-themselves (MuJoCo skips parent-child pairs), arm or fork against the table or board, and
-the fork handle or arm against the slice. The rule is built into collision bitmasks, so any
-contact MuJoCo reports is a collision: bit 4 marks the slice, which only arm links and the
-fork handle accept.
+the 35 mm of handle before the bend) may touch the slice, since the pickup needs it. Every
+other contact is a collision: arm links among themselves (MuJoCo skips parent-child pairs),
+arm or fork against the table or board, and the fork handle or arm against the slice. The
+rule is built into collision bitmasks, so any contact MuJoCo reports is a collision: bit 4
+marks the slice, which only arm links and the fork handle accept.
 """
 
 from __future__ import annotations
