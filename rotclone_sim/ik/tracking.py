@@ -40,6 +40,7 @@ class TrackResult:
 
 class Tracker(Protocol):
     name: str
+    max_joint_step: float
 
     def track(self, T_world_tip: np.ndarray, starts: np.ndarray) -> TrackResult: ...
 

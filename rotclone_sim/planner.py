@@ -1,0 +1,411 @@
+"""The rotated-trajectory planner (the paper's Section 3).
+
+For a slice at ``target_xy`` the task trajectory is turned by theta_k = 2 pi k / N about the
+vertical axis through the slice centre. Each rotation's first pose gives up to 8
+closed-form start configurations (IK branches); each start is tracked through every
+waypoint and checked in this order: reach (every waypoint, no jump), joint limits, joint
+speed under the demo timing, contacts. The cost of a path is ``config.cost`` (default:
+joint path length [rad]); the plan is the cheapest feasible candidate.
+
+2 pi variants: on +-2 pi joints each branch has 2 pi-equivalent starts. They give the same
+path shifted by 2 pi k per joint, with the same cost and contacts, so each branch is
+tracked once and the variant kept is the one whose whole path fits the joint limits (the
+one with the smallest |q0| when several do).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.collision import CollisionChecker
+from rotclone_sim.costs import CostContext, get_cost
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.ik.tracking import ClosedFormTracker, MinkTracker, Tracker
+from rotclone_sim.ik.ur import N_BRANCHES, ur5_ik
+from rotclone_sim.robots import UR5
+from rotclone_sim.scenes import SLICE_CENTER_Z
+from rotclone_sim.trajectory import TaskTrajectory
+from rotclone_sim.transforms import invert
+
+REASONS = (
+    "unreachable",
+    "joint_limit",
+    "speed",
+    "self_collision",
+    "table_collision",
+    "slice_collision",
+)
+"""Failure reasons, in the order the checks run."""
+_STAGE = {
+    "unreachable": 0,
+    "joint_limit": 1,
+    "speed": 2,
+    "self_collision": 3,
+    "table_collision": 3,
+    "slice_collision": 3,
+    "": 4,
+}
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Planner settings.
+
+    Attributes:
+        rotations: N, the number of rotations theta_k = 2 pi k / N (1: the unrotated clone).
+        tracker: 'closed-form' (fast) or 'mink' (differential IK).
+        cost: a name registered in ``rotclone_sim.costs.COSTS``.
+        max_step_m: largest tip move between planning waypoints [m].
+        max_step_deg: largest tip turn between planning waypoints [deg].
+    """
+
+    rotations: int = 16
+    tracker: str = "closed-form"
+    cost: str = "path_length"
+    max_step_m: float = 0.01
+    max_step_deg: float = 5.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.rotations, int) or self.rotations < 1:
+            raise ConfigError(f"rotations: {self.rotations!r}; give an integer N >= 1")
+        if self.tracker not in ("closed-form", "mink"):
+            raise ConfigError(f"tracker: {self.tracker!r}; use 'closed-form' or 'mink'")
+        get_cost(self.cost)
+        for name in ("max_step_m", "max_step_deg"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"{name}: {value!r}; give a positive number")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One candidate: a rotation and a start branch.
+
+    Attributes:
+        rotation_index: k.
+        rotation_rad: theta_k [rad].
+        start_index: IK branch of the start (0..7).
+        feasible: passed every check.
+        reason: '' or one of ``REASONS``.
+        waypoint: where the failing check failed (None if feasible).
+        detail: a human-readable account of the failure.
+        cost: cost of the tracked path, None when it was not tracked to the end.
+        q: (T, 6) the tracked path [rad], None when it was not tracked to the end.
+    """
+
+    rotation_index: int
+    rotation_rad: float
+    start_index: int
+    feasible: bool
+    reason: str
+    waypoint: int | None
+    detail: str
+    cost: float | None
+    q: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+
+@dataclass(frozen=True)
+class RotationSummary:
+    """The best of one rotation: feasible or not, why not, best cost and start."""
+
+    rotation_index: int
+    rotation_rad: float
+    feasible: bool
+    reason: str
+    cost: float | None
+    start_index: int | None
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every candidate's verdict and the cheapest feasible one.
+
+    Attributes:
+        target_xy: slice centre (x, y) [m] on the UR5 table.
+        t: (T,) waypoint times [s].
+        candidates: one Verdict per rotation and branch.
+        best: the cheapest feasible candidate, None if none is feasible.
+        tip_pos: (T, 3) world fork-tip positions along ``best`` (MuJoCo FK), or None.
+    """
+
+    target_xy: tuple[float, float]
+    t: np.ndarray
+    candidates: tuple[Verdict, ...]
+    best: Verdict | None
+    tip_pos: np.ndarray | None
+
+    def rotation_summaries(self) -> list[RotationSummary]:
+        return summarize_rotations(self.candidates)
+
+    def to_json(self) -> dict:
+        """The JSON document of ``rotclone plan --out``."""
+        doc: dict = {
+            "target_xy": list(self.target_xy),
+            "candidates": [
+                {
+                    "rotation_rad": v.rotation_rad,
+                    "rotation_index": v.rotation_index,
+                    "start_index": v.start_index,
+                    "feasible": v.feasible,
+                    "reason": v.reason,
+                    "waypoint": v.waypoint,
+                    "detail": v.detail,
+                    "cost": v.cost,
+                }
+                for v in self.candidates
+            ],
+            "best": None,
+        }
+        if self.best is not None:
+            doc["best"] = {
+                "rotation_rad": self.best.rotation_rad,
+                "rotation_index": self.best.rotation_index,
+                "start_index": self.best.start_index,
+                "cost": self.best.cost,
+                "t": self.t.tolist(),
+                "q": self.best.q.tolist(),
+                "tip_pos": self.tip_pos.tolist(),
+            }
+        return doc
+
+
+def _progress_key(v: Verdict) -> tuple[int, float, int]:
+    """Sort key: more checks passed first, then cheaper, then lower branch."""
+    return (-_STAGE[v.reason], math.inf if v.cost is None else v.cost, v.start_index)
+
+
+def summarize_rotations(candidates: tuple[Verdict, ...] | list[Verdict]) -> list[RotationSummary]:
+    """Per rotation: the cheapest feasible candidate; if none, the reason of the candidate
+    that passed the most checks (ties: the cheaper, then the lower branch)."""
+    by_rotation: dict[int, list[Verdict]] = {}
+    for v in candidates:
+        by_rotation.setdefault(v.rotation_index, []).append(v)
+    out = []
+    for k in sorted(by_rotation):
+        group = by_rotation[k]
+        top = min(group, key=_progress_key)
+        out.append(
+            RotationSummary(
+                k,
+                top.rotation_rad,
+                top.feasible,
+                top.reason,
+                top.cost if top.feasible else None,
+                top.start_index if top.feasible else None,
+            )
+        )
+    return out
+
+
+class Planner:
+    """Plans the cloned trajectory for slices on the UR5 table.
+
+    Args:
+        trajectory: the task trajectory (slice frame); sparsified to planning waypoints.
+        config: planner settings.
+    """
+
+    def __init__(self, trajectory: TaskTrajectory, config: PlannerConfig = PlannerConfig()):
+        self.config = config
+        self.spec = UR5
+        self.waypoints = trajectory.sparsified(config.max_step_m, math.radians(config.max_step_deg))
+        self.checker = CollisionChecker(self.spec.name)
+        model = self.checker.model
+        self._qadr = np.array([model.jnt_qposadr[model.joint(n).id] for n in self.spec.joint_names])
+        self.cost_context = CostContext(
+            model, self._qadr, self.spec.max_velocity, model.actuator_forcerange[:, 1].copy()
+        )
+        self.cost_fn = get_cost(config.cost)
+        self.tracker: Tracker = (
+            ClosedFormTracker(self.spec)
+            if config.tracker == "closed-form"
+            else MinkTracker(model, self.spec)
+        )
+        self.T_tip_flange = invert(self.spec.T_flange_tip)
+        self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
+
+    def world_tip_poses(self, target_xy: tuple[float, float]) -> np.ndarray:
+        """(N, T, 4, 4) tip poses of every rotation for a slice at target_xy."""
+        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        return np.stack([self.waypoints.placed(center, th) for th in self.thetas])
+
+    def plan(self, target_xy: tuple[float, float]) -> Plan:
+        """Every candidate fully checked; the cheapest feasible one is the plan."""
+        verdicts = self.evaluate(target_xy, exhaustive=True)
+        feasible = [v for v in verdicts if v.feasible]
+        best = min(feasible, key=lambda v: (v.cost, v.rotation_index, v.start_index), default=None)
+        tip = None if best is None else self.tip_positions(best.q)
+        return Plan(
+            tuple(float(v) for v in target_xy), self.waypoints.t, tuple(verdicts), best, tip
+        )
+
+    def best_per_rotation(self, target_xy: tuple[float, float]) -> list[RotationSummary]:
+        """Per rotation, the cheapest feasible candidate, checking candidates cheapest first
+        and stopping at the first feasible one (same results as ``plan``)."""
+        return summarize_rotations(self.evaluate(target_xy, exhaustive=False))
+
+    def tip_positions(self, q: np.ndarray) -> np.ndarray:
+        """(T, 3) world positions of site ``fork/tip`` along a path q (T, 6) (MuJoCo FK)."""
+        model, data = self.checker.model, self.checker.data
+        site = model.site("fork/tip").id
+        out = np.empty((len(q), 3))
+        for k, config in enumerate(q):
+            data.qpos[self._qadr] = config
+            mujoco.mj_kinematics(model, data)
+            out[k] = data.site_xpos[site]
+        return out
+
+    def evaluate(self, target_xy: tuple[float, float], exhaustive: bool) -> list[Verdict]:
+        """Verdicts of all rotation x branch candidates.
+
+        With ``exhaustive=False`` the contact check of a rotation stops at its first
+        feasible candidate in cost order; the cheaper ones were all checked and failed, so
+        the rotation summaries equal the exhaustive ones. Unchecked candidates are omitted.
+        """
+        xy = (float(target_xy[0]), float(target_xy[1]))
+        if not all(math.isfinite(v) for v in xy):
+            raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
+        self.checker.set_slice_xy(xy)
+        W = self.world_tip_poses(xy)  # (N, T, 4, 4)
+        starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
+        reachable = ~np.isnan(starts).all(-1).all(-1)
+        tracked = self._track(W, starts, reachable)
+        verdicts = []
+        for k in range(len(self.thetas)):
+            pending = []
+            for b in range(N_BRANCHES):
+                v = self._pre_contact_verdict(k, b, tracked, k_reachable=reachable[k])
+                (pending if v.reason == "pending" else verdicts).append(v)
+            pending.sort(key=lambda v: (v.cost, v.start_index))
+            for v in pending:
+                final = self._contact_verdict(v)
+                verdicts.append(final)
+                if final.feasible and not exhaustive:
+                    break
+        verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
+        return verdicts
+
+    def _track(self, W, starts, reachable):
+        """Track only rotations with a start; others stay unreached at waypoint 0."""
+        N, T = W.shape[:2]
+        q = np.full((N, N_BRANCHES, T, 6), np.nan)
+        failed_at = np.zeros((N, N_BRANCHES), dtype=int)
+        failure = np.full((N, N_BRANCHES), "unreachable", dtype="<U11")
+        if reachable.any():
+            result = self.tracker.track(W[reachable], starts[reachable])
+            q[reachable], failed_at[reachable] = result.q, result.failed_at
+            failure[reachable] = result.failure
+        return q, failed_at, failure
+
+    def _pre_contact_verdict(self, k, b, tracked, k_reachable) -> Verdict:
+        q_all, failed_at, failure = tracked
+        theta = float(self.thetas[k])
+        names = self.spec.joint_names
+        if failed_at[k, b] >= 0:
+            i = int(failed_at[k, b])
+            if failure[k, b] == "jump":
+                step = np.abs(q_all[k, b, i] - q_all[k, b, i - 1]).max()
+                return Verdict(
+                    k,
+                    theta,
+                    b,
+                    False,
+                    "speed",
+                    i,
+                    f"joint step above {self.tracker.max_joint_step} rad into waypoint "
+                    f"{i} (branch switch or singularity; last {step:.3g})",
+                    None,
+                )
+            where = "the start pose" if i == 0 else f"waypoint {i}"
+            return Verdict(
+                k,
+                theta,
+                b,
+                False,
+                "unreachable",
+                i,
+                f"{where} has no IK solution"
+                if i == 0 or not k_reachable
+                else f"{where} not reached",
+                None,
+            )
+        q = self._fit_limits(q_all[k, b])
+        cost = self.cost_fn(
+            q if q is not None else q_all[k, b], self.waypoints.t, self.cost_context
+        )
+        if q is None:
+            q0 = q_all[k, b]
+            j, i = self._first_limit_violation(q0)
+            return Verdict(
+                k,
+                theta,
+                b,
+                False,
+                "joint_limit",
+                i,
+                f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
+                cost,
+                q0,
+            )
+        speed = np.abs(np.diff(q, axis=0)) / np.diff(self.waypoints.t)[:, None]
+        ratio = speed / self.spec.max_velocity
+        if ratio.max() > 1.0:
+            i, j = np.unravel_index(np.argmax(ratio > 1.0), ratio.shape)
+            return Verdict(
+                k,
+                theta,
+                b,
+                False,
+                "speed",
+                int(i) + 1,
+                f"{names[j]} at {speed[i, j]:.3g} rad/s > "
+                f"{self.spec.max_velocity[j]:.3g} into waypoint {i + 1}",
+                cost,
+                q,
+            )
+        return Verdict(k, theta, b, False, "pending", None, "", cost, q)
+
+    def _contact_verdict(self, v: Verdict) -> Verdict:
+        hit = self.checker.first_collision(v.q)
+        if hit is None:
+            return Verdict(
+                v.rotation_index, v.rotation_rad, v.start_index, True, "", None, "", v.cost, v.q
+            )
+        return Verdict(
+            v.rotation_index,
+            v.rotation_rad,
+            v.start_index,
+            False,
+            hit.kind,
+            hit.waypoint,
+            f"{hit.geoms[0]} touches {hit.geoms[1]}",
+            v.cost,
+            v.q,
+        )
+
+    def _fit_limits(self, q: np.ndarray) -> np.ndarray | None:
+        """The 2 pi shift of each joint that keeps the path inside the limits, or None."""
+        lo, hi = self.spec.lower, self.spec.upper
+        shifted = q.copy()
+        for j in range(6):
+            ks = np.arange(-2, 3)
+            fits = [
+                (abs(q[0, j] + 2 * np.pi * kk), kk)
+                for kk in ks
+                if q[:, j].min() + 2 * np.pi * kk >= lo[j]
+                and q[:, j].max() + 2 * np.pi * kk <= hi[j]
+            ]
+            if not fits:
+                return None
+            shifted[:, j] += 2 * np.pi * min(fits)[1]
+        return shifted
+
+    def _first_limit_violation(self, q: np.ndarray) -> tuple[int, int]:
+        """(joint, waypoint) of the first limit violation of the unshifted path."""
+        out = (q < self.spec.lower) | (q > self.spec.upper)
+        i, j = np.unravel_index(np.argmax(out), out.shape)
+        return int(j), int(i)
