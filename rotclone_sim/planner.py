@@ -173,6 +173,11 @@ class Plan:
         return doc
 
 
+def progress_rank(reason: str) -> int:
+    """How far a candidate with this failure reason got through the checks (4: feasible)."""
+    return _STAGE[reason]
+
+
 def _progress_key(v: Verdict) -> tuple[int, float, int]:
     """Sort key: more checks passed first, then cheaper, then lower branch."""
     return (-_STAGE[v.reason], math.inf if v.cost is None else v.cost, v.start_index)

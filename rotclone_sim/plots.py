@@ -1,0 +1,257 @@
+"""Figures: the tip paths of one plan, the sweep heatmaps and the symmetry plot.
+
+Functions take results and return matplotlib figures (Agg backend); ``save`` writes PNGs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from rotclone_sim.scenes import BOARD_SIZE, SLICE_DIAMETER  # noqa: E402
+
+
+def save(fig, path: Path, dpi: int = 130) -> Path:
+    """Write a figure as PNG and close it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def plot_plan(plan, world_tip_poses: np.ndarray):
+    """Top view of the fork-tip path of every rotation around the slice.
+
+    Args:
+        plan: a ``rotclone_sim.planner.Plan``.
+        world_tip_poses: (N, T, 4, 4) tip poses of the N rotations.
+    """
+    fig, (ax, ax_cost) = plt.subplots(1, 2, figsize=(11, 5), width_ratios=(1.2, 1))
+    x, y = plan.target_xy
+    ax.add_patch(
+        plt.Rectangle(
+            (x - BOARD_SIZE[0] / 2, y - BOARD_SIZE[1] / 2),
+            BOARD_SIZE[0],
+            BOARD_SIZE[1],
+            color="#5b8bd9",
+            alpha=0.25,
+            label="board",
+        )
+    )
+    ax.add_patch(plt.Circle((x, y), SLICE_DIAMETER / 2, color="tomato", alpha=0.6, label="slice"))
+    summaries = plan.rotation_summaries()
+    for s, poses in zip(summaries, world_tip_poses, strict=True):
+        p = poses[:, :3, 3]
+        style = (
+            dict(color="tab:green", lw=1.0, alpha=0.8)
+            if s.feasible
+            else dict(color="0.55", lw=0.8, ls="--", alpha=0.8)
+        )
+        ax.plot(p[:, 0], p[:, 1], **style)
+        ax.annotate(f"{np.degrees(s.rotation_rad):.0f}", p[0, :2], fontsize=6, color="0.3")
+    if plan.best is not None:
+        p = world_tip_poses[plan.best.rotation_index][:, :3, 3]
+        ax.plot(
+            p[:, 0],
+            p[:, 1],
+            color="tab:red",
+            lw=2.5,
+            label=f"plan: {np.degrees(plan.best.rotation_rad):.1f} deg",
+        )
+    ax.plot([], [], color="tab:green", label="feasible rotation")
+    ax.plot([], [], color="0.55", ls="--", label="infeasible rotation")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"fork-tip paths, slice at ({x:.3f}, {y:.3f}) m")
+    ax.legend(fontsize=7, loc="upper right")
+    deg = [np.degrees(s.rotation_rad) for s in summaries]
+    cost = [np.nan if s.cost is None else s.cost for s in summaries]
+    ax_cost.bar(
+        deg,
+        cost,
+        width=360 / len(deg) * 0.8,
+        color=[
+            "tab:red"
+            if plan.best is not None and s.rotation_index == plan.best.rotation_index
+            else "tab:green"
+            for s in summaries
+        ],
+    )
+    for d, s in zip(deg, summaries, strict=True):
+        if not s.feasible:
+            ax_cost.annotate(
+                s.reason.replace("_", "\n"),
+                (d, 0),
+                fontsize=5,
+                ha="center",
+                va="bottom",
+                rotation=90,
+            )
+    ax_cost.set_xlabel("rotation [deg]")
+    ax_cost.set_ylabel("best joint path length [rad]")
+    ax_cost.set_title("cost per rotation (no bar: infeasible)")
+    return fig
+
+
+def _grid(cells: list[dict], key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(xs, ys, Z) with Z[iy, ix] = cell[key] (NaN when None)."""
+    xs = np.unique(np.round([c["x"] for c in cells], 9))
+    ys = np.unique(np.round([c["y"] for c in cells], 9))
+    Z = np.full((len(ys), len(xs)), np.nan)
+    for c in cells:
+        v = c[key]
+        if v is not None:
+            Z[np.searchsorted(ys, round(c["y"], 9)), np.searchsorted(xs, round(c["x"], 9))] = v
+    return xs, ys, Z
+
+
+def _map_axes(ax, xs, ys, Z, cmap, label, vmin=None, vmax=None, fig=None):
+    step = xs[1] - xs[0] if len(xs) > 1 else 0.05
+    extent = (xs[0] - step / 2, xs[-1] + step / 2, ys[0] - step / 2, ys[-1] + step / 2)
+    image = ax.imshow(
+        np.ma.masked_invalid(Z),
+        origin="lower",
+        extent=extent,
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        interpolation="nearest",
+    )
+    ax.plot(0, 0, marker="+", color="k", ms=10)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    if fig is not None:
+        fig.colorbar(image, ax=ax, label=label, shrink=0.85)
+    return image
+
+
+def _tip_path_insets(fig, ax, T_slice_tip: np.ndarray) -> None:
+    """Two insets, top and side view of the tip path in the slice frame, to scale (cm)."""
+    p = T_slice_tip[:, :3, 3] * 100
+    for k, (i, j, name) in enumerate(((0, 1, "top (x-y)"), (0, 2, "side (x-z)"))):
+        inset = ax.inset_axes((0.02 + 0.25 * k, 0.70, 0.23, 0.28))
+        inset.plot(p[:, i], p[:, j], color="k", lw=1)
+        inset.plot(p[0, i], p[0, j], "o", color="tab:green", ms=3)
+        inset.plot(p[-1, i], p[-1, j], "s", color="tab:red", ms=3)
+        inset.set_aspect("equal", adjustable="datalim")
+        inset.set_title(f"tip path {name} [cm]", fontsize=6)
+        inset.tick_params(labelsize=5)
+        inset.grid(alpha=0.3)
+
+
+def plot_cost_map(
+    cells: list[dict],
+    title: str,
+    T_slice_tip: np.ndarray | None = None,
+    vmin: float | None = None,
+    vmax: float | None = None,
+):
+    """Heatmap of the minimal joint path length [rad]; infeasible cells uncoloured."""
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    xs, ys, Z = _grid(cells, "best_cost")
+    _map_axes(ax, xs, ys, Z, "viridis", "min joint path length [rad]", vmin, vmax, fig)
+    ax.set_title(title)
+    if T_slice_tip is not None:
+        _tip_path_insets(fig, ax, T_slice_tip)
+    return fig
+
+
+def plot_difference_map(unrotated: list[dict], rotated: list[dict]):
+    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey."""
+    a = {(round(c["x"], 9), round(c["y"], 9)): c for c in unrotated}
+    diff_cells, gained = [], []
+    for c in rotated:
+        u = a.get((round(c["x"], 9), round(c["y"], 9)))
+        both = u is not None and u["feasible"] and c["feasible"]
+        diff_cells.append(
+            {
+                "x": c["x"],
+                "y": c["y"],
+                "best_cost": u["best_cost"] - c["best_cost"] if both else None,
+            }
+        )
+        gained.append(
+            {
+                "x": c["x"],
+                "y": c["y"],
+                "best_cost": 1.0 if (c["feasible"] and (u is None or not u["feasible"])) else None,
+            }
+        )
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    xs, ys, Z = _grid(diff_cells, "best_cost")
+    _map_axes(ax, xs, ys, Z, "magma", "cost saved by rotating [rad]", 0, None, fig)
+    _, _, G = _grid(gained, "best_cost")
+    _map_axes(ax, xs, ys, G, "Greys", "", 0, 2)
+    ax.set_title("cost saved by rotating (grey: feasible only with rotation)")
+    return fig
+
+
+def plot_rotation_map(cells: list[dict], rotations: int):
+    """The chosen rotation [deg] per cell (cyclic colour map)."""
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    xs, ys, Z = _grid(cells, "best_rotation_rad")
+    _map_axes(ax, xs, ys, np.degrees(Z), "twilight", "chosen rotation [deg]", 0, 360, fig)
+    ax.set_title(f"chosen rotation (best of {rotations})")
+    return fig
+
+
+REASON_COLOURS = {
+    "": "#2ca02c",
+    "unreachable": "#d9d9d9",
+    "joint_limit": "#9467bd",
+    "speed": "#ff7f0e",
+    "self_collision": "#d62728",
+    "table_collision": "#8c564b",
+    "slice_collision": "#e377c2",
+}
+
+
+def plot_reason_map(cells: list[dict], title: str):
+    """Why each cell is infeasible (green: feasible)."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    names = list(REASON_COLOURS)
+    coded = [dict(c, code=float(names.index(c["reason"]))) for c in cells]
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    xs, ys, Z = _grid(coded, "code")
+    _map_axes(
+        ax, xs, ys, Z, ListedColormap(list(REASON_COLOURS.values())), "", -0.5, len(names) - 0.5
+    )
+    present = {c["reason"] for c in cells}
+    ax.legend(
+        handles=[
+            Patch(color=REASON_COLOURS[n], label=n or "feasible") for n in names if n in present
+        ],
+        fontsize=7,
+        loc="lower left",
+    )
+    ax.set_title(title)
+    return fig
+
+
+def plot_symmetry(rings) -> plt.Figure:
+    """Best cost against polar angle on circles about the base."""
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for ring in rings:
+        ax.plot(
+            np.degrees(ring.angles),
+            ring.cost,
+            marker=".",
+            ms=3,
+            label=f"r = {ring.radius:.2f} m (spread {ring.spread:.3f} rad)",
+        )
+    ax.set_xlabel("polar angle of the slice about the base [deg]")
+    ax.set_ylabel("best cost over rotations [rad]")
+    ax.set_title("rotational symmetry of the best cost")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    return fig
