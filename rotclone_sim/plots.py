@@ -25,12 +25,16 @@ def save(fig, path: Path, dpi: int = 130) -> Path:
     return path
 
 
-def plot_plan(plan, world_tip_poses: np.ndarray):
-    """Top view of the fork-tip path of every rotation around the slice.
+def plot_plan(plan, world_tip_poses: np.ndarray, T_tip_flange: np.ndarray):
+    """Top view of every rotation's path around the slice, and the cost per rotation.
+
+    The tip barely moves sideways in the pickup, so each rotation is drawn by the path of
+    the flange (where the arm holds the fork, thin) and of the tip (thick).
 
     Args:
         plan: a ``rotclone_sim.planner.Plan``.
         world_tip_poses: (N, T, 4, 4) tip poses of the N rotations.
+        T_tip_flange: (4, 4) flange pose in the tip frame.
     """
     fig, (ax, ax_cost) = plt.subplots(1, 2, figsize=(11, 5), width_ratios=(1.2, 1))
     x, y = plan.target_xy
@@ -46,31 +50,32 @@ def plot_plan(plan, world_tip_poses: np.ndarray):
     )
     ax.add_patch(plt.Circle((x, y), SLICE_DIAMETER / 2, color="tomato", alpha=0.6, label="slice"))
     summaries = plan.rotation_summaries()
-    for s, poses in zip(summaries, world_tip_poses, strict=True):
-        p = poses[:, :3, 3]
-        style = (
-            dict(color="tab:green", lw=1.0, alpha=0.8)
-            if s.feasible
-            else dict(color="0.55", lw=0.8, ls="--", alpha=0.8)
-        )
-        ax.plot(p[:, 0], p[:, 1], **style)
-        ax.annotate(f"{np.degrees(s.rotation_rad):.0f}", p[0, :2], fontsize=6, color="0.3")
+    flange = (world_tip_poses @ T_tip_flange)[..., :2, 3]
+    tip = world_tip_poses[..., :2, 3]
+    for s, f, p in zip(summaries, flange, tip, strict=True):
+        colour = "tab:green" if s.feasible else "0.55"
+        ls = "-" if s.feasible else "--"
+        ax.plot(f[:, 0], f[:, 1], color=colour, lw=0.9, ls=ls, alpha=0.8)
+        ax.plot(p[:, 0], p[:, 1], color=colour, lw=3, alpha=0.8)
+        ax.annotate(f"{np.degrees(s.rotation_rad):.0f}", f[-1], fontsize=6, color="0.3")
     if plan.best is not None:
-        p = world_tip_poses[plan.best.rotation_index][:, :3, 3]
+        k = plan.best.rotation_index
         ax.plot(
-            p[:, 0],
-            p[:, 1],
+            flange[k, :, 0],
+            flange[k, :, 1],
             color="tab:red",
             lw=2.5,
             label=f"plan: {np.degrees(plan.best.rotation_rad):.1f} deg",
         )
-    ax.plot([], [], color="tab:green", label="feasible rotation")
+        ax.plot(tip[k, :, 0], tip[k, :, 1], color="tab:red", lw=4)
+    ax.plot([], [], color="tab:green", label="feasible rotation (flange path)")
     ax.plot([], [], color="0.55", ls="--", label="infeasible rotation")
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"fork-tip paths, slice at ({x:.3f}, {y:.3f}) m")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(f"paths of each rotation, slice at ({x:.3f}, {y:.3f}) m")
+    ax.legend(fontsize=6, loc="lower left", framealpha=0.6)
+    ax.autoscale_view()
     deg = [np.degrees(s.rotation_rad) for s in summaries]
     cost = [np.nan if s.cost is None else s.cost for s in summaries]
     ax_cost.bar(
