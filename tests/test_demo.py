@@ -1,0 +1,200 @@
+"""Demonstration files: round trip, validation messages, the shipped recordings."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotclone_sim import niryo_kinematics as nk
+from rotclone_sim.demo import (
+    DEFAULT_SLICE_CENTER,
+    SHIPPED_DEMOS,
+    Demonstration,
+    record_scripted_demo,
+    scripted_tip_trajectory,
+)
+from rotclone_sim.errors import DemoError
+from rotclone_sim.robots import NIRYO_ONE
+from rotclone_sim.transforms import rotation_angle_between
+
+
+@pytest.fixture(scope="module")
+def shipped() -> dict[str, Demonstration]:
+    return {kind: Demonstration.from_csv(path) for kind, path in SHIPPED_DEMOS.items()}
+
+
+def _small_demo() -> Demonstration:
+    t = np.arange(5) / 50.0
+    q = np.linspace([0.1, -0.5, 0.3, 0.0, -1.0, 0.2], [0.2, -0.4, 0.4, 0.1, -0.9, 0.3], 5)
+    return Demonstration(
+        t,
+        q,
+        "niryo_one",
+        DEFAULT_SLICE_CENTER,
+        NIRYO_ONE.T_flange_mount,
+        kind="tilt",
+        description="test",
+    )
+
+
+@pytest.fixture
+def good_file(tmp_path: Path) -> Path:
+    path, _ = _small_demo().to_csv(tmp_path / "take.csv")
+    return path
+
+
+def test_round_trip_is_exact(tmp_path: Path) -> None:
+    demo = _small_demo()
+    csv_path, json_path = demo.to_csv(tmp_path / "sub" / "take.csv")
+    assert json_path == tmp_path / "sub" / "take.json"
+    back = Demonstration.from_csv(csv_path)
+    for name in ("t", "q", "slice_center", "T_flange_mount"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(demo, name))
+    assert (back.robot, back.kind, back.description) == ("niryo_one", "tilt", "test")
+    assert back.source == csv_path
+    assert back.rate_hz == pytest.approx(50.0)
+
+
+def _edit_row(path: Path, row: int, column: int, text: str) -> None:
+    lines = path.read_text().splitlines()
+    fields = lines[row].split(",")
+    fields[column] = text
+    lines[row] = ",".join(fields)
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _edit_sidecar(path: Path, **changes) -> None:
+    sidecar = path.with_suffix(".json")
+    meta = json.loads(sidecar.read_text())
+    for key, value in changes.items():
+        if value is None:
+            del meta[key]
+        else:
+            meta[key] = value
+    sidecar.write_text(json.dumps(meta))
+
+
+def _drop_last_field(path: Path, row: int) -> None:
+    lines = path.read_text().splitlines()
+    lines[row] = lines[row].rsplit(",", 1)[0]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _drop_column(path: Path, column: int) -> None:
+    rows = [line.split(",") for line in path.read_text().splitlines()]
+    path.write_text("\n".join(",".join(r[:column] + r[column + 1 :]) for r in rows) + "\n")
+
+
+def _rename_header(path: Path, old: str, new: str) -> None:
+    lines = path.read_text().splitlines()
+    lines[0] = lines[0].replace(old, new)
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _append_column(path: Path) -> None:
+    lines = path.read_text().splitlines()
+    lines = [lines[0] + ",joint_7"] + [line + ",0.0" for line in lines[1:]]
+    path.write_text("\n".join(lines) + "\n")
+
+
+# (case, how to break the good file, text each message must hold: file, row, field)
+MALFORMED = [
+    ("no csv", lambda p: p.unlink(), ["take.csv", "not found"]),
+    ("no sidecar", lambda p: p.with_suffix(".json").unlink(), ["take.json", "not found"]),
+    ("sidecar key", lambda p: _edit_sidecar(p, rate_hz=None), ["take.json", "'rate_hz'"]),
+    ("bad json", lambda p: p.with_suffix(".json").write_text("{"), ["take.json", "JSON"]),
+    ("robot", lambda p: _edit_sidecar(p, robot="kuka"), ["take.json", "'robot'", "kuka"]),
+    ("center", lambda p: _edit_sidecar(p, slice_center=[0, 1]), ["take.json", "slice_center"]),
+    (
+        "mount",
+        lambda p: _edit_sidecar(p, T_flange_mount=np.full((4, 4), 2.0).tolist()),
+        ["take.json", "T_flange_mount", "rigid"],
+    ),
+    ("rate", lambda p: _edit_sidecar(p, rate_hz=25.0), ["take.json", "'rate_hz'", "take.csv"]),
+    ("missing column", lambda p: _drop_column(p, 3), ["take.csv", "header", "'joint_3'"]),
+    ("no time", lambda p: _rename_header(p, "t,", "time,"), ["take.csv", "header", "'t'"]),
+    ("extra joint", _append_column, ["take.csv", "header", "'joint_7'", "7 joint"]),
+    ("short row", lambda p: _edit_row(p, 3, 6, ""), ["take.csv", "row 3", "'joint_6'"]),
+    ("few fields", lambda p: _drop_last_field(p, 2), ["take.csv", "row 2", "6 fields"]),
+    ("text", lambda p: _edit_row(p, 2, 4, "abc"), ["take.csv", "row 2", "'joint_4'", "number"]),
+    ("nan", lambda p: _edit_row(p, 4, 1, "nan"), ["take.csv", "row 4", "'joint_1'", "finite"]),
+    ("inf", lambda p: _edit_row(p, 1, 2, "-inf"), ["take.csv", "row 1", "'joint_2'", "finite"]),
+    ("time order", lambda p: _edit_row(p, 4, 0, "0.04"), ["take.csv", "row 4", "'t'", "increase"]),
+    ("limit", lambda p: _edit_row(p, 3, 2, "1.0"), ["take.csv", "row 3", "'joint_2'", "range"]),
+    (
+        "one row",
+        lambda p: p.write_text("\n".join(p.read_text().splitlines()[:2]) + "\n"),
+        ["take.csv", "1 data row", "at least 2"],
+    ),
+]
+
+
+@pytest.mark.parametrize(("case", "breaker", "needles"), MALFORMED, ids=[m[0] for m in MALFORMED])
+def test_malformed_file_raises_one_demo_error(good_file, case, breaker, needles) -> None:
+    breaker(good_file)
+    with pytest.raises(DemoError) as info:
+        Demonstration.from_csv(good_file)
+    message = str(info.value)
+    for needle in needles:
+        assert needle in message, f"{case}: {needle!r} not in {message!r}"
+    assert ";" in message  # every message ends with how to fix it
+
+
+def test_shipped_recordings_timing_and_limits(shipped) -> None:
+    for kind, demo in shipped.items():
+        assert demo.robot == "niryo_one" and demo.kind == kind
+        np.testing.assert_allclose(np.diff(demo.t), 0.02, atol=1e-12)
+        assert demo.t[0] == 0.0 and demo.rate_hz == pytest.approx(50.0)
+        np.testing.assert_array_equal(demo.slice_center, DEFAULT_SLICE_CENTER)
+        np.testing.assert_array_equal(demo.T_flange_mount, NIRYO_ONE.T_flange_mount)
+        assert np.all(demo.q > NIRYO_ONE.lower) and np.all(demo.q < NIRYO_ONE.upper)
+        speed = np.abs(np.diff(demo.q, axis=0)) / np.diff(demo.t)[:, None]
+        assert np.all(speed < 0.95 * NIRYO_ONE.max_velocity)
+
+
+def test_shipped_recordings_reproduce_the_scripted_tip_path(shipped) -> None:
+    for kind, demo in shipped.items():
+        t, T_slice_tip = scripted_tip_trajectory(kind)
+        np.testing.assert_array_equal(demo.t, t)
+        T = nk.tip_pose(demo.q)
+        T[:, :3, 3] -= demo.slice_center
+        assert np.abs(T[:, :3, 3] - T_slice_tip[:, :3, 3]).max() < 1e-6
+        assert rotation_angle_between(T[:, :3, :3], T_slice_tip[:, :3, :3]).max() < 1e-5
+
+
+def test_tilt_ends_with_tines_along_minus_x_face_up(shipped) -> None:
+    T_end = nk.tip_pose(shipped["tilt"].q[-1])
+    np.testing.assert_allclose(T_end[:3, 2], [-1, 0, 0], atol=1e-6)
+    np.testing.assert_allclose(T_end[:3, 1], [0, 0, 1], atol=1e-6)
+
+
+def test_shipped_recordings_are_what_the_script_records(shipped) -> None:
+    for kind, demo in shipped.items():
+        np.testing.assert_allclose(record_scripted_demo(kind).q, demo.q, atol=1e-9)
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("rotclone_sim.scenes") is None,
+    reason="rotclone_sim.scenes (the composed scene) is not written yet",
+)
+def test_shipped_recordings_have_no_contacts_in_the_niryo_scene(shipped) -> None:
+    from rotclone_sim.scenes import build_scene, compile_scene
+
+    for demo in shipped.values():
+        root = build_scene("niryo_one", slice_xy=tuple(demo.slice_center[:2]), slice_kind=None)
+        model = compile_scene(root)
+        data = mujoco.MjData(model)
+        qadr = [model.jnt_qposadr[model.joint(name).id] for name in NIRYO_ONE.joint_names]
+        for k, q in enumerate(demo.q):
+            data.qpos[qadr] = q
+            mujoco.mj_forward(model, data)
+            pairs = [
+                (model.geom(c.geom1).name, model.geom(c.geom2).name)
+                for c in data.contact[: data.ncon]
+            ]
+            assert not pairs, f"{demo.kind} take, sample {k}: contacts {pairs}"
