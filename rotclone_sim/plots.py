@@ -138,18 +138,29 @@ def _map_axes(ax, xs, ys, Z, cmap, label, vmin=None, vmax=None, fig=None):
     return image
 
 
-def _tip_path_insets(fig, ax, T_slice_tip: np.ndarray) -> None:
-    """Two insets, top and side view of the tip path in the slice frame, to scale (cm)."""
+def _tip_path_inset(ax, T_slice_tip: np.ndarray, tine_length: float = 0.045) -> None:
+    """Inset: side view (x-z, slice frame, to scale in cm) of the tip path, with the tines
+    drawn at every few waypoints and the slice outline."""
+    from rotclone_sim.scenes import SLICE_THICKNESS
+
+    inset = ax.inset_axes((0.02, 0.74, 0.30, 0.24))
     p = T_slice_tip[:, :3, 3] * 100
-    for k, (i, j, name) in enumerate(((0, 1, "top (x-y)"), (0, 2, "side (x-z)"))):
-        inset = ax.inset_axes((0.02 + 0.25 * k, 0.70, 0.23, 0.28))
-        inset.plot(p[:, i], p[:, j], color="k", lw=1)
-        inset.plot(p[0, i], p[0, j], "o", color="tab:green", ms=3)
-        inset.plot(p[-1, i], p[-1, j], "s", color="tab:red", ms=3)
-        inset.set_aspect("equal", adjustable="datalim")
-        inset.set_title(f"tip path {name} [cm]", fontsize=6)
-        inset.tick_params(labelsize=5)
-        inset.grid(alpha=0.3)
+    roots = p - tine_length * 100 * T_slice_tip[:, :3, 2]
+    inset.add_patch(
+        plt.Rectangle(
+            (-SLICE_DIAMETER * 50, -SLICE_THICKNESS * 50),
+            SLICE_DIAMETER * 100,
+            SLICE_THICKNESS * 100,
+            color="tomato",
+        )
+    )
+    for k in np.linspace(0, len(p) - 1, 9).astype(int):
+        inset.plot([p[k, 0], roots[k, 0]], [p[k, 2], roots[k, 2]], color="0.5", lw=0.8)
+    inset.plot(p[:, 0], p[:, 2], color="k", lw=1.2)
+    inset.set_aspect("equal", adjustable="datalim")
+    inset.set_title("fork-tip path, side view x-z [cm]\n(grey: tines)", fontsize=6)
+    inset.tick_params(labelsize=5)
+    inset.grid(alpha=0.3)
 
 
 def plot_cost_map(
@@ -165,7 +176,7 @@ def plot_cost_map(
     _map_axes(ax, xs, ys, Z, "viridis", "min joint path length [rad]", vmin, vmax, fig)
     ax.set_title(title)
     if T_slice_tip is not None:
-        _tip_path_insets(fig, ax, T_slice_tip)
+        _tip_path_inset(ax, T_slice_tip)
     return fig
 
 
