@@ -140,8 +140,8 @@ def pose_error(T_target: np.ndarray, T: np.ndarray) -> np.ndarray:
 def solve_tip_ik(
     T_base_tip_targets: np.ndarray,
     q_init: np.ndarray,
-    pos_tol: float = 1e-9,
-    rot_tol: float = 1e-8,
+    pos_tol: float = 1e-10,
+    rot_tol: float = 1e-10,
     damping: float = 1e-4,
     max_step: float = 0.2,
     max_iterations: int = 200,
