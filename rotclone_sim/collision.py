@@ -75,6 +75,7 @@ class CollisionChecker:
         )
         self._board = self.model.body("board").id
         self.slice_xy = tuple(self.model.body_pos[self._board, :2])
+        self._geom_names = [self.model.geom(g).name for g in range(self.model.ngeom)]
 
     def set_slice_xy(self, slice_xy: tuple[float, float]) -> None:
         """Move the board and slice (x, y) [m]; the model is edited in place."""
@@ -84,8 +85,9 @@ class CollisionChecker:
     def contacts(self, q: np.ndarray) -> list[tuple[str, str]]:
         """Geom-name pairs in contact at one configuration q (6,) [rad]."""
         self._collide(q)
-        m, d = self.model, self.data
-        return [(m.geom(c.geom1).name, m.geom(c.geom2).name) for c in d.contact[: d.ncon]]
+        d = self.data
+        names = self._geom_names
+        return [(names[g1], names[g2]) for g1, g2 in d.contact.geom[: d.ncon]]
 
     def first_collision(self, path: np.ndarray) -> Collision | None:
         """The first colliding waypoint of a path (T, 6) [rad], or None if it is free.

@@ -1,7 +1,7 @@
 """Trajectory costs: a registry of functions of a joint path.
 
-Each cost maps a path ``q`` (T, 6) [rad] with times ``t`` (T,) [s] and a ``CostContext`` to
-a float; lower is better. ``path_length`` is the paper's.
+Each cost maps paths ``q`` (..., T, 6) [rad] with times ``t`` (T,) [s] and a ``CostContext``
+to costs (...), a float for one path; lower is better. ``path_length`` is the paper's.
 """
 
 from __future__ import annotations
@@ -32,31 +32,37 @@ class CostContext:
     max_effort: np.ndarray
 
 
-def path_length(q: np.ndarray, t: np.ndarray, ctx: CostContext) -> float:
+def path_length(q: np.ndarray, t: np.ndarray, ctx: CostContext):
     """Sum over waypoints of the Euclidean norm of the joint step [rad]."""
-    return float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum())
+    return np.linalg.norm(np.diff(q, axis=-2), axis=-1).sum(axis=-1)
 
 
-def duration(q: np.ndarray, t: np.ndarray, ctx: CostContext) -> float:
+def duration(q: np.ndarray, t: np.ndarray, ctx: CostContext):
     """Time [s] to run the path with each step as fast as the slowest joint allows."""
-    return float((np.abs(np.diff(q, axis=0)) / ctx.max_velocity).max(axis=1).sum())
+    return (np.abs(np.diff(q, axis=-2)) / ctx.max_velocity).max(axis=-1).sum(axis=-1)
 
 
-def gravity_torque_ratio(q: np.ndarray, t: np.ndarray, ctx: CostContext) -> float:
+def gravity_torque_ratio(q: np.ndarray, t: np.ndarray, ctx: CostContext):
     """Largest static gravity torque over the effort limit, over joints and waypoints [-]."""
     data = mujoco.MjData(ctx.model)
     dof = ctx.model.jnt_dofadr[[ctx.model.jnt_qposadr.tolist().index(a) for a in ctx.qpos_adr]]
-    worst = 0.0
-    for config in q:
-        data.qpos[ctx.qpos_adr] = config
-        mujoco.mj_kinematics(ctx.model, data)
-        mujoco.mj_comPos(ctx.model, data)
-        mujoco.mj_rne(ctx.model, data, 0, data.qfrc_bias)  # qvel = 0: gravity only
-        worst = max(worst, float(np.max(np.abs(data.qfrc_bias[dof]) / ctx.max_effort)))
-    return worst
+    flat = q.reshape(-1, *q.shape[-2:])
+    worst = np.full(len(flat), np.nan)
+    for n, path in enumerate(flat):
+        if np.isnan(path).any():
+            continue
+        ratios = []
+        for config in path:
+            data.qpos[ctx.qpos_adr] = config
+            mujoco.mj_kinematics(ctx.model, data)
+            mujoco.mj_comPos(ctx.model, data)
+            mujoco.mj_rne(ctx.model, data, 0, data.qfrc_bias)  # qvel = 0: gravity only
+            ratios.append(np.max(np.abs(data.qfrc_bias[dof]) / ctx.max_effort))
+        worst[n] = max(ratios)
+    return worst.reshape(q.shape[:-2])
 
 
-CostFunction = Callable[[np.ndarray, np.ndarray, CostContext], float]
+CostFunction = Callable[[np.ndarray, np.ndarray, CostContext], np.ndarray]
 COSTS: dict[str, CostFunction] = {
     "path_length": path_length,
     "duration": duration,

@@ -278,13 +278,12 @@ class Planner:
         W = self.world_tip_poses(xy)  # (N, T, 4, 4)
         starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
         reachable = ~np.isnan(starts).all(-1).all(-1)
-        tracked = self._track(W, starts, reachable)
+        q, failed_at, failure = self._track(W, starts, reachable)
+        pre = self._pre_contact_verdicts(q, failed_at, failure, reachable)
         verdicts = []
         for k in range(len(self.thetas)):
-            pending = []
-            for b in range(N_BRANCHES):
-                v = self._pre_contact_verdict(k, b, tracked, k_reachable=reachable[k])
-                (pending if v.reason == "pending" else verdicts).append(v)
+            pending = [v for v in pre[k] if v.reason == "pending"]
+            verdicts += [v for v in pre[k] if v.reason != "pending"]
             pending.sort(key=lambda v: (v.cost, v.start_index))
             for v in pending:
                 final = self._contact_verdict(v)
@@ -306,73 +305,94 @@ class Planner:
             failure[reachable] = result.failure
         return q, failed_at, failure
 
-    def _pre_contact_verdict(self, k, b, tracked, k_reachable) -> Verdict:
-        q_all, failed_at, failure = tracked
-        theta = float(self.thetas[k])
-        names = self.spec.joint_names
-        if failed_at[k, b] >= 0:
-            i = int(failed_at[k, b])
-            if failure[k, b] == "jump":
-                step = np.abs(q_all[k, b, i] - q_all[k, b, i - 1]).max()
-                return Verdict(
-                    k,
-                    theta,
-                    b,
-                    False,
-                    "speed",
-                    i,
-                    f"joint step above {self.tracker.max_joint_step} rad into waypoint "
-                    f"{i} (branch switch or singularity; last {step:.3g})",
-                    None,
-                )
-            where = "the start pose" if i == 0 else f"waypoint {i}"
-            return Verdict(
-                k,
-                theta,
-                b,
-                False,
-                "unreachable",
-                i,
-                f"{where} has no IK solution"
-                if i == 0 or not k_reachable
-                else f"{where} not reached",
-                None,
-            )
-        q = self._fit_limits(q_all[k, b])
+    def _pre_contact_verdicts(self, q, failed_at, failure, reachable) -> list[list[Verdict]]:
+        """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
+
+        Candidates that pass get reason 'pending' (contacts still to check), with the path
+        shifted by 2 pi per joint into the limits.
+        """
+        spec, names = self.spec, self.spec.joint_names
+        shifted, fits = fit_joint_limits(q, spec.lower, spec.upper)
         cost = self.cost_fn(
-            q if q is not None else q_all[k, b], self.waypoints.t, self.cost_context
+            np.where(fits[..., None, None], shifted, q), self.waypoints.t, self.cost_context
         )
-        if q is None:
-            q0 = q_all[k, b]
-            j, i = self._first_limit_violation(q0)
-            return Verdict(
-                k,
-                theta,
-                b,
-                False,
-                "joint_limit",
-                i,
-                f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
-                cost,
-                q0,
-            )
-        speed = np.abs(np.diff(q, axis=0)) / np.diff(self.waypoints.t)[:, None]
-        ratio = speed / self.spec.max_velocity
-        if ratio.max() > 1.0:
-            i, j = np.unravel_index(np.argmax(ratio > 1.0), ratio.shape)
-            return Verdict(
-                k,
-                theta,
-                b,
-                False,
-                "speed",
-                int(i) + 1,
-                f"{names[j]} at {speed[i, j]:.3g} rad/s > "
-                f"{self.spec.max_velocity[j]:.3g} into waypoint {i + 1}",
-                cost,
-                q,
-            )
-        return Verdict(k, theta, b, False, "pending", None, "", cost, q)
+        speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(self.waypoints.t)[:, None]
+        over = speed > spec.max_velocity  # (N, 8, T-1, 6)
+        first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
+        out = []
+        for k in range(len(self.thetas)):
+            theta = float(self.thetas[k])
+            row = []
+            for b in range(N_BRANCHES):
+                i = int(failed_at[k, b])
+                if i >= 0 and failure[k, b] == "jump":
+                    row.append(
+                        Verdict(
+                            k,
+                            theta,
+                            b,
+                            False,
+                            "speed",
+                            i,
+                            f"joint step above {self.tracker.max_joint_step} rad "
+                            f"into waypoint {i} (branch switch or singularity)",
+                            None,
+                        )
+                    )
+                elif i >= 0:
+                    where = "the start pose" if i == 0 else f"waypoint {i}"
+                    text = "has no IK solution" if i == 0 or not reachable[k] else "not reached"
+                    row.append(
+                        Verdict(k, theta, b, False, "unreachable", i, f"{where} {text}", None)
+                    )
+                elif not fits[k, b]:
+                    out_of = (q[k, b] < spec.lower) | (q[k, b] > spec.upper)
+                    wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
+                    row.append(
+                        Verdict(
+                            k,
+                            theta,
+                            b,
+                            False,
+                            "joint_limit",
+                            int(wp),
+                            f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
+                            float(cost[k, b]),
+                            q[k, b],
+                        )
+                    )
+                elif over[k, b].any():
+                    wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
+                    row.append(
+                        Verdict(
+                            k,
+                            theta,
+                            b,
+                            False,
+                            "speed",
+                            int(wp) + 1,
+                            f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
+                            f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}",
+                            float(cost[k, b]),
+                            shifted[k, b],
+                        )
+                    )
+                else:
+                    row.append(
+                        Verdict(
+                            k,
+                            theta,
+                            b,
+                            False,
+                            "pending",
+                            None,
+                            "",
+                            float(cost[k, b]),
+                            shifted[k, b],
+                        )
+                    )
+            out.append(row)
+        return out
 
     def _contact_verdict(self, v: Verdict) -> Verdict:
         hit = self.checker.first_collision(v.q)
@@ -392,25 +412,24 @@ class Planner:
             v.q,
         )
 
-    def _fit_limits(self, q: np.ndarray) -> np.ndarray | None:
-        """The 2 pi shift of each joint that keeps the path inside the limits, or None."""
-        lo, hi = self.spec.lower, self.spec.upper
-        shifted = q.copy()
-        for j in range(6):
-            ks = np.arange(-2, 3)
-            fits = [
-                (abs(q[0, j] + 2 * np.pi * kk), kk)
-                for kk in ks
-                if q[:, j].min() + 2 * np.pi * kk >= lo[j]
-                and q[:, j].max() + 2 * np.pi * kk <= hi[j]
-            ]
-            if not fits:
-                return None
-            shifted[:, j] += 2 * np.pi * min(fits)[1]
-        return shifted
 
-    def _first_limit_violation(self, q: np.ndarray) -> tuple[int, int]:
-        """(joint, waypoint) of the first limit violation of the unshifted path."""
-        out = (q < self.spec.lower) | (q > self.spec.upper)
-        i, j = np.unravel_index(np.argmax(out), out.shape)
-        return int(j), int(i)
+def fit_joint_limits(
+    q: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Shift each joint of each path by the 2 pi k that keeps it inside [lower, upper].
+
+    Args:
+        q: (..., T, 6) paths [rad] (NaN paths never fit).
+        lower, upper: (6,) limits [rad].
+    Returns:
+        shifted: (..., T, 6), using per joint the fitting k with the smallest |q0 + 2 pi k|.
+        fits: (...) bool, whether every joint has a fitting k.
+    """
+    k = np.arange(-2, 3) * 2 * np.pi  # (5,)
+    with np.errstate(invalid="ignore"):
+        lo = q.min(axis=-2)[..., None] + k >= lower[:, None]
+        hi = q.max(axis=-2)[..., None] + k <= upper[:, None]
+    ok = lo & hi  # (..., 6, 5)
+    score = np.where(ok, np.abs(q[..., 0, :, None] + k), np.inf)
+    shift = k[np.argmin(score, axis=-1)]  # (..., 6)
+    return q + shift[..., None, :], ok.any(axis=-1).all(axis=-1)
