@@ -11,50 +11,72 @@ import numpy as np
 from rotclone_sim.errors import DemoError
 
 
-def read_numeric_csv(path: Path, columns: tuple[str, ...]) -> np.ndarray:
-    """The ``columns`` of a numeric CSV as (N, len(columns)) floats, the first column a time
-    that must strictly increase. Raises one DemoError naming the file, row and field."""
+def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) -> np.ndarray:
+    """The ``columns`` of a numeric CSV as (N, len(columns)) floats, validated row by row.
+
+    The header must hold exactly ``columns`` (any order); the first column is a time [s]
+    that must strictly increase. Raises one DemoError naming the file, row and field.
+    """
     path = Path(path)
     if not path.is_file():
-        raise DemoError(f"{path}: no such file; give the path of a {','.join(columns)} CSV")
-    with path.open(newline="") as f:
-        reader = csv.reader(f)
-        header = [h.strip() for h in next(reader, [])]
-        missing = [c for c in columns if c not in header]
-        if missing:
-            raise DemoError(
-                f"{path}: header lacks column(s) {missing}; the header must be {','.join(columns)}"
-            )
-        index = [header.index(c) for c in columns]
-        rows = []
-        for n, raw in enumerate(reader, start=1):
-            if len(raw) != len(header):
-                raise DemoError(
-                    f"{path}: row {n} has {len(raw)} fields, the header "
-                    f"{len(header)}; give one value per column"
-                )
-            row = []
-            for c, i in zip(columns, index, strict=True):
-                try:
-                    v = float(raw[i])
-                except ValueError:
-                    raise DemoError(
-                        f"{path}: row {n}, field {c}: {raw[i]!r} is not a number"
-                    ) from None
-                if not math.isfinite(v):
-                    raise DemoError(
-                        f"{path}: row {n}, field {c}: {raw[i]} is not finite; "
-                        f"replace it with a measured value"
-                    )
-                row.append(v)
-            rows.append(row)
-    if len(rows) < 2:
-        raise DemoError(f"{path}: {len(rows)} data row(s); a trajectory needs at least 2")
-    t = np.array([r[0] for r in rows])
-    bad = np.flatnonzero(np.diff(t) <= 0)
-    if bad.size:
         raise DemoError(
-            f"{path}: row {bad[0] + 2}, field t: time {t[bad[0] + 1]} does not "
-            f"increase (previous {t[bad[0]]}); times must strictly increase"
+            f"{path}: file not found; pass a CSV with the header {','.join(columns)}"
         )
-    return np.array(rows)
+    with path.open(newline="") as f:
+        lines = [(n, row) for n, row in enumerate(csv.reader(f), start=1) if row]
+    if not lines:
+        raise DemoError(f"{path}: empty; the first line must be the header {','.join(columns)}")
+    header = [name.strip() for name in lines[0][1]]
+    expected = ",".join(columns)
+    for name in columns:
+        if name not in header:
+            raise DemoError(
+                f"{path}: header, field '{name}': column missing; the header must be {expected}"
+            )
+    extra = [name for name in header if name not in columns or header.count(name) > 1]
+    if extra:
+        prefix = extra[0].rsplit("_", 1)[0]
+        have = sum(name.startswith(prefix) for name in header)
+        want = sum(name.startswith(prefix) for name in columns)
+        count = f" ({have} {prefix} columns, {want} expected)" if have != want else ""
+        raise DemoError(
+            f"{path}: header, field '{extra[0]}': unexpected column{count}; the header must "
+            f"be {expected}"
+        )
+    rows = lines[1:]
+    if len(rows) < min_rows:
+        raise DemoError(
+            f"{path}: {len(rows)} data row(s); at least {min_rows} samples are needed "
+            "(record a longer take)"
+        )
+    index = [header.index(name) for name in columns]
+    data = np.empty((len(rows), len(columns)))
+    for r, (line, row) in enumerate(rows, start=1):
+        where = f"{path}: row {r} (line {line})"
+        if len(row) != len(header):
+            raise DemoError(
+                f"{where}: {len(row)} fields, the header has {len(header)}; give "
+                f"one value for each of {','.join(header)}"
+            )
+        for c, (name, i) in enumerate(zip(columns, index, strict=True)):
+            text = row[i].strip()
+            try:
+                value = float(text)
+            except ValueError:
+                raise DemoError(
+                    f"{where}, field '{name}': {text!r} is not a number; write a "
+                    "decimal number (seconds or radians)"
+                ) from None
+            if not math.isfinite(value):
+                raise DemoError(
+                    f"{where}, field '{name}': {text!r} is not finite; replace it "
+                    "with the recorded value or drop the row"
+                )
+            data[r - 1, c] = value
+        if r > 1 and data[r - 1, 0] <= data[r - 2, 0]:
+            raise DemoError(
+                f"{where}, field 't': {float(data[r - 1, 0])!r} s does not come after the "
+                f"previous row's {float(data[r - 2, 0])!r} s; times must strictly increase "
+                "(sort the rows or drop duplicates)"
+            )
+    return data

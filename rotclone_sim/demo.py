@@ -14,17 +14,17 @@ the Niryo base frame) and turned into joint angles by the Niryo IK
 
 from __future__ import annotations
 
-import csv
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from rotclone_sim import niryo_kinematics
+from rotclone_sim.csvio import read_numeric_csv
 from rotclone_sim.errors import ConfigError, DemoError
 from rotclone_sim.robots import ASSETS_DIR, NIRYO_ONE, ROBOTS, get_robot
+from rotclone_sim.scenes import DEFAULT_SLICE_XY, SLICE_CENTER_Z, SLICE_THICKNESS
 from rotclone_sim.transforms import make_transform, rot_y
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
@@ -32,13 +32,7 @@ SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "descripti
 
 DEMO_RATE_HZ = 50.0
 """Sample rate of the scripted recordings [Hz]."""
-SLICE_DIAMETER = 0.066
-"""Tomato slice diameter [m]."""
-SLICE_THICKNESS = 0.008
-"""Tomato slice thickness [m]; the board surface is at z = -SLICE_THICKNESS / 2."""
-BOARD_TOP_Z = 0.012
-"""Board top in the Niryo base frame (the table top is z = 0) [m]."""
-DEFAULT_SLICE_CENTER = np.array([0.0, 0.33, BOARD_TOP_Z + SLICE_THICKNESS / 2])
+DEFAULT_SLICE_CENTER = np.array([*DEFAULT_SLICE_XY["niryo_one"], SLICE_CENTER_Z])
 """Slice centre of the shipped recordings, Niryo base frame [m].
 
 Chosen by a grid search (x, y in -0.35..0.35 in 25 mm steps, then 10 mm steps near the
@@ -254,76 +248,16 @@ def _read_rows(
     path: Path, columns: tuple[str, ...], lower: np.ndarray, upper: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Time (T,) and joint angles (T, 6) of the CSV, validated row by row."""
-    if not path.is_file():
+    data = read_numeric_csv(path, columns, min_rows=2)
+    outside = (data[:, 1:] < lower) | (data[:, 1:] > upper)
+    if outside.any():
+        r, j = np.argwhere(outside)[0]
+        value = float(data[r, j + 1])
         raise DemoError(
-            f"{path}: file not found; pass a demonstration CSV with the header {','.join(columns)}"
+            f"{path}: row {r + 1} (line {r + 2}), field '{columns[j + 1]}': {value!r} rad is "
+            f"outside the joint range [{lower[j]}, {upper[j]}]; check the units (radians) "
+            "and the joint order"
         )
-    with path.open(newline="") as f:
-        lines = [(n, row) for n, row in enumerate(csv.reader(f), start=1) if row]
-    if not lines:
-        raise DemoError(f"{path}: empty; the first line must be the header {','.join(columns)}")
-    header = [name.strip() for name in lines[0][1]]
-    expected = ",".join(columns)
-    for name in columns:
-        if name not in header:
-            raise DemoError(
-                f"{path}: header, field '{name}': column missing; the header must be {expected}"
-            )
-    joints = [name for name in header if name.startswith("joint_")]
-    if len(joints) != len(columns) - 1:
-        extra = [name for name in joints if name not in columns]
-        raise DemoError(
-            f"{path}: header, field '{extra[0]}': {len(joints)} joint columns, the "
-            f"robot has {len(columns) - 1}; the header must be {expected}"
-        )
-    extra = [name for name in header if name not in columns or header.count(name) > 1]
-    if extra:
-        raise DemoError(
-            f"{path}: header, field '{extra[0]}': unexpected column; the header must be {expected}"
-        )
-    rows = lines[1:]
-    if len(rows) < 2:
-        raise DemoError(
-            f"{path}: {len(rows)} data row(s); a demonstration needs at least 2 "
-            "samples (record a longer take)"
-        )
-    index = [header.index(name) for name in columns]
-    data = np.empty((len(rows), len(columns)))
-    for r, (line, row) in enumerate(rows, start=1):
-        where = f"{path}: row {r} (line {line})"
-        if len(row) != len(header):
-            raise DemoError(
-                f"{where}: {len(row)} fields, the header has {len(header)}; give "
-                f"one value for each of {','.join(header)}"
-            )
-        for c, (name, i) in enumerate(zip(columns, index, strict=True)):
-            text = row[i].strip()
-            try:
-                value = float(text)
-            except ValueError:
-                raise DemoError(
-                    f"{where}, field '{name}': {text!r} is not a number; write a "
-                    "decimal number (seconds or radians)"
-                ) from None
-            if not math.isfinite(value):
-                raise DemoError(
-                    f"{where}, field '{name}': {text!r} is not finite; replace it "
-                    "with the recorded value or drop the row"
-                )
-            data[r - 1, c] = value
-        if r > 1 and data[r - 1, 0] <= data[r - 2, 0]:
-            raise DemoError(
-                f"{where}, field 't': {float(data[r - 1, 0])!r} s does not come after the "
-                f"previous row's {float(data[r - 2, 0])!r} s; times must strictly increase "
-                "(sort the rows or drop duplicates)"
-            )
-        for j, name in enumerate(columns[1:]):
-            value = float(data[r - 1, j + 1])
-            if not lower[j] <= value <= upper[j]:
-                raise DemoError(
-                    f"{where}, field '{name}': {value!r} rad is outside the joint range "
-                    f"[{lower[j]}, {upper[j]}]; check the units (radians) and the joint order"
-                )
     return data[:, 0], data[:, 1:]
 
 

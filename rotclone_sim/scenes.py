@@ -38,8 +38,9 @@ SLICE_DIAMETER = 0.066
 SLICE_THICKNESS = 0.008
 SLICE_CENTER_Z = BOARD_TOP_Z + SLICE_THICKNESS / 2
 """Height of the slice centre (mid-thickness) resting on the board [m]."""
-DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.25, 0.0)}
-"""Slice location (x, y) [m] of the exported ``scenes/<robot>_tomato.xml`` files."""
+DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.0, 0.33)}
+"""Slice location (x, y) [m] of the exported ``scenes/<robot>_tomato.xml`` files; the
+Niryo One's is that of its recordings (``rotclone_sim.demo.DEFAULT_SLICE_CENTER``)."""
 MESH_DIR = ASSETS_DIR / "meshes"
 
 

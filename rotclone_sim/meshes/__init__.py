@@ -10,14 +10,11 @@ import trimesh
 def all_meshes() -> dict[str, trimesh.Trimesh]:
     """Relative file path under ``assets/meshes`` -> mesh."""
     from rotclone_sim.meshes.fork import fork_mesh
+    from rotclone_sim.meshes.niryo_one import niryo_one_meshes
     from rotclone_sim.meshes.ur5 import ur5_meshes
 
     meshes = {f"ur5/{stem}.stl": mesh for stem, mesh in ur5_meshes().items()}
     meshes["fork.stl"] = fork_mesh()
-    try:
-        from rotclone_sim.meshes.niryo_one import niryo_one_meshes
-    except ImportError:  # the Niryo meshes are optional while that model is being written
-        niryo_one_meshes = dict
     meshes.update({f"niryo_one/{stem}.stl": m for stem, m in niryo_one_meshes().items()})
     return meshes
 
