@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -178,23 +176,11 @@ def test_shipped_recordings_are_what_the_script_records(shipped) -> None:
         np.testing.assert_allclose(record_scripted_demo(kind).q, demo.q, atol=1e-9)
 
 
-@pytest.mark.skipif(
-    importlib.util.find_spec("rotclone_sim.scenes") is None,
-    reason="rotclone_sim.scenes (the composed scene) is not written yet",
-)
-def test_shipped_recordings_have_no_contacts_in_the_niryo_scene(shipped) -> None:
-    from rotclone_sim.scenes import build_scene, compile_scene
+def test_shipped_recordings_have_no_collisions_in_the_niryo_scene(shipped) -> None:
+    """The planner's contact rule on the Niryo: only the fork head may touch the slice."""
+    from rotclone_sim.collision import CollisionChecker
 
+    checker = CollisionChecker("niryo_one")
     for demo in shipped.values():
-        root = build_scene("niryo_one", slice_xy=tuple(demo.slice_center[:2]), slice_kind=None)
-        model = compile_scene(root)
-        data = mujoco.MjData(model)
-        qadr = [model.jnt_qposadr[model.joint(name).id] for name in NIRYO_ONE.joint_names]
-        for k, q in enumerate(demo.q):
-            data.qpos[qadr] = q
-            mujoco.mj_forward(model, data)
-            pairs = [
-                (model.geom(c.geom1).name, model.geom(c.geom2).name)
-                for c in data.contact[: data.ncon]
-            ]
-            assert not pairs, f"{demo.kind} take, sample {k}: contacts {pairs}"
+        checker.set_slice_xy(tuple(demo.slice_center[:2]))
+        assert checker.first_collision(demo.q) is None, demo.kind
