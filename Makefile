@@ -4,8 +4,8 @@ PY := $(VENV)/bin/python
 ROTCLONE := MUJOCO_GL=$${MUJOCO_GL:-egl} $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 video regress \
-	bench sysdeps clean
+.PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 bench sysdeps \
+	clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -39,6 +39,24 @@ scenes: $(STAMP)
 
 demos: $(STAMP)
 	$(ROTCLONE) demos
+
+plan: $(STAMP)
+	$(ROTCLONE) plan --x 0.45 --y 0.10 --out results/plan/plan.json --plot results/plan/plan.png
+
+sweep-quick: $(STAMP)
+	$(ROTCLONE) sweep --step 0.1 --rotations 1 --out results/sweep-quick/unrotated
+	$(ROTCLONE) sweep --step 0.1 --rotations 16 --out results/sweep-quick/rotated \
+		--baseline results/sweep-quick/unrotated --symmetry
+
+fig3: $(STAMP)
+	$(ROTCLONE) sweep --rotations 1 --out results/fig3
+
+fig4: fig3
+	$(ROTCLONE) sweep --rotations 16 --out results/fig4 --baseline results/fig3 --symmetry
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_plan.py
+	$(PY) benchmarks/bench_sweep.py
 
 clean:
 	rm -rf results .pytest_cache .ruff_cache .mypy_cache

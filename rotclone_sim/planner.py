@@ -279,6 +279,7 @@ class Planner:
         starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
         reachable = ~np.isnan(starts).all(-1).all(-1)
         q, failed_at, failure = self._track(W, starts, reachable)
+        self._classify_lost_waypoints(W, failed_at, failure)
         pre = self._pre_contact_verdicts(q, failed_at, failure, reachable)
         verdicts = []
         for k in range(len(self.thetas)):
@@ -304,6 +305,18 @@ class Planner:
             q[reachable], failed_at[reachable] = result.q, result.failed_at
             failure[reachable] = result.failure
         return q, failed_at, failure
+
+    def _classify_lost_waypoints(self, W, failed_at, failure) -> None:
+        """A waypoint a tracker lost although the arm can reach it was lost to a branch
+        switch or singularity on the way: mark it 'jump'. 'unreachable' stays for poses
+        with no IK solution at all, whichever tracker ran."""
+        lost = np.argwhere((failure == "unreachable") & (failed_at > 0))
+        if len(lost):
+            poses = W[lost[:, 0], failed_at[lost[:, 0], lost[:, 1]]] @ self.T_tip_flange
+            _, valid = ur5_ik(poses)
+            for (k, b), reachable_pose in zip(lost, valid.any(axis=-1), strict=True):
+                if reachable_pose:
+                    failure[k, b] = "jump"
 
     def _pre_contact_verdicts(self, q, failed_at, failure, reachable) -> list[list[Verdict]]:
         """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
@@ -334,8 +347,8 @@ class Planner:
                             False,
                             "speed",
                             i,
-                            f"joint step above {self.tracker.max_joint_step} rad "
-                            f"into waypoint {i} (branch switch or singularity)",
+                            f"waypoint {i} not reached continuously: a joint step above "
+                            f"{self.tracker.max_joint_step} rad or a singularity on the way",
                             None,
                         )
                     )

@@ -1,0 +1,62 @@
+"""The fast sweep against the straightforward one on the same cells, in one run.
+
+Straightforward: mink tracker, every candidate fully checked (exhaustive), one contact query
+per Python call, one process. Fast: closed-form tracker, cheapest candidate first with an
+early stop, the process pool. Also: cells/s against grid size and worker count.
+
+Run: .venv/bin/python benchmarks/bench_sweep.py   (or `make bench`)
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.planner import summarize_rotations
+from rotclone_sim.sweep import SweepConfig, run_sweep, sweep_planner
+
+SAMPLE = [(x, y) for x in np.arange(-0.9, 0.91, 0.3) for y in np.arange(-0.9, 0.91, 0.3)]
+
+
+def compare_on_sample() -> None:
+    fast = sweep_planner(SweepConfig(rotations=16))
+    slow = sweep_planner(SweepConfig(rotations=16, tracker="mink"))
+    fast.best_per_rotation(SAMPLE[0])
+    t0 = time.perf_counter()
+    fast_rows = [fast.best_per_rotation(xy) for xy in SAMPLE]
+    t_fast = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    slow_rows = [summarize_rotations(slow.evaluate(xy, exhaustive=True)) for xy in SAMPLE]
+    t_slow = time.perf_counter() - t0
+    agree = all(
+        (a.feasible, a.reason, a.start_index) == (b.feasible, b.reason, b.start_index)
+        and (a.cost is None) == (b.cost is None)
+        and (a.cost is None or abs(a.cost - b.cost) < 1e-6)
+        for ra, rb in zip(fast_rows, slow_rows, strict=True)
+        for a, b in zip(ra, rb, strict=True)
+    )
+    print(f"sample of {len(SAMPLE)} cells x 16 rotations (one process each):")
+    print(f"  straightforward (mink, exhaustive): {t_slow:8.2f} s")
+    print(f"  fast (closed-form, early stop):     {t_fast:8.2f} s")
+    print(f"  ratio: {t_slow / t_fast:.0f}x; every verdict and cost agrees: {agree}")
+
+
+def scaling() -> None:
+    print("fast sweep wall time (N = 16, process pool):")
+    for step, workers in ((0.2, 2), (0.1, 2), (0.05, 2), (0.05, 1)):
+        config = SweepConfig(step=step, rotations=16)
+        with tempfile.TemporaryDirectory() as tmp:
+            result = run_sweep(config, Path(tmp), workers=workers, progress=False)
+        n = len(result.cells)
+        print(
+            f"  step {step:5.3f} m: {n:5d} cells, {workers} worker(s): {result.wall_s:6.1f} s, "
+            f"{n / result.wall_s:6.1f} cells/s"
+        )
+
+
+if __name__ == "__main__":
+    compare_on_sample()
+    scaling()
