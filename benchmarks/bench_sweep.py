@@ -1,8 +1,9 @@
 """The fast sweep against the straightforward one on the same cells, in one run.
 
-Straightforward: mink tracker, every candidate fully checked (exhaustive), one contact query
-per Python call, one process. Fast: closed-form tracker, cheapest candidate first with an
-early stop, the process pool. Also: cells/s against grid size and worker count.
+Straightforward: mink tracker, every candidate of every rotation fully checked (contacts at
+every waypoint, one query per Python call), one process. Fast: closed-form tracker, the
+cheapest candidate first with an early stop, each path stopped at its first contact.
+Also: cells/s against grid size and worker count.
 
 Run: .venv/bin/python benchmarks/bench_sweep.py   (or `make bench`)
 """
@@ -15,15 +16,31 @@ from pathlib import Path
 
 import numpy as np
 
+from rotclone_sim.collision import Collision, collision_kind
 from rotclone_sim.planner import summarize_rotations
 from rotclone_sim.sweep import SweepConfig, run_sweep, sweep_planner
 
 SAMPLE = [(x, y) for x in np.arange(-0.9, 0.91, 0.3) for y in np.arange(-0.9, 0.91, 0.3)]
 
 
+def check_every_waypoint(checker):
+    """The straightforward contact check: every waypoint, one query per call, first hit."""
+
+    def first_collision(path):
+        hits = [(k, checker.contacts(q)) for k, q in enumerate(path)]
+        hits = [(k, pairs) for k, pairs in hits if pairs]
+        if not hits:
+            return None
+        k, pairs = hits[0]
+        return Collision(k, collision_kind(pairs[0]), pairs[0])
+
+    checker.first_collision = first_collision
+
+
 def compare_on_sample() -> None:
     fast = sweep_planner(SweepConfig(rotations=16))
     slow = sweep_planner(SweepConfig(rotations=16, tracker="mink"))
+    check_every_waypoint(slow.checker)
     fast.best_per_rotation(SAMPLE[0])
     t0 = time.perf_counter()
     fast_rows = [fast.best_per_rotation(xy) for xy in SAMPLE]
@@ -39,7 +56,7 @@ def compare_on_sample() -> None:
         for a, b in zip(ra, rb, strict=True)
     )
     print(f"sample of {len(SAMPLE)} cells x 16 rotations (one process each):")
-    print(f"  straightforward (mink, exhaustive): {t_slow:8.2f} s")
+    print(f"  straightforward (mink, all checked): {t_slow:8.2f} s")
     print(f"  fast (closed-form, early stop):     {t_fast:8.2f} s")
     print(f"  ratio: {t_slow / t_fast:.0f}x; every verdict and cost agrees: {agree}")
 

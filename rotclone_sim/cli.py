@@ -85,9 +85,8 @@ def _cmd_plan(args: argparse.Namespace) -> None:
     if args.plot:
         from rotclone_sim.plots import plot_plan, save
 
-        print(
-            f"wrote {save(plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange), args.plot)}"
-        )
+        fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
+        print(f"wrote {save(fig, args.plot)}")
 
 
 def format_plan_table(plan) -> str:

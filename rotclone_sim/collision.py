@@ -97,7 +97,7 @@ class CollisionChecker:
         for k, q in enumerate(path):
             if self._collide(q):
                 pair = self.contacts(q)[0]
-                return Collision(k, _kind(pair), pair)
+                return Collision(k, collision_kind(pair), pair)
         return None
 
     def _collide(self, q: np.ndarray) -> int:
@@ -107,7 +107,8 @@ class CollisionChecker:
         return self.data.ncon
 
 
-def _kind(pair: tuple[str, str]) -> str:
+def collision_kind(pair: tuple[str, str]) -> str:
+    """The failure reason of a contact between two named geoms."""
     if any(name in ENVIRONMENT_GEOMS for name in pair):
         return "table_collision"
     if "slice_proxy" in pair:

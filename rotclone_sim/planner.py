@@ -173,6 +173,13 @@ class Plan:
         return doc
 
 
+def cost_key(cost: float | None) -> float:
+    """Cost for ordering candidates: rounded to 1e-6 rad, so that paths of equal length tie
+    and the lower index wins whichever tracker ran (a wrist flip of the start gives a path
+    of exactly the same length; the trackers agree to about 1e-8). None sorts last."""
+    return math.inf if cost is None else round(cost, 6)
+
+
 def progress_rank(reason: str) -> int:
     """How far a candidate with this failure reason got through the checks (4: feasible)."""
     return _STAGE[reason]
@@ -180,7 +187,7 @@ def progress_rank(reason: str) -> int:
 
 def _progress_key(v: Verdict) -> tuple[int, float, int]:
     """Sort key: more checks passed first, then cheaper, then lower branch."""
-    return (-_STAGE[v.reason], math.inf if v.cost is None else v.cost, v.start_index)
+    return (-_STAGE[v.reason], cost_key(v.cost), v.start_index)
 
 
 def summarize_rotations(candidates: tuple[Verdict, ...] | list[Verdict]) -> list[RotationSummary]:
@@ -242,7 +249,11 @@ class Planner:
         """Every candidate fully checked; the cheapest feasible one is the plan."""
         verdicts = self.evaluate(target_xy, exhaustive=True)
         feasible = [v for v in verdicts if v.feasible]
-        best = min(feasible, key=lambda v: (v.cost, v.rotation_index, v.start_index), default=None)
+        best = min(
+            feasible,
+            key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index),
+            default=None,
+        )
         tip = None if best is None else self.tip_positions(best.q)
         return Plan(
             tuple(float(v) for v in target_xy), self.waypoints.t, tuple(verdicts), best, tip
@@ -285,7 +296,7 @@ class Planner:
         for k in range(len(self.thetas)):
             pending = [v for v in pre[k] if v.reason == "pending"]
             verdicts += [v for v in pre[k] if v.reason != "pending"]
-            pending.sort(key=lambda v: (v.cost, v.start_index))
+            pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
             for v in pending:
                 final = self._contact_verdict(v)
                 verdicts.append(final)

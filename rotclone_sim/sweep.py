@@ -281,7 +281,7 @@ def load_rows(out_dir: Path, rotations: int) -> list[dict]:
 
 def cell_table(rows: list[dict]) -> list[dict]:
     """Per cell, the best rotation (cheapest feasible; else the most advanced failure)."""
-    from rotclone_sim.planner import progress_rank
+    from rotclone_sim.planner import cost_key, progress_rank
 
     per_cell: dict[tuple[int, int], list[dict]] = {}
     for r in rows:
@@ -293,7 +293,7 @@ def cell_table(rows: list[dict]) -> list[dict]:
             group,
             key=lambda r: (
                 -progress_rank(r["reason"]),
-                math.inf if r["cost"] is None else r["cost"],
+                cost_key(r["cost"]),
                 r["rotation_index"],
             ),
         )
@@ -319,7 +319,7 @@ def write_cells_csv(path: Path, cells: list[dict]) -> Path:
         for c in cells:
             writer.writerow(
                 [
-                    "" if c[k] is None else (f"{c[k]:.12g}" if isinstance(c[k], float) else c[k])
+                    "" if c[k] is None else (repr(c[k]) if isinstance(c[k], float) else c[k])
                     for k in CELL_COLUMNS
                 ]
             )
