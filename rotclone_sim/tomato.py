@@ -40,9 +40,10 @@ PHYSICS_OPTIONS: dict[str, object] = {
     "solver": "Newton",
 }
 """``<option>`` attributes the composed scene must use. MuJoCo 4 raises at step time for flex
-elasticity under the implicit integrators, so ``discrete``; 2 ms is the largest step at which
-the slice, the skewer constraints and the arm run without warnings (measured); Newton with
-elliptic cones was measured in the skewer probe (PGS is not supported with flex here)."""
+elasticity under the implicit integrators, so ``discrete``. At 2 ms the slice on the board,
+the skewer scene and the UR5 scene with the skewer run without warnings (measured); PGS is
+not supported with flex under ``discrete``, and CG ran about 10 % faster than Newton on the
+skewer scene with the same outcomes."""
 
 
 @dataclass(frozen=True)
@@ -151,4 +152,5 @@ def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> No
 
 def node_grid_shape() -> tuple[int, int, int]:
     """Number of trilinear node bodies along x, y, z: ``SLICE_CELLS + 1``."""
-    return tuple(c + 1 for c in SLICE_CELLS)  # type: ignore[return-value]
+    nx, ny, nz = (c + 1 for c in SLICE_CELLS)
+    return nx, ny, nz

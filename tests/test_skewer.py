@@ -164,7 +164,8 @@ def run(preset_name: str, variant: str, theta_deg: float = 0.0, shift_y: float =
     node_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"slice_{i}_{j}_{k}")
                 for i in range(shape[0]) for j in range(shape[1]) for k in range(shape[2])]
     jac = MaterialJacobian(d.xpos[node_ids].reshape(*shape, 3), d.flexvert_xpos.copy())
-    min_ratio, max_err, just_captured = np.inf, 0.0, []
+    min_ratio, max_err = np.inf, 0.0
+    just_captured: list[int] = []
     n_steps = int(round(duration(variant) / m.opt.timestep))
     start = time.perf_counter()
     for step in range(n_steps):
