@@ -206,12 +206,10 @@ def load_scene(
     return compile_scene(build_scene(robot, slice_xy, slice_kind, tomato))
 
 
-def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
-    """Write ``<out_dir>/<model>.xml``, its meshes referenced in ``assets/meshes`` in place.
-
-    Raises SceneError when a mesh of the model is not among the files of ``make assets``.
-    """
-    out_dir = Path(out_dir)
+def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
+    """The MJCF text of ``root`` for a file in ``out_dir``, its meshes referenced in place
+    in ``assets/meshes`` (relative paths). Raises SceneError when a mesh of the model is not
+    among the files of ``make assets``."""
     xml = root.to_xml_string(precision=17)
     for filename, payload in root.get_assets().items():
         stem = filename.split("-")[0]
@@ -220,6 +218,11 @@ def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
             raise SceneError(f"{filename}: mesh not found in {MESH_DIR}; run `make assets`")
         rel = Path(os.path.relpath(matches[0], out_dir)).as_posix()
         xml = xml.replace(f'file="{filename}"', f'file="{rel}"')
-    path = out_dir / f"{root.model}.xml"
-    path.write_text(xml)
+    return xml
+
+
+def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
+    """Write ``<out_dir>/<model>.xml`` (see ``scene_xml``)."""
+    path = Path(out_dir) / f"{root.model}.xml"
+    path.write_text(scene_xml(root, Path(out_dir)))
     return path
