@@ -40,19 +40,38 @@ def _cmd_demos(args: argparse.Namespace) -> None:
         print(path)
 
 
+def _mid_tilt_index(T_tip: np.ndarray) -> int:
+    """Index of the pose whose tines are closest to 45 deg from vertical, (T, 4, 4) poses."""
+    return int(np.argmin(np.abs(T_tip[:, 2, 2] + np.cos(np.pi / 4))))
+
+
 def _cmd_stills(args: argparse.Namespace) -> None:
     import mujoco
 
+    from rotclone_sim.demo import Demonstration
+    from rotclone_sim.planner import Planner
     from rotclone_sim.render import FrameRenderer, write_image
+    from rotclone_sim.robots import get_robot
+    from rotclone_sim.scenes import DEFAULT_SLICE_XY
+    from rotclone_sim.trajectory import TaskTrajectory
 
+    demo = Demonstration.from_csv(DEFAULT_DEMO)
+    trajectory = TaskTrajectory.from_demo(demo)
+    plan = Planner(trajectory).plan(DEFAULT_SLICE_XY["ur5"])
+    poses = {
+        "niryo_one": demo.q[_mid_tilt_index(trajectory.T_slice_tip)],
+        "ur5": plan.best.q[_mid_tilt_index(Planner(trajectory).waypoints.T_slice_tip)],
+    }
     out = Path(args.out)
-    for robot in COMPOSED_ROBOTS:
+    for robot, q in poses.items():
         model = mujoco.MjModel.from_xml_path(str(SCENES_DIR / f"{robot}_tomato.xml"))
         data = mujoco.MjData(model)
         mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+        for name, angle in zip(get_robot(robot).joint_names, q, strict=True):
+            data.qpos[model.jnt_qposadr[model.joint(name).id]] = angle
         mujoco.mj_forward(model, data)
         with FrameRenderer(model, args.width, args.height) as renderer:
-            for camera in ("side", "pickup"):
+            for camera in ("overview", "pickup"):
                 print(
                     write_image(out / f"{robot}_tomato_{camera}.png", renderer.render(data, camera))
                 )

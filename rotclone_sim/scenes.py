@@ -127,18 +127,25 @@ def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) 
 
 
 def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
-    """``pickup``: a close three-quarter view of the board; ``side``: a wider side view."""
+    """Cameras: ``pickup`` (close, three-quarter view of the board), ``side`` (the pickup
+    from the side, across the robot-slice line) and ``overview`` (robot and slice)."""
     x, y = slice_xy
-    heading = np.arctan2(y, x)  # look at the slice from beyond it, facing the robot
-    away = np.array([np.cos(heading), np.sin(heading)])
+    heading = np.arctan2(y, x)
+    away = np.array([np.cos(heading), np.sin(heading)])  # from the base towards the slice
     left = np.array([-away[1], away[0]])
-    p = np.array([x, y]) + 0.45 * away + 0.35 * left
+    center = np.array([x, y])
+    p = center + 0.45 * away + 0.35 * left
     root.worldbody.add(
         "camera", name="pickup", pos=(p[0], p[1], 0.40), mode="targetbody", target="board"
     )
-    s = np.array([x, y]) - 1.1 * left
+    s = center - 0.75 * left + 0.05 * away
     root.worldbody.add(
-        "camera", name="side", pos=(s[0], s[1], 0.45), mode="targetbody", target="board"
+        "camera", name="side", pos=(s[0], s[1], 0.25), mode="targetbody", target="board"
+    )
+    mid = root.worldbody.add("body", name="overview_target", pos=(x / 2, y / 2, 0.25))
+    o = center / 2 - 1.6 * left + 0.5 * away
+    root.worldbody.add(
+        "camera", name="overview", pos=(o[0], o[1], 0.9), mode="targetbody", target=mid.name
     )
 
 
