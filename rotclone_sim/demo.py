@@ -48,7 +48,7 @@ A 2.5 s tilt instead of 2.0 s would scale the speed peak to 0.74.
 DEMO_Q_SEED = np.array([1.9, -0.7, 0.37, -0.5, -1.45, 0.44])
 """IK seed of the first pose at ``DEFAULT_SLICE_CENTER`` (elbow up, wrist bent down) [rad]."""
 
-START_X = -0.030
+START_X = -0.020
 """Tip x in the slice frame throughout [m] (the tines end up centred under the slice)."""
 START_HEIGHT = 0.10
 """Tip start height above the slice centre [m]."""

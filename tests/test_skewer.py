@@ -1,7 +1,7 @@
 """The skewer model on a standalone scene: board, slice and a fork driven by a mocap weld.
 
 The fork hangs on a free joint with gravity compensation; a weld to a mocap body moves it
-along the demo tip path (slice frame, origin at the slice centre): tines down at x = -0.030,
+along the demo tip path (slice frame, origin at the slice centre): tines down at x = -0.020,
 descend until the tips are 2.5 mm above the board, then either tilt +90 deg about world Y
 through the tips over 2 s and lift 0.15 m (``tilt``), or lift 0.15 m at once (``vertical``);
 then hold 1 s. The whole path can be turned about the vertical through the slice centre
@@ -64,8 +64,8 @@ def _ease(u: float) -> float:
 
 def tip_pose(t: float, variant: str, theta: float, shift: np.ndarray):
     """World position (3,) and rotation (3, 3) of the fork tip at time t [s]."""
-    above = np.array([-0.030, 0.0, 0.030]) + shift
-    bottom = np.array([-0.030, 0.0, -0.0015]) + shift
+    above = np.array([-0.020, 0.0, 0.030]) + shift
+    bottom = np.array([-0.020, 0.0, -0.0015]) + shift
     p = above + (bottom - above) * _ease((t - T_SETTLE) / T_DESCEND)
     R = R_TINES_DOWN
     t_lift = T_SETTLE + T_DESCEND + T_PAUSE
