@@ -42,6 +42,9 @@ DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.0, 0.33)}
 """Slice location (x, y) [m] of the exported ``scenes/<robot>_tomato.xml`` files; the
 Niryo One's is that of its recordings (``rotclone_sim.demo.DEFAULT_SLICE_CENTER``)."""
 MESH_DIR = ASSETS_DIR / "meshes"
+ENVIRONMENT_CONAFFINITY = 3
+"""Table and board accept contype bits 1 and 2: bit 2 is the tines' in the physics scene
+(``rotclone_sim.skewer``), which pass through the slice but not through the board."""
 
 
 def _attach_fork(root: mjcf.RootElement, spec: RobotSpec) -> None:
@@ -102,6 +105,7 @@ def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) 
         material="table",
         size=(TABLE_HALF_EXTENT, TABLE_HALF_EXTENT, TABLE_THICKNESS / 2),
         pos=(0, 0, -TABLE_THICKNESS / 2),
+        conaffinity=ENVIRONMENT_CONAFFINITY,
     )
     leg = TABLE_HALF_EXTENT - 0.06
     for i, (sx, sy) in enumerate([(1, 1), (1, -1), (-1, 1), (-1, -1)]):
@@ -123,6 +127,7 @@ def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) 
         size=np.array(BOARD_SIZE) / 2,
         material="board",
         friction=(0.5, 0.005, 0.0001),
+        conaffinity=ENVIRONMENT_CONAFFINITY,
     )
 
 

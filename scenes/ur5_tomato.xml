@@ -124,13 +124,13 @@
     <light name="key" class="/" castshadow="true" pos="0.29999999999999999 -0.59999999999999998 2" dir="-0.10000000000000001 0.29999999999999999 -1"/>
     <light name="fill" class="/" pos="-1 1 1.5" dir="0.5 -0.5 -1" diffuse="0.29999999999999999 0.29999999999999999 0.29999999999999999"/>
     <geom name="floor" class="/" type="plane" contype="0" conaffinity="0" size="3 3 0.10000000000000001" material="floor" pos="0 0 -0.75"/>
-    <geom name="table" class="/" type="box" size="1.2 1.2 0.02" material="table" pos="0 0 -0.02"/>
+    <geom name="table" class="/" type="box" conaffinity="3" size="1.2 1.2 0.02" material="table" pos="0 0 -0.02"/>
     <geom name="table_leg_0" class="/" type="box" contype="0" conaffinity="0" size="0.029999999999999999 0.029999999999999999 0.35499999999999998" material="table" pos="1.1399999999999999 1.1399999999999999 -0.39500000000000002"/>
     <geom name="table_leg_1" class="/" type="box" contype="0" conaffinity="0" size="0.029999999999999999 0.029999999999999999 0.35499999999999998" material="table" pos="1.1399999999999999 -1.1399999999999999 -0.39500000000000002"/>
     <geom name="table_leg_2" class="/" type="box" contype="0" conaffinity="0" size="0.029999999999999999 0.029999999999999999 0.35499999999999998" material="table" pos="-1.1399999999999999 1.1399999999999999 -0.39500000000000002"/>
     <geom name="table_leg_3" class="/" type="box" contype="0" conaffinity="0" size="0.029999999999999999 0.029999999999999999 0.35499999999999998" material="table" pos="-1.1399999999999999 -1.1399999999999999 -0.39500000000000002"/>
     <body name="board" pos="0.45000000000000001 0.10000000000000001 0.0060000000000000001">
-      <geom name="board" class="/" type="box" size="0.10000000000000001 0.10000000000000001 0.0060000000000000001" material="board" friction="0.5 0.0050000000000000001 0.0001"/>
+      <geom name="board" class="/" type="box" conaffinity="3" size="0.10000000000000001 0.10000000000000001 0.0060000000000000001" material="board" friction="0.5 0.0050000000000000001 0.0001"/>
     </body>
     <camera name="pickup" class="/" pos="0.81335851684624905 0.53928417708277876 0.40000000000000002" mode="targetbody" target="board"/>
     <camera name="side" class="/" pos="0.66150719637318978 -0.62129377224703175 0.25" mode="targetbody" target="board"/>
