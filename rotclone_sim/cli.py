@@ -240,6 +240,239 @@ def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def _planner_from_args(args: argparse.Namespace):
+    from rotclone_sim.planner import Planner, PlannerConfig
+
+    return Planner(_load_trajectory(args.demo), PlannerConfig(rotations=args.rotations))
+
+
+def _write_json(path: str | Path, doc: dict) -> None:
+    import json
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc, indent=1))
+    print(f"wrote {path}")
+
+
+def _caption(rotation_rad: float, cost: float, tomato: str, success: bool) -> str:
+    return (
+        f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} rad | {tomato} | "
+        f"pickup {'SUCCESS' if success else 'FAILED'}"
+    )
+
+
+def _cmd_pickup(args: argparse.Namespace) -> None:
+    from rotclone_sim.pickup import pickup
+
+    plan = _planner_from_args(args).plan((args.x, args.y))
+    film = _film(args)
+    try:
+        result = pickup(
+            plan, tomato=args.tomato, seed=args.seed, slice_error_m=args.slice_error, on_frame=film
+        )
+    finally:
+        if film is not None:
+            film.close()
+    best = plan.best
+    print(f"plan: rotation {np.degrees(best.rotation_rad):.1f} deg, cost {best.cost:.4f} rad")
+    print(
+        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; slice "
+        f"{100 * result.slice_height_m:.1f} cm above the board, "
+        f"{100 * result.slice_to_tip_m:.1f} cm from the tip; {result.captures} captures, "
+        f"{result.slips} slips, {result.tears} tears; real-time factor "
+        f"{result.real_time_factor:.2f}"
+    )
+    if film is not None:
+        _write_film(
+            film, args.video, _caption(best.rotation_rad, best.cost, args.tomato, result.success)
+        )
+    if args.out:
+        doc = result.to_json()
+        doc.update(
+            target_xy=list(plan.target_xy),
+            tomato=args.tomato,
+            seed=args.seed,
+            rotation_rad=best.rotation_rad,
+            cost=best.cost,
+        )
+        _write_json(args.out, doc)
+
+
+def _film(args: argparse.Namespace):
+    if not getattr(args, "video", None):
+        return None
+    from rotclone_sim.render import PickupFilm
+
+    return PickupFilm(width=args.width, height=args.height)
+
+
+def _write_film(film, path: str, caption: str) -> None:
+    from rotclone_sim.render import with_caption, write_video
+
+    print(
+        f"wrote {write_video(Path(path), with_caption(film.frames, caption), fps=30)} "
+        f"({len(film.frames)} frames)"
+    )
+
+
+def format_comparison(outcomes) -> str:
+    lines = [
+        f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'pickup':>8} "
+        f"{'height [cm]':>11} {'to tip [cm]':>11}"
+    ]
+    for o in outcomes:
+        r = o.result
+        lines.append(
+            f"{np.degrees(o.rotation_rad):9.1f} {o.start_index:>5} {o.cost:10.4f} "
+            f"{'success' if r.success else 'failed':>8} "
+            f"{100 * r.slice_height_m:11.1f} {100 * r.slice_to_tip_m:11.1f}"
+        )
+    ok = sum(o.result.success for o in outcomes)
+    lines.append(f"{ok}/{len(outcomes)} feasible rotations picked the slice up")
+    return "\n".join(lines)
+
+
+def _comparison_doc(args, outcomes) -> dict:
+    return {
+        "target_xy": [args.x, args.y],
+        "tomato": args.tomato,
+        "rotations": [
+            {
+                "rotation_rad": o.rotation_rad,
+                "rotation_index": o.rotation_index,
+                "start_index": o.start_index,
+                "cost": o.cost,
+                "success": o.result.success,
+                "slice_height_m": o.result.slice_height_m,
+                "slice_to_tip_m": o.result.slice_to_tip_m,
+                "slips": o.result.slips,
+                "tears": o.result.tears,
+                "warnings": o.result.warnings,
+            }
+            for o in outcomes
+        ],
+    }
+
+
+def _write_comparison(out: Path, doc: dict) -> None:
+    import csv
+
+    _write_json(out / "compare.json", doc)
+    with (out / "compare.csv").open("w", newline="") as f:
+        keys = [
+            "rotation_rad",
+            "rotation_index",
+            "start_index",
+            "cost",
+            "success",
+            "slice_height_m",
+            "slice_to_tip_m",
+            "slips",
+            "tears",
+        ]
+        writer = csv.DictWriter(f, keys, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(doc["rotations"])
+    print(f"wrote {out / 'compare.csv'}")
+
+
+def _cmd_compare(args: argparse.Namespace) -> None:
+    from rotclone_sim.compare import compare_rotations
+
+    outcomes = compare_rotations(
+        _planner_from_args(args),
+        (args.x, args.y),
+        args.tomato,
+        seed=args.seed,
+        slice_error_m=args.slice_error,
+        workers=args.workers,
+    )
+    print(format_comparison(outcomes))
+    if args.out:
+        _write_comparison(Path(args.out), _comparison_doc(args, outcomes))
+
+
+def _cmd_demo(args: argparse.Namespace) -> None:
+    """The main job: plan, compare the rotations in physics, film the best, print tables."""
+    import time
+
+    from rotclone_sim.compare import compare_rotations
+    from rotclone_sim.pickup import pickup
+    from rotclone_sim.plots import plot_plan, save
+
+    t0 = time.perf_counter()
+    out = Path(args.out)
+    planner = _planner_from_args(args)
+    plan = planner.plan((args.x, args.y))
+    print(format_plan_table(plan))
+    _write_json(out / "plan.json", plan.to_json())
+    fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
+    print(f"wrote {save(fig, out / 'plan.png')}")
+    if plan.best is None:
+        return
+    outcomes = compare_rotations(planner, plan.target_xy, args.tomato, workers=args.workers)
+    print(format_comparison(outcomes))
+    _write_comparison(out, _comparison_doc(args, outcomes))
+    film = _film(args)
+    try:
+        result = pickup(plan, tomato=args.tomato, on_frame=film)
+    finally:
+        film.close()
+    _write_film(
+        film,
+        out / "pickup.mp4",
+        _caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result.success),
+    )
+    print(f"demo done in {time.perf_counter() - t0:.0f} s")
+
+
+def _cmd_regress(args: argparse.Namespace) -> None:
+    import sys as _sys
+
+    from rotclone_sim import regress
+
+    indices = (
+        regress.subset_indices(args.subset) if args.subset else list(range(len(regress.LOCATIONS)))
+    )
+    rows = regress.run_set(indices, workers=args.workers)
+    if args.update_baseline:
+        print(f"wrote {regress.write_baseline(rows)}")
+    rates = regress.rates(rows, regress.load_baseline())
+    for r in rates:
+        print(r.line())
+    if args.out:
+        _write_json(
+            Path(args.out) / "regress.json",
+            {
+                "rows": [r.__dict__ for r in rows],
+                "rates": [dict(p.__dict__, rate=p.rate, regressed=p.regressed) for p in rates],
+            },
+        )
+    if any(r.regressed for r in rates):
+        print("regression: a success rate dropped below its baseline", file=_sys.stderr)
+        raise SystemExit(1)
+
+
+def _add_physics_flags(p: argparse.ArgumentParser, xy: bool = True) -> None:
+    if xy:
+        p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
+        p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
+    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+    p.add_argument("--tomato", default="firm", choices=("firm", "ripe"))
+    p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
+    p.add_argument("--seed", type=int, default=None, help="seed of the slice position error")
+    p.add_argument(
+        "--slice-error",
+        type=float,
+        default=0.0,
+        help="distance of the real slice from the target [m]",
+    )
+    p.add_argument("--workers", type=int, default=2, help="processes for physics runs")
+    p.add_argument("--width", type=int, default=640, help="video view width [px]")
+    p.add_argument("--height", type=int, default=480, help="video view height [px]")
+
+
 def _add_stills_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="results/stills", help="output folder")
     p.add_argument("--width", type=int, default=640, help="image width [px]")
@@ -256,6 +489,10 @@ def build_parser() -> argparse.ArgumentParser:
         "stills": (_cmd_stills, "render a picture of each composed scene"),
         "plan": (_cmd_plan, "plan the cloned pickup for one slice location"),
         "sweep": (_cmd_sweep, "plan over a grid of slice locations; figures and summary"),
+        "pickup": (_cmd_pickup, "plan one location and run the pickup in physics"),
+        "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
+        "regress": (_cmd_regress, "success-rate regression set against the baseline"),
+        "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
     }
     for name, (func, help_text) in commands.items():
         p = sub.add_parser(name, help=help_text)
@@ -266,6 +503,30 @@ def build_parser() -> argparse.ArgumentParser:
             _add_plan_flags(p)
         elif name == "sweep":
             _add_sweep_flags(p)
+        elif name in ("pickup", "compare", "demo"):
+            _add_physics_flags(p)
+            if name == "pickup":
+                p.add_argument("--video", default=None, help="write an MP4 here")
+                p.add_argument("--out", default=None, help="write the result JSON here")
+            elif name == "compare":
+                p.add_argument("--out", default=None, help="folder for compare.json/.csv")
+            else:
+                p.add_argument("--out", default="results/demo", help="output folder")
+                p.set_defaults(video=True)
+        elif name == "regress":
+            p.add_argument(
+                "--subset",
+                type=int,
+                default=None,
+                help="run only this many locations, spread over the set",
+            )
+            p.add_argument("--workers", type=int, default=2, help="processes")
+            p.add_argument(
+                "--update-baseline",
+                action="store_true",
+                help="write this run's rates as the new baseline first",
+            )
+            p.add_argument("--out", default=None, help="folder for regress.json")
     return parser
 
 

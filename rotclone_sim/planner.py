@@ -130,6 +130,8 @@ class Plan:
         candidates: one Verdict per rotation and branch.
         best: the cheapest feasible candidate, None if none is feasible.
         tip_pos: (T, 3) world fork-tip positions along ``best`` (MuJoCo FK), or None.
+        path_t, path_q: ``best`` at every sample of the task trajectory, (S,) [s] and
+            (S, 6) [rad] (``Planner.dense_path``): what the arm executes; None if no best.
     """
 
     target_xy: tuple[float, float]
@@ -137,6 +139,8 @@ class Plan:
     candidates: tuple[Verdict, ...]
     best: Verdict | None
     tip_pos: np.ndarray | None
+    path_t: np.ndarray | None = field(default=None, repr=False)
+    path_q: np.ndarray | None = field(default=None, repr=False)
 
     def rotation_summaries(self) -> list[RotationSummary]:
         return summarize_rotations(self.candidates)
@@ -224,6 +228,7 @@ class Planner:
     def __init__(self, trajectory: TaskTrajectory, config: PlannerConfig = PlannerConfig()):
         self.config = config
         self.spec = UR5
+        self.trajectory = trajectory
         self.waypoints = trajectory.sparsified(config.max_step_m, math.radians(config.max_step_deg))
         self.checker = CollisionChecker(self.spec.name)
         model = self.checker.model
@@ -254,15 +259,38 @@ class Planner:
             key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index),
             default=None,
         )
-        tip = None if best is None else self.tip_positions(best.q)
+        xy = (float(target_xy[0]), float(target_xy[1]))
+        if best is None:
+            return Plan(xy, self.waypoints.t, tuple(verdicts), None, None)
+        path_t, path_q = self.dense_path(xy, best)
         return Plan(
-            tuple(float(v) for v in target_xy), self.waypoints.t, tuple(verdicts), best, tip
+            xy, self.waypoints.t, tuple(verdicts), best, self.tip_positions(best.q), path_t, path_q
         )
 
     def best_per_rotation(self, target_xy: tuple[float, float]) -> list[RotationSummary]:
         """Per rotation, the cheapest feasible candidate, checking candidates cheapest first
         and stopping at the first feasible one (same results as ``plan``)."""
         return summarize_rotations(self.evaluate(target_xy, exhaustive=False))
+
+    def dense_path(
+        self, target_xy: tuple[float, float], verdict: Verdict
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The candidate's joint path at every sample of the task trajectory (not only the
+        planning waypoints): closed-form tracking from the candidate's start, so it passes
+        through the planned configurations. Returns t (T,) [s], q (T, 6) [rad].
+
+        Raises ConfigError if the path cannot be followed between two planning waypoints.
+        """
+        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        W = self.trajectory.placed(center, verdict.rotation_rad)[None]
+        result = ClosedFormTracker(self.spec).track(W, verdict.q[0][None, None])
+        if result.failed_at[0, 0] >= 0:
+            raise ConfigError(
+                f"plan: the path of rotation {verdict.rotation_rad:.4f} rad is "
+                f"lost at sample {result.failed_at[0, 0]} between waypoints; "
+                "plan with smaller max_step_m / max_step_deg"
+            )
+        return self.trajectory.t, result.q[0, 0]
 
     def tip_positions(self, q: np.ndarray) -> np.ndarray:
         """(T, 3) world positions of site ``fork/tip`` along a path q (T, 6) (MuJoCo FK)."""

@@ -96,3 +96,49 @@ def write_video(path: Path, frames: list[np.ndarray], fps: int = 30) -> Path:
         for frame in frames:
             writer.append_data(frame)
     return path
+
+
+class PickupFilm:
+    """A frame callback for ``rotclone_sim.pickup``: renders two views side by side.
+
+    Use as ``on_frame``; it only reads the simulation state. Frames are (H, 2W, 3) uint8.
+
+    Args:
+        cameras: the two named cameras (default: the close ``pickup`` view and ``side``).
+        width, height: size of each view [px].
+    """
+
+    def __init__(
+        self, cameras: tuple[str, str] = ("pickup", "side"), width: int = 640, height: int = 480
+    ):
+        self.cameras = cameras
+        self.width, self.height = width, height
+        self.frames: list[np.ndarray] = []
+        self._renderer: FrameRenderer | None = None
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        if self._renderer is None:
+            self._renderer = FrameRenderer(model, self.width, self.height)
+        self.frames.append(
+            np.concatenate([self._renderer.render(data, camera) for camera in self.cameras], axis=1)
+        )
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def with_caption(frames: list[np.ndarray], text: str) -> list[np.ndarray]:
+    """Copies of the frames with one line of text on a dark band at the bottom."""
+    from PIL import Image, ImageDraw
+
+    out = []
+    for frame in frames:
+        image = Image.fromarray(frame)
+        draw = ImageDraw.Draw(image)
+        h = image.height
+        draw.rectangle((0, h - 26, image.width, h), fill=(20, 20, 20))
+        draw.text((10, h - 21), text, fill=(240, 240, 240), font_size=16)
+        out.append(np.asarray(image))
+    return out

@@ -133,7 +133,7 @@
       <geom name="board" class="/" type="box" conaffinity="3" size="0.10000000000000001 0.10000000000000001 0.0060000000000000001" material="board" friction="0.5 0.0050000000000000001 0.0001"/>
     </body>
     <camera name="pickup" class="/" pos="0.81335851684624905 0.53928417708277876 0.40000000000000002" mode="targetbody" target="board"/>
-    <camera name="side" class="/" pos="0.66150719637318978 -0.62129377224703175 0.25" mode="targetbody" target="board"/>
+    <camera name="side" class="/" pos="1.0845215891195694 -0.21997242528251781 0.12" mode="targetbody" target="board"/>
     <body name="overview_target" pos="0.22500000000000001 0.050000000000000003 0.25"/>
     <camera name="overview" class="/" pos="1.0601822626018262 -1.4034340673849963 0.90000000000000002" mode="targetbody" target="overview_target"/>
     <flexcomp name="slice" type="cylinder" dim="3" dof="trilinear" count="8 8 3" cellcount="5 5 1" spacing="0.0094285714285714285 0.0094285714285714285 0.0040000000000000001" radius="0.00050000000000000001" mass="0.025000000000000001" rgba="0.85999999999999999 0.16 0.12 1" pos="0.45000000000000001 0.10000000000000001 0.016">
