@@ -1,0 +1,143 @@
+"""Pickup in physics: the behaviour the skewer model must show on the UR5 and the Niryo."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.pickup import perturbed_slice_xy, pickup, replay_demo, run_pickup
+from tests.conftest import PICKUP_DEMO, VERTICAL_DEMO
+
+# Ten spread-out feasible locations (checked by the planner in the test).
+SPREAD = [
+    (0.45, 0.10),
+    (0.30, -0.40),
+    (-0.50, 0.20),
+    (0.0, 0.55),
+    (-0.35, -0.45),
+    (0.60, -0.15),
+    (-0.20, 0.35),
+    (0.15, -0.65),
+    (-0.65, -0.10),
+    (0.40, 0.45),
+]
+
+
+@pytest.fixture(scope="module")
+def spread_plans(planner16):
+    plans = [planner16.plan(xy) for xy in SPREAD]
+    assert all(p.best is not None for p in plans)
+    return plans
+
+
+@pytest.mark.parametrize("tomato", ["firm", "ripe"])
+def test_tilt_demo_picks_up_at_ten_locations(spread_plans, tomato):
+    results = [pickup(plan, tomato=tomato) for plan in spread_plans]
+    failed = [
+        (p.target_xy, r.slice_height_m, r.slice_to_tip_m)
+        for p, r in zip(spread_plans, results, strict=True)
+        if not r.success
+    ]
+    assert not failed
+    for r in results:
+        assert r.slice_height_m > 0.05 and r.slice_to_tip_m < 0.03 and r.stayed_captured
+        assert r.warnings == {} and r.max_tracking_error_rad < 0.02
+        assert r.left_board_s is not None and r.peak_bend_m > 0.001
+
+
+@pytest.fixture(scope="module")
+def vertical_plan():
+    from rotclone_sim.demo import Demonstration
+    from rotclone_sim.planner import Planner
+    from rotclone_sim.trajectory import TaskTrajectory
+
+    planner = Planner(TaskTrajectory.from_demo(Demonstration.from_csv(VERTICAL_DEMO)))
+    return planner.plan(SPREAD[0])
+
+
+def test_vertical_lift_loses_a_ripe_slice_and_keeps_a_firm_one(vertical_plan):
+    ripe = pickup(vertical_plan, tomato="ripe")
+    firm = pickup(vertical_plan, tomato="firm")
+    assert not ripe.success and ripe.slips > 0 and ripe.slice_height_m < 0.01
+    assert firm.success
+
+
+def test_a_target_beside_the_slice_is_a_miss(planner16):
+    """The slice lies 5 cm beside the target, across the fork (along the tilt axis)."""
+    plan = planner16.plan(SPREAD[0])
+    theta = plan.best.rotation_rad
+    across = np.array([-np.sin(theta), np.cos(theta)])  # Rz(theta) applied to +y
+    slice_xy = tuple(np.array(plan.target_xy) + 0.05 * across)
+    result = run_pickup(plan.path_q, plan.path_t, "ur5", slice_xy, "firm")
+    assert not result.success
+    assert result.captures == 0 and result.slice_height_m < 0.01
+
+
+def test_outcome_does_not_depend_on_the_rotation(planner16):
+    """Different rotations of one target: the same outcome, ripe slice."""
+    xy = SPREAD[3]
+    plan = planner16.plan(xy)
+    best_of = {}
+    for v in plan.candidates:
+        if v.feasible and (
+            v.rotation_index not in best_of or v.cost < best_of[v.rotation_index].cost
+        ):
+            best_of[v.rotation_index] = v
+    chosen = [best_of[k] for k in sorted(best_of)][::5]
+    assert len(chosen) >= 3
+    outcomes = []
+    for v in chosen:
+        t, q = planner16.dense_path(xy, v)
+        outcomes.append(run_pickup(q, t, "ur5", xy, "ripe").success)
+    assert all(outcomes)
+
+
+def test_niryo_replays_its_own_recording():
+    from rotclone_sim.demo import Demonstration
+
+    result = replay_demo(Demonstration.from_csv(PICKUP_DEMO), tomato="ripe")
+    assert result.success and result.warnings == {}
+
+
+def test_rendering_does_not_change_the_physics(spread_plans):
+    from rotclone_sim.render import PickupFilm
+
+    plan = spread_plans[1]
+    film = PickupFilm(width=160, height=120)
+    try:
+        filmed = pickup(plan, tomato="firm", hold_s=0.2, on_frame=film, frame_dt=0.2)
+    finally:
+        film.close()
+    plain = pickup(plan, tomato="firm", hold_s=0.2)
+    assert len(film.frames) > 30 and film.frames[0].shape == (120, 320, 3)
+    assert film.frames[-1].std() > 5  # not a black frame
+    skip = {"wall_s", "events"}
+    for key, value in plain.to_json().items():
+        if key not in skip | {"real_time_factor"}:
+            assert filmed.to_json()[key] == value, key
+
+
+def test_same_seed_same_numbers(spread_plans):
+    a = perturbed_slice_xy((0.4, 0.1), 7, 0.003)
+    assert a == perturbed_slice_xy((0.4, 0.1), 7, 0.003)
+    assert np.hypot(a[0] - 0.4, a[1] - 0.1) == pytest.approx(0.003)
+    assert a != perturbed_slice_xy((0.4, 0.1), 8, 0.003)
+
+
+@pytest.mark.parametrize(
+    "q, t",
+    [
+        (np.full((3, 6), np.nan), np.arange(3.0)),
+        (np.zeros((3, 5)), np.arange(3.0)),
+        (np.zeros((3, 6)), np.array([0.0, 1.0, 1.0])),
+    ],
+)
+def test_bad_paths_raise_one_clear_error(q, t):
+    with pytest.raises(ConfigError):
+        run_pickup(q, t)
+
+
+def test_unknown_preset_raises():
+    with pytest.raises(ConfigError, match="firm"):
+        run_pickup(np.zeros((2, 6)), np.arange(2.0), tomato="overripe")
