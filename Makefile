@@ -4,8 +4,8 @@ PY := $(VENV)/bin/python
 ROTCLONE := MUJOCO_GL=$${MUJOCO_GL:-egl} $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 bench sysdeps \
-	clean
+.PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 video regress \
+	stills bench sysdeps clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -54,9 +54,20 @@ fig3: $(STAMP)
 fig4: fig3
 	$(ROTCLONE) sweep --rotations 16 --out results/fig4 --baseline results/fig3 --symmetry
 
+video: $(STAMP) sysdeps
+	$(ROTCLONE) pickup --x 0.45 --y 0.10 --tomato ripe --video results/video/pickup.mp4 \
+		--out results/video/result.json
+
+regress: $(STAMP) sysdeps
+	$(ROTCLONE) regress --out results/regress
+
+stills: $(STAMP) sysdeps
+	$(ROTCLONE) stills --out docs/images
+
 bench: $(STAMP)
 	$(PY) benchmarks/bench_plan.py
 	$(PY) benchmarks/bench_sweep.py
+	$(PY) benchmarks/bench_physics.py
 
 clean:
 	rm -rf results .pytest_cache .ruff_cache .mypy_cache
