@@ -170,11 +170,14 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     )
     cells = result.cells
     n_feasible = sum(c["feasible"] for c in cells)
-    rate = result.computed_cells / result.wall_s if result.wall_s > 0 else float("nan")
-    print(
-        f"{len(cells)} cells, {n_feasible} feasible; computed {result.computed_cells} cells "
-        f"in {result.wall_s:.1f} s ({rate:.1f} cells/s)"
-    )
+    if result.computed_cells:
+        print(
+            f"{len(cells)} cells, {n_feasible} feasible; computed {result.computed_cells} "
+            f"cells in {result.wall_s:.1f} s "
+            f"({result.computed_cells / result.wall_s:.1f} cells/s)"
+        )
+    else:
+        print(f"{len(cells)} cells, {n_feasible} feasible; all were done already (resumed)")
     planner = sweep_planner(config)
     label = "unrotated clone" if config.rotations == 1 else f"best of {config.rotations} rotations"
     figures = [

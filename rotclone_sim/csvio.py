@@ -19,9 +19,7 @@ def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) ->
     """
     path = Path(path)
     if not path.is_file():
-        raise DemoError(
-            f"{path}: file not found; pass a CSV with the header {','.join(columns)}"
-        )
+        raise DemoError(f"{path}: file not found; pass a CSV with the header {','.join(columns)}")
     with path.open(newline="") as f:
         lines = [(n, row) for n, row in enumerate(csv.reader(f), start=1) if row]
     if not lines:

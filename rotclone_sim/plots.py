@@ -143,7 +143,7 @@ def _tip_path_inset(ax, T_slice_tip: np.ndarray, tine_length: float = 0.045) -> 
     drawn at every few waypoints and the slice outline."""
     from rotclone_sim.scenes import SLICE_THICKNESS
 
-    inset = ax.inset_axes((0.02, 0.74, 0.30, 0.24))
+    inset = ax.inset_axes((0.02, 0.02, 0.30, 0.24))
     p = T_slice_tip[:, :3, 3] * 100
     roots = p - tine_length * 100 * T_slice_tip[:, :3, 2]
     inset.add_patch(

@@ -133,7 +133,8 @@ def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) 
 
 def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
     """Cameras: ``pickup`` (close, three-quarter view of the board), ``side`` (low, from
-    beyond the slice and to its right, looking back at the robot) and ``overview`` (robot and slice)."""
+    beyond the slice and to its right, looking back at the robot) and ``overview`` (robot
+    and slice)."""
     x, y = slice_xy
     heading = np.arctan2(y, x)
     away = np.array([np.cos(heading), np.sin(heading)])  # from the base towards the slice
@@ -144,8 +145,9 @@ def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
         "camera", name="pickup", pos=(p[0], p[1], 0.40), mode="targetbody", target="board"
     )
     s = center + 0.55 * away - 0.45 * left
-    root.worldbody.add("camera", name="side", pos=(s[0], s[1], 0.12), mode="targetbody",
-                       target="board")
+    root.worldbody.add(
+        "camera", name="side", pos=(s[0], s[1], 0.12), mode="targetbody", target="board"
+    )
     mid = root.worldbody.add("body", name="overview_target", pos=(x / 2, y / 2, 0.25))
     o = center / 2 - 1.6 * left + 0.5 * away
     root.worldbody.add(

@@ -103,12 +103,17 @@ def _prefix(fork_body: str) -> str:
 def _node_names(slice_name: str) -> list[tuple[tuple[int, int, int], str]]:
     """Grid index and body name of every trilinear node of the slice."""
     nx, ny, nz = node_grid_shape()
-    return [((i, j, k), f"{slice_name}_{i}_{j}_{k}")
-            for i in range(nx) for j in range(ny) for k in range(nz)]
+    return [
+        ((i, j, k), f"{slice_name}_{i}_{j}_{k}")
+        for i in range(nx)
+        for j in range(ny)
+        for k in range(nz)
+    ]
 
 
-def add_skewer_constraints(root, preset: TomatoPreset, fork_body: str = "fork/fork",
-                           slice_name: str = "slice") -> None:
+def add_skewer_constraints(
+    root, preset: TomatoPreset, fork_body: str = "fork/fork", slice_name: str = "slice"
+) -> None:
     """Add the carrier, the inactive capture connects and the tine collision bits.
 
     Call after the fork is attached and the slice added (``tomato.add_slice``).
@@ -121,29 +126,54 @@ def add_skewer_constraints(root, preset: TomatoPreset, fork_body: str = "fork/fo
     """
     fork = root.find("body", fork_body)
     if fork is None:
-        raise SceneError(f"add_skewer_constraints: no body {fork_body!r} in the model; pass "
-                         "fork_body as the attached fork's full body name, e.g. 'fork/fork'")
+        raise SceneError(
+            f"add_skewer_constraints: no body {fork_body!r} in the model; pass "
+            "fork_body as the attached fork's full body name, e.g. 'fork/fork'"
+        )
     prefix = _prefix(fork_body)
     for i in range(len(TINE_OFFSETS)):
         tine = root.find("geom", f"{prefix}tine_{i}")
         if tine is None:
-            raise SceneError(f"add_skewer_constraints: no geom {prefix}tine_{i}; the fork "
-                             "must come from rotclone_sim.fork.build_fork_mjcf")
+            raise SceneError(
+                f"add_skewer_constraints: no geom {prefix}tine_{i}; the fork "
+                "must come from rotclone_sim.fork.build_fork_mjcf"
+            )
         tine.contype = TINE_CONTYPE
         tine.conaffinity = TINE_CONAFFINITY
     if root.find("flexcomp", slice_name) is None:
-        raise SceneError(f"add_skewer_constraints: no flexcomp {slice_name!r}; call "
-                         "tomato.add_slice before adding the skewer")
-    carrier = fork.add("body", name=CARRIER_NAME, pos=T_MOUNT_TIP[:3, 3],
-                       quat=quat_wxyz(T_MOUNT_TIP[:3, :3]), gravcomp=1)
+        raise SceneError(
+            f"add_skewer_constraints: no flexcomp {slice_name!r}; call "
+            "tomato.add_slice before adding the skewer"
+        )
+    carrier = fork.add(
+        "body",
+        name=CARRIER_NAME,
+        pos=T_MOUNT_TIP[:3, 3],
+        quat=quat_wxyz(T_MOUNT_TIP[:3, :3]),
+        gravcomp=1,
+    )
     carrier.add("inertial", pos=(0, 0, 0), mass=CARRIER_MASS, diaginertia=(1e-8, 1e-8, 1e-8))
-    carrier.add("joint", name=f"{CARRIER_NAME}_slide", type="slide", axis=(0, 0, 1),
-                frictionloss=preset.hold_limit, armature=CARRIER_ARMATURE,
-                solreffriction=FRICTION_SOLREF, solimpfriction=FRICTION_SOLIMP)
+    carrier.add(
+        "joint",
+        name=f"{CARRIER_NAME}_slide",
+        type="slide",
+        axis=(0, 0, 1),
+        frictionloss=preset.hold_limit,
+        armature=CARRIER_ARMATURE,
+        solreffriction=FRICTION_SOLREF,
+        solimpfriction=FRICTION_SOLIMP,
+    )
     for (i, j, k), body in _node_names(slice_name):
-        root.equality.add("connect", name=f"skewer_{slice_name}_{i}_{j}_{k}", body1=body,
-                          body2=carrier, anchor=(0, 0, 0), active="false",
-                          solref=CAPTURE_SOLREF, solimp=CAPTURE_SOLIMP)
+        root.equality.add(
+            "connect",
+            name=f"skewer_{slice_name}_{i}_{j}_{k}",
+            body1=body,
+            body2=carrier,
+            anchor=(0, 0, 0),
+            active="false",
+            solref=CAPTURE_SOLREF,
+            solimp=CAPTURE_SOLIMP,
+        )
 
 
 class Skewer:
@@ -157,18 +187,26 @@ class Skewer:
         slice_name: name of the slice flexcomp.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, preset: TomatoPreset,
-                 fork_body: str = "fork/fork", slice_name: str = "slice") -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        preset: TomatoPreset,
+        fork_body: str = "fork/fork",
+        slice_name: str = "slice",
+    ) -> None:
         self.preset = preset
         self._fork = self._id(model, mujoco.mjtObj.mjOBJ_BODY, fork_body)
-        self._carrier = self._id(model, mujoco.mjtObj.mjOBJ_BODY,
-                                 _prefix(fork_body) + CARRIER_NAME)
+        self._carrier = self._id(model, mujoco.mjtObj.mjOBJ_BODY, _prefix(fork_body) + CARRIER_NAME)
         names = _node_names(slice_name)
         self._grid = [ijk for ijk, _ in names]
         self._nodes = np.array([self._id(model, mujoco.mjtObj.mjOBJ_BODY, b) for _, b in names])
-        self._eqs = np.array([self._id(model, mujoco.mjtObj.mjOBJ_EQUALITY,
-                                       f"skewer_{slice_name}_{i}_{j}_{k}")
-                              for (i, j, k), _ in names])
+        self._eqs = np.array(
+            [
+                self._id(model, mujoco.mjtObj.mjOBJ_EQUALITY, f"skewer_{slice_name}_{i}_{j}_{k}")
+                for (i, j, k), _ in names
+            ]
+        )
         rest = model.body_pos[self._nodes]
         cell = (rest.max(axis=0) - rest.min(axis=0)) / np.array(SLICE_CELLS)
         # A node's material: half a cell around it across the slice, the whole thickness
@@ -180,9 +218,12 @@ class Skewer:
         self._sample_tine = np.repeat(np.arange(len(TINE_OFFSETS)), n)
         self._node_dofs = model.body_dofadr[self._nodes][:, None] + np.arange(3)
         if np.any(model.body_dofnum[self._nodes] != 3) or not np.allclose(
-                model.jnt_axis[model.dof_jntid[self._node_dofs]], np.eye(3)):
-            raise SceneError("Skewer: slice nodes must have x, y, z slide joints in the world "
-                             "frame; add the slice with tomato.add_slice (no rotation)")
+            model.jnt_axis[model.dof_jntid[self._node_dofs]], np.eye(3)
+        ):
+            raise SceneError(
+                "Skewer: slice nodes must have x, y, z slide joints in the world "
+                "frame; add the slice with tomato.add_slice (no rotation)"
+            )
         self._eq_row = np.full(model.neq, -1)
         self._eq_row[self._eqs] = np.arange(len(self._eqs))
         self.reset(data)
@@ -192,8 +233,10 @@ class Skewer:
         """Id of a named model element; SceneError when the model lacks it."""
         i = mujoco.mj_name2id(model, kind, name)
         if i < 0:
-            raise SceneError(f"Skewer: the model has no {kind.name[6:].lower()} {name!r}; "
-                             "build it with skewer.add_skewer_constraints")
+            raise SceneError(
+                f"Skewer: the model has no {kind.name[6:].lower()} {name!r}; "
+                "build it with skewer.add_skewer_constraints"
+            )
         return i
 
     def reset(self, data: mujoco.MjData) -> None:
@@ -229,7 +272,6 @@ class Skewer:
             forces[node[rows[::3]]] = data.efc_force[rows].reshape(-1, 3)
         return forces
 
-
     def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
         """Release overloaded or slid-off nodes, capture newly pierced ones.
 
@@ -257,8 +299,11 @@ class Skewer:
                 if kind is not None:
                     data.eq_active[self._eqs[n]] = 0
                     self._held[n] = False
-                    new.append(SkewerEvent(data.time, kind, self._grid[n], int(self._tine[n]),
-                                           float(f_across)))
+                    new.append(
+                        SkewerEvent(
+                            data.time, kind, self._grid[n], int(self._tine[n]), float(f_across)
+                        )
+                    )
         new.extend(self._capture(model, data, points, nodes, axis))
         self.events.extend(new)
         return new
@@ -267,12 +312,19 @@ class Skewer:
         """(n_points, n_nodes) whether each point lies in each node's material."""
         return np.all(np.abs(points[:, None, :] - nodes[None, :, :]) <= self._reach, axis=2)
 
-    def _capture(self, model: mujoco.MjModel, data: mujoco.MjData, points: np.ndarray,
-                 nodes: np.ndarray, axis: np.ndarray) -> list[SkewerEvent]:
+    def _capture(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        points: np.ndarray,
+        nodes: np.ndarray,
+        axis: np.ndarray,
+    ) -> list[SkewerEvent]:
         """Capture the free nodes whose material holds a tine point resting in the slice."""
         rel = points - nodes.mean(axis=0)
-        inside = ((np.hypot(rel[:, 0], rel[:, 1]) < self.preset.diameter / 2)
-                  & (np.abs(rel[:, 2]) < self.preset.thickness / 2))
+        inside = (np.hypot(rel[:, 0], rel[:, 1]) < self.preset.diameter / 2) & (
+            np.abs(rel[:, 2]) < self.preset.thickness / 2
+        )
         free = np.flatnonzero(~self._held)
         if not inside.any() or not free.size:
             return []
@@ -285,8 +337,11 @@ class Skewer:
         sample = np.argmax(in_cell[:, hit], axis=0)
         v_fork = np.zeros(6)
         mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, self._fork, v_fork, 0)
-        v_rel = (v_fork[3:] + np.cross(v_fork[:3], points[sample] - data.xpos[self._fork])
-                 - data.qvel[self._node_dofs[free[hit]]])
+        v_rel = (
+            v_fork[3:]
+            + np.cross(v_fork[:3], points[sample] - data.xpos[self._fork])
+            - data.qvel[self._node_dofs[free[hit]]]
+        )
         v_across = np.linalg.norm(v_rel - np.outer(v_rel @ axis, axis), axis=1)
         slow = v_across <= CUT_SPEED
         if not slow.any():
@@ -303,6 +358,5 @@ class Skewer:
             data.eq_active[eq] = 1
             self._held[n] = True
             self._tine[n] = int(tines[smp])
-            events.append(SkewerEvent(data.time, "capture", self._grid[n], int(self._tine[n]),
-                                      0.0))
+            events.append(SkewerEvent(data.time, "capture", self._grid[n], int(self._tine[n]), 0.0))
         return events

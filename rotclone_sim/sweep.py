@@ -1,6 +1,7 @@
 """Grid sweeps of the planner over slice locations, on a process pool or Ray, resumable.
 
-A sweep folder holds ``manifest.json`` (config, versions, host, times), ``rows.jsonl`` (one
+A sweep folder holds ``manifest.json`` (config, versions, host, and the start, end, wall
+time and cells/s of each session that worked on it; ``wall_s`` is their total), ``rows.jsonl`` (one
 JSON object per cell x rotation, appended and flushed as tasks finish) and, when done,
 ``cells.csv`` (the best over rotations per cell). Started again on the same folder, a
 sweep skips the cells whose rows are all there; a folder of a different config is refused.
@@ -392,19 +393,20 @@ def run_sweep(
                 f"{out_dir}: holds a sweep of another config ({k}: {old.get(k)!r} there, "
                 f"{identity.get(k)!r} now); use another --out folder or delete it"
             )
-    start = datetime.now(UTC).isoformat(timespec="seconds")
+    previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
     manifest = {
         "config": identity,
         "environment": _environment(),
-        "started": start,
+        "sessions": previous.get("sessions", []),
+        "finished": None,
+    }
+    session = {
+        "started": datetime.now(UTC).isoformat(timespec="seconds"),
         "backend": backend,
         "workers": workers,
         "finished": None,
     }
-    if manifest_path.exists():
-        manifest["first_started"] = json.loads(manifest_path.read_text()).get(
-            "first_started", json.loads(manifest_path.read_text()).get("started")
-        )
+    manifest["sessions"].append(session)
     manifest_path.write_text(json.dumps(manifest, indent=1))
 
     rows = load_rows(out_dir, config.rotations)
@@ -436,11 +438,15 @@ def run_sweep(
     wall = time.perf_counter() - t0
     cells = cell_table(rows)
     write_cells_csv(out_dir / "cells.csv", cells)
-    manifest.update(
+    session.update(
         finished=datetime.now(UTC).isoformat(timespec="seconds"),
         wall_s=wall,
         computed_cells=len(todo),
         cells_per_s=len(todo) / wall if wall > 0 and todo else None,
+    )
+    manifest.update(
+        finished=session["finished"],
+        wall_s=sum(x.get("wall_s") or 0.0 for x in manifest["sessions"]),
     )
     manifest_path.write_text(json.dumps(manifest, indent=1))
     return SweepResult(out_dir, cells, wall, len(todo))

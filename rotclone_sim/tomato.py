@@ -98,12 +98,28 @@ class TomatoPreset:
 
 PRESETS: dict[str, TomatoPreset] = {
     "firm": TomatoPreset(
-        name="firm", young=8.0e4, poisson=0.40, damping=0.003, mass=0.025, diameter=0.066,
-        thickness=0.008, friction=0.5, hold_limit=0.5, tear_limit=0.6,
+        name="firm",
+        young=8.0e4,
+        poisson=0.40,
+        damping=0.003,
+        mass=0.025,
+        diameter=0.066,
+        thickness=0.008,
+        friction=0.5,
+        hold_limit=0.5,
+        tear_limit=0.6,
     ),
     "ripe": TomatoPreset(
-        name="ripe", young=3.0e4, poisson=0.40, damping=0.008, mass=0.025, diameter=0.066,
-        thickness=0.008, friction=0.5, hold_limit=0.1, tear_limit=0.25,
+        name="ripe",
+        young=3.0e4,
+        poisson=0.40,
+        damping=0.008,
+        mass=0.025,
+        diameter=0.066,
+        thickness=0.008,
+        friction=0.5,
+        hold_limit=0.1,
+        tear_limit=0.25,
     ),
 }
 """The two slices of the benchmark."""
@@ -136,17 +152,27 @@ def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> No
     if center.shape != (3,) or not np.all(np.isfinite(center)):
         raise ConfigError(f"add_slice: center_xyz must be 3 finite numbers [m], got {center_xyz!r}")
     nx, ny, nz = SLICE_VERTEX_COUNT
-    spacing = (preset.diameter / (nx - 1), preset.diameter / (ny - 1),
-               preset.thickness / (nz - 1))
+    spacing = (preset.diameter / (nx - 1), preset.diameter / (ny - 1), preset.thickness / (nz - 1))
     flex = root.worldbody.add(
-        "flexcomp", name=name, type="cylinder", dim=3, dof="trilinear",
-        count=SLICE_VERTEX_COUNT, spacing=spacing, cellcount=SLICE_CELLS, pos=center,
-        mass=preset.mass, radius=FLEX_RADIUS, rgba=(0.86, 0.16, 0.12, 1.0),
+        "flexcomp",
+        name=name,
+        type="cylinder",
+        dim=3,
+        dof="trilinear",
+        count=SLICE_VERTEX_COUNT,
+        spacing=spacing,
+        cellcount=SLICE_CELLS,
+        pos=center,
+        mass=preset.mass,
+        radius=FLEX_RADIUS,
+        rgba=(0.86, 0.16, 0.12, 1.0),
     )
-    flex.elasticity.set_attributes(young=preset.young, poisson=preset.poisson,
-                                   damping=preset.damping)
-    flex.contact.set_attributes(selfcollide="none", friction=(preset.friction, 0.005, 0.0001),
-                                solref=CONTACT_SOLREF)
+    flex.elasticity.set_attributes(
+        young=preset.young, poisson=preset.poisson, damping=preset.damping
+    )
+    flex.contact.set_attributes(
+        selfcollide="none", friction=(preset.friction, 0.005, 0.0001), solref=CONTACT_SOLREF
+    )
     flex.edge.set_attributes(equality="false")
 
 

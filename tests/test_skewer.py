@@ -42,17 +42,30 @@ def build_scene(preset: tomato.TomatoPreset) -> mujoco.MjModel:
     root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
     # conaffinity 3: the tines (contype 2) touch the board and table, the slice does not.
     root.worldbody.add("geom", name="table", type="plane", size=(0.5, 0.5, 0.01), conaffinity=3)
-    root.worldbody.add("geom", name="board", type="box", size=(0.1, 0.1, BOARD_TOP / 2),
-                       pos=(0, 0, BOARD_TOP / 2), friction=(0.5, 0.005, 0.0001), conaffinity=3)
+    root.worldbody.add(
+        "geom",
+        name="board",
+        type="box",
+        size=(0.1, 0.1, BOARD_TOP / 2),
+        pos=(0, 0, BOARD_TOP / 2),
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=3,
+    )
     tomato.add_slice(root, SLICE_CENTER, preset)
     fork = build_fork_mjcf(str(MESH_DIR))
     fork_body = fork.find("body", "fork")
     fork_body.gravcomp = 1
     root.worldbody.attach(fork).add("freejoint")
     target = root.worldbody.add("body", name="target", mocap="true")
-    root.equality.add("weld", name="drive", body1=target, body2=fork_body,
-                      relpose=(0, 0, 0, 1, 0, 0, 0), solref=(0.004, 1.0),
-                      solimp=(0.99, 0.999, 0.001, 0.5, 2.0))
+    root.equality.add(
+        "weld",
+        name="drive",
+        body1=target,
+        body2=fork_body,
+        relpose=(0, 0, 0, 1, 0, 0, 0),
+        solref=(0.004, 1.0),
+        solimp=(0.99, 0.999, 0.001, 0.5, 2.0),
+    )
     skewer.add_skewer_constraints(root, preset)
     return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
 
@@ -124,8 +137,7 @@ class MaterialJacobian:
     def det(self, nodes: np.ndarray) -> np.ndarray:
         """(n,) Jacobian determinant at each vertex for nodes (nx, ny, nz, 3)."""
         i, j, k = self._cell.T
-        c = {(a, b, e): nodes[i + a, j + b, k + e] for a in (0, 1) for b in (0, 1)
-             for e in (0, 1)}
+        c = {(a, b, e): nodes[i + a, j + b, k + e] for a in (0, 1) for b in (0, 1) for e in (0, 1)}
         u, v, w = (x[:, None] for x in self._uvw.T)
         wu, wv, ww = (1 - u, u), (1 - v, v), (1 - w, w)
         pairs = [(0, 0), (0, 1), (1, 0), (1, 1)]
@@ -157,12 +169,16 @@ def run(preset_name: str, variant: str, theta_deg: float = 0.0, shift_y: float =
         return T
 
     T0 = drive(0.0)
-    d.qpos[free_q:free_q + 3], d.qpos[free_q + 3:free_q + 7] = T0[:3, 3], quat_wxyz(T0[:3, :3])
+    d.qpos[free_q : free_q + 3], d.qpos[free_q + 3 : free_q + 7] = T0[:3, 3], quat_wxyz(T0[:3, :3])
     mujoco.mj_forward(m, d)
     sk = skewer.Skewer(m, d, preset)
     shape = tomato.node_grid_shape()
-    node_ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"slice_{i}_{j}_{k}")
-                for i in range(shape[0]) for j in range(shape[1]) for k in range(shape[2])]
+    node_ids = [
+        mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"slice_{i}_{j}_{k}")
+        for i in range(shape[0])
+        for j in range(shape[1])
+        for k in range(shape[2])
+    ]
     jac = MaterialJacobian(d.xpos[node_ids].reshape(*shape, 3), d.flexvert_xpos.copy())
     min_ratio, max_err = np.inf, 0.0
     just_captured: list[int] = []
@@ -175,9 +191,13 @@ def run(preset_name: str, variant: str, theta_deg: float = 0.0, shift_y: float =
             rows = np.isin(d.efc_id[: d.ne], just_captured)
             max_err = max(max_err, float(np.abs(d.efc_pos[: d.ne][rows]).max(initial=0.0)))
         events = sk.step_update(m, d)
-        just_captured = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY,
-                                           "skewer_slice_{}_{}_{}".format(*e.node))
-                         for e in events if e.kind == "capture"]
+        just_captured = [
+            mujoco.mj_name2id(
+                m, mujoco.mjtObj.mjOBJ_EQUALITY, "skewer_slice_{}_{}_{}".format(*e.node)
+            )
+            for e in events
+            if e.kind == "capture"
+        ]
         if step % 10 == 0:
             ratio = jac.ratio(d.xpos[node_ids].reshape(*shape, 3))
             min_ratio = min(min_ratio, float(ratio.min()))
@@ -185,11 +205,18 @@ def run(preset_name: str, variant: str, theta_deg: float = 0.0, shift_y: float =
     site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "fork/tip")
     tip, R_tip = d.site_xpos[site], d.site_xmat[site].reshape(3, 3)
     com = d.xipos[m.flex_nodebodyid].T @ m.body_mass[m.flex_nodebodyid] / preset.mass
-    return Run(com=com, tip=tip.copy(), tine_root=tip - TINE_LENGTH * R_tip[:, 2],
-               events=Counter(e.kind for e in sk.events), held=sk.captured_count,
-               finite=bool(np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))),
-               warnings=[w.number for w in d.warning], min_volume_ratio=min_ratio,
-               max_capture_error=max_err, real_time_factor=rtf)
+    return Run(
+        com=com,
+        tip=tip.copy(),
+        tine_root=tip - TINE_LENGTH * R_tip[:, 2],
+        events=Counter(e.kind for e in sk.events),
+        held=sk.captured_count,
+        finite=bool(np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))),
+        warnings=[w.number for w in d.warning],
+        min_volume_ratio=min_ratio,
+        max_capture_error=max_err,
+        real_time_factor=rtf,
+    )
 
 
 def distance_to_tines(r: Run) -> float:
@@ -207,8 +234,9 @@ def assert_clean(r: Run) -> None:
 
 
 def test_material_jacobian_sees_scaling_and_mirroring():
-    grid = np.stack(np.meshgrid(*(np.linspace(-1, 1, n) for n in (6, 6, 2)), indexing="ij"),
-                    axis=-1)
+    grid = np.stack(
+        np.meshgrid(*(np.linspace(-1, 1, n) for n in (6, 6, 2)), indexing="ij"), axis=-1
+    )
     points = np.random.default_rng(0).uniform(-0.9, 0.9, (50, 3))
     jac = MaterialJacobian(grid, points)
     assert np.allclose(jac.ratio(2.0 * grid), 8.0)

@@ -35,6 +35,8 @@ def test_outputs(reference):
     for key in ("python", "mujoco", "numpy", "mink", "rotclone_sim", "git_sha", "cpu"):
         assert key in manifest["environment"]
     assert manifest["finished"] and manifest["wall_s"] > 0
+    session = manifest["sessions"][-1]
+    assert session["started"] and session["finished"] and session["computed_cells"] == 25
     assert any(c["feasible"] for c in cells) and not all(c["feasible"] for c in cells)
 
 
@@ -58,6 +60,8 @@ def test_killed_sweep_resumes_without_losing_rows(reference, tmp_path):
     assert resumed.cells == reference.cells
     rows = [json.loads(x) for x in (out / "rows.jsonl").read_text().splitlines()]
     assert len(rows) == 100 and len({(r["ix"], r["iy"], r["rotation_index"]) for r in rows}) == 100
+    sessions = json.loads((out / "manifest.json").read_text())["sessions"]
+    assert [s["computed_cells"] for s in sessions] == [25, 15]
 
 
 def test_folder_of_another_config_is_refused(reference, tmp_path):
