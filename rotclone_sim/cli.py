@@ -58,10 +58,10 @@ def _cmd_stills(args: argparse.Namespace) -> None:
     demo = Demonstration.from_csv(DEFAULT_DEMO)
     trajectory = TaskTrajectory.from_demo(demo)
     plan = Planner(trajectory).plan(DEFAULT_SLICE_XY["ur5"])
-    poses = {
-        "niryo_one": demo.q[_mid_tilt_index(trajectory.T_slice_tip)],
-        "ur5": plan.best.q[_mid_tilt_index(Planner(trajectory).waypoints.T_slice_tip)],
-    }
+    if plan.path_q is None:
+        raise RotcloneError(f"stills: no feasible plan at {plan.target_xy}")
+    mid = _mid_tilt_index(trajectory.T_slice_tip)
+    poses = {"niryo_one": demo.q[mid], "ur5": plan.path_q[mid]}
     out = Path(args.out)
     for robot, q in poses.items():
         model = mujoco.MjModel.from_xml_path(str(SCENES_DIR / f"{robot}_tomato.xml"))
@@ -310,7 +310,7 @@ def _film(args: argparse.Namespace):
     return PickupFilm(width=args.width, height=args.height)
 
 
-def _write_film(film, path: str, caption: str) -> None:
+def _write_film(film, path: str | Path, caption: str) -> None:
     from rotclone_sim.render import with_caption, write_video
 
     print(

@@ -46,11 +46,10 @@ def compare_rotations(
         workers: processes for the physics runs (1: in this process).
     """
     plan = planner.plan(target_xy)
-    best = {}
-    for v in plan.candidates:
-        if v.feasible and (v.rotation_index not in best or v.cost < best[v.rotation_index].cost):
-            best[v.rotation_index] = v
-    verdicts = [best[k] for k in sorted(best)]
+    by_key = {(v.rotation_index, v.start_index): v for v in plan.candidates}
+    verdicts = [
+        by_key[(s.rotation_index, s.start_index)] for s in plan.rotation_summaries() if s.feasible
+    ]
     slice_xy = perturbed_slice_xy(plan.target_xy, seed, slice_error_m)
     tasks = []
     for v in verdicts:

@@ -165,6 +165,7 @@ class Plan:
             "best": None,
         }
         if self.best is not None:
+            assert self.best.q is not None and self.tip_pos is not None
             doc["best"] = {
                 "rotation_rad": self.best.rotation_rad,
                 "rotation_index": self.best.rotation_index,
@@ -263,6 +264,7 @@ class Planner:
         if best is None:
             return Plan(xy, self.waypoints.t, tuple(verdicts), None, None)
         path_t, path_q = self.dense_path(xy, best)
+        assert best.q is not None
         return Plan(
             xy, self.waypoints.t, tuple(verdicts), best, self.tip_positions(best.q), path_t, path_q
         )
@@ -281,6 +283,8 @@ class Planner:
 
         Raises ConfigError if the path cannot be followed between two planning waypoints.
         """
+        if verdict.q is None:
+            raise ConfigError(f"plan: candidate {verdict} has no tracked path to execute")
         center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
         W = self.trajectory.placed(center, verdict.rotation_rad)[None]
         result = ClosedFormTracker(self.spec).track(W, verdict.q[0][None, None])
@@ -353,7 +357,7 @@ class Planner:
         if len(lost):
             poses = W[lost[:, 0], failed_at[lost[:, 0], lost[:, 1]]] @ self.T_tip_flange
             _, valid = ur5_ik(poses)
-            for (k, b), reachable_pose in zip(lost, valid.any(axis=-1), strict=True):
+            for (k, b), reachable_pose in zip(lost, np.any(valid, axis=-1), strict=True):
                 if reachable_pose:
                     failure[k, b] = "jump"
 
@@ -447,6 +451,7 @@ class Planner:
         return out
 
     def _contact_verdict(self, v: Verdict) -> Verdict:
+        assert v.q is not None  # pending candidates carry their path
         hit = self.checker.first_collision(v.q)
         if hit is None:
             return Verdict(

@@ -185,8 +185,8 @@ def plot_difference_map(unrotated: list[dict], rotated: list[dict]):
     a = {(round(c["x"], 9), round(c["y"], 9)): c for c in unrotated}
     diff_cells, gained = [], []
     for c in rotated:
-        u = a.get((round(c["x"], 9), round(c["y"], 9)))
-        both = u is not None and u["feasible"] and c["feasible"]
+        u = a.get((round(c["x"], 9), round(c["y"], 9))) or {"feasible": 0, "best_cost": None}
+        both = u["feasible"] and c["feasible"]
         diff_cells.append(
             {
                 "x": c["x"],
@@ -198,7 +198,7 @@ def plot_difference_map(unrotated: list[dict], rotated: list[dict]):
             {
                 "x": c["x"],
                 "y": c["y"],
-                "best_cost": 1.0 if (c["feasible"] and (u is None or not u["feasible"])) else None,
+                "best_cost": 1.0 if (c["feasible"] and not u["feasible"]) else None,
             }
         )
     fig, ax = plt.subplots(figsize=(7.5, 6.5))

@@ -94,7 +94,7 @@ def write_video(path: Path, frames: list[np.ndarray], fps: int = 30) -> Path:
         path, fps=fps, codec="libx264", quality=7, macro_block_size=8
     ) as writer:
         for frame in frames:
-            writer.append_data(frame)
+            writer.append_data(frame)  # type: ignore[attr-defined]
     return path
 
 

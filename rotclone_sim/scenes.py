@@ -172,7 +172,8 @@ def build_scene(
         The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
     """
     spec = get_robot(robot)
-    xy = DEFAULT_SLICE_XY[robot] if slice_xy is None else tuple(float(v) for v in slice_xy)
+    x, y = DEFAULT_SLICE_XY[robot] if slice_xy is None else slice_xy
+    xy = (float(x), float(y))
     if not all(np.isfinite(xy)) or max(abs(v) for v in xy) > TABLE_HALF_EXTENT - 0.1:
         raise SceneError(
             f"slice_xy: {xy} is off the table; use |x|, |y| <= {TABLE_HALF_EXTENT - 0.1} m"

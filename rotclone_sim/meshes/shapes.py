@@ -37,9 +37,13 @@ def rounded_box(extents, radius: float, center=(0.0, 0.0, 0.0)) -> trimesh.Trime
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
     ball = trimesh.creation.icosphere(subdivisions=2, radius=radius)
     points = np.concatenate([ball.vertices + c * ext for c in corners])
-    return trimesh.convex.convex_hull(points + np.asarray(center, float))
+    hull = trimesh.convex.convex_hull(points + np.asarray(center, float))
+    assert isinstance(hull, trimesh.Trimesh)
+    return hull
 
 
 def union(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     """Concatenate meshes into one visual mesh (overlaps are fine for rendering)."""
-    return trimesh.util.concatenate(meshes)
+    mesh = trimesh.util.concatenate(meshes)
+    assert isinstance(mesh, trimesh.Trimesh)
+    return mesh
