@@ -49,11 +49,15 @@ class FrameRenderer:
     Args:
         model: the compiled scene.
         width, height: frame size [px].
+        shadows: shadows and reflections (about 8x slower in software rendering).
     """
 
-    def __init__(self, model: mujoco.MjModel, width: int = 640, height: int = 480):
+    def __init__(
+        self, model: mujoco.MjModel, width: int = 640, height: int = 480, shadows: bool = True
+    ):
         ensure_gl_backend()
         self._model = model
+        self.shadows = shadows
         try:
             self._renderer = mujoco.Renderer(model, height, width)
         except Exception as exc:
@@ -62,6 +66,9 @@ class FrameRenderer:
     def render(self, data: mujoco.MjData, camera: str | int = -1) -> np.ndarray:
         """Frame (H, W, 3) uint8 of ``data`` (after mj_forward) from ``camera``."""
         self._renderer.update_scene(data, camera=camera)
+        flags = self._renderer.scene.flags
+        flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
+        flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = self.shadows
         return self._renderer.render().copy()
 
     def close(self) -> None:
@@ -106,19 +113,25 @@ class PickupFilm:
     Args:
         cameras: the two named cameras (default: the close ``pickup`` view and ``side``).
         width, height: size of each view [px].
+        shadows: see ``FrameRenderer`` (off by default: videos render 8x faster).
     """
 
     def __init__(
-        self, cameras: tuple[str, str] = ("pickup", "side"), width: int = 640, height: int = 480
+        self,
+        cameras: tuple[str, str] = ("pickup", "side"),
+        width: int = 640,
+        height: int = 480,
+        shadows: bool = False,
     ):
         self.cameras = cameras
+        self.shadows = shadows
         self.width, self.height = width, height
         self.frames: list[np.ndarray] = []
         self._renderer: FrameRenderer | None = None
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         if self._renderer is None:
-            self._renderer = FrameRenderer(model, self.width, self.height)
+            self._renderer = FrameRenderer(model, self.width, self.height, self.shadows)
         self.frames.append(
             np.concatenate([self._renderer.render(data, camera) for camera in self.cameras], axis=1)
         )
