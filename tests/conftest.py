@@ -6,6 +6,32 @@ import pytest
 
 from rotclone_sim.robots import ASSETS_DIR
 
+BOARD_TOP = 0.012
+
+
+def board_and_slice_root(preset, model: str = "board_and_slice"):
+    """An mjcf root with the physics options, a 0.20 x 0.20 x 0.012 m board (accepting the
+    tines' collision bit, as in the composed scenes) and the slice resting centred on it."""
+    from dm_control import mjcf
+
+    from rotclone_sim import tomato
+
+    root = mjcf.RootElement(model=model)
+    root.compiler.angle = "radian"
+    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
+    root.worldbody.add(
+        "geom",
+        name="board",
+        type="box",
+        size=(0.1, 0.1, BOARD_TOP / 2),
+        pos=(0, 0, BOARD_TOP / 2),
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=3,
+    )
+    tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset)
+    return root
+
+
 PICKUP_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_pickup.csv"
 VERTICAL_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_vertical.csv"
 

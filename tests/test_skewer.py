@@ -27,7 +27,8 @@ from rotclone_sim.fork import T_MOUNT_TIP, TINE_LENGTH, build_fork_mjcf
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz, rot_y, rot_z
 
 MESH_DIR = Path(__file__).resolve().parent.parent / "assets" / "meshes"
-BOARD_TOP = 0.012
+from tests.conftest import BOARD_TOP, board_and_slice_root  # noqa: E402
+
 SLICE_CENTER = np.array([0.0, 0.0, BOARD_TOP + 0.004])
 R_TINES_DOWN = np.column_stack([(0, -1, 0), (-1, 0, 0), (0, 0, -1)]).astype(float)
 """Tip frame with the tines down; +90 deg about Y turns it to tines along -X, face up."""
@@ -37,21 +38,9 @@ LIFT = 0.15
 
 def build_scene(preset: tomato.TomatoPreset) -> mujoco.MjModel:
     """Board, slice, and the fork on a free joint welded to the mocap body ``target``."""
-    root = mjcf.RootElement(model="skewer_test")
-    root.compiler.angle = "radian"
-    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
+    root = board_and_slice_root(preset, "skewer_test")
     # conaffinity 3: the tines (contype 2) touch the board and table, the slice does not.
     root.worldbody.add("geom", name="table", type="plane", size=(0.5, 0.5, 0.01), conaffinity=3)
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=3,
-    )
-    tomato.add_slice(root, SLICE_CENTER, preset)
     fork = build_fork_mjcf(str(MESH_DIR))
     fork_body = fork.find("body", "fork")
     fork_body.gravcomp = 1

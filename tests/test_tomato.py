@@ -9,25 +9,15 @@ from dm_control import mjcf
 
 from rotclone_sim import tomato
 from rotclone_sim.errors import ConfigError
+from tests.conftest import BOARD_TOP, board_and_slice_root  # noqa: E402
 
-BOARD_TOP = 0.012
 SETTLE_TIME = 2.0
 WINDOW = 0.1
 
 
 def board_and_slice(preset: tomato.TomatoPreset) -> mujoco.MjModel:
     """Cutting board (0.20 x 0.20 x 0.012 m) with the slice resting centred on it."""
-    root = mjcf.RootElement(model="board_and_slice")
-    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-    )
-    tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset)
+    root = board_and_slice_root(preset)
     return mujoco.MjModel.from_xml_string(root.to_xml_string())
 
 
