@@ -9,7 +9,7 @@ from dm_control import mjcf
 
 from rotclone_sim import tomato
 from rotclone_sim.errors import ConfigError
-from tests.conftest import BOARD_TOP, board_and_slice_root  # noqa: E402
+from tests.conftest import BOARD_TOP, board_and_slice_root
 
 SETTLE_TIME = 2.0
 WINDOW = 0.1
