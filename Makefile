@@ -1,7 +1,7 @@
 # rotclone_sim: every target creates the virtual environment first if it is missing.
 VENV ?= .venv
 PY := $(VENV)/bin/python
-ROTCLONE := MUJOCO_GL=$${MUJOCO_GL:-egl} $(VENV)/bin/rotclone
+ROTCLONE := $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
 .PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 video regress \

@@ -1,12 +1,15 @@
 """Offscreen rendering: frames as arrays from named cameras; MP4 writing.
 
-Uses ``MUJOCO_GL`` (``egl`` by default, ``osmesa`` as fallback). Library functions return
-frames (H, W, 3) uint8; only ``write_video`` writes a file, when the caller asks.
+Uses ``MUJOCO_GL`` when set; otherwise EGL, or OSMesa when EGL is missing. Library
+functions return frames (H, W, 3) uint8; only ``write_image`` and ``write_video`` write
+files, when the caller asks.
 """
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
@@ -16,31 +19,27 @@ from rotclone_sim.errors import RenderError
 
 
 def ensure_gl_backend() -> str:
-    """Pick an offscreen GL backend before MuJoCo's first context; returns its name.
+    """Pick the offscreen GL backend before this process's first GL context; its name.
 
-    Keeps ``MUJOCO_GL`` when set; otherwise tries EGL, then OSMesa. Raises RenderError with
-    the packages to install when neither can create a context.
+    Keeps ``MUJOCO_GL`` when set. Otherwise tries EGL, then OSMesa, each in a short
+    subprocess (MuJoCo binds the backend once per process), and sets ``MUJOCO_GL``. Raises
+    RenderError naming the packages to install when neither can create a context.
     """
-    if "MUJOCO_GL" in os.environ:
+    if os.environ.get("MUJOCO_GL"):
         return os.environ["MUJOCO_GL"]
+    probe = "import mujoco; mujoco.Renderer(mujoco.MjModel.from_xml_string('<mujoco/>'), 8, 8)"
     for backend in ("egl", "osmesa"):
-        os.environ["MUJOCO_GL"] = backend
-        try:
-            _probe_context()
+        env = dict(os.environ, MUJOCO_GL=backend)
+        done = subprocess.run(
+            [sys.executable, "-c", probe], env=env, capture_output=True, timeout=60, check=False
+        )
+        if done.returncode == 0:
+            os.environ["MUJOCO_GL"] = backend
             return backend
-        except Exception:  # noqa: BLE001 - any failure means: try the next backend
-            continue
-    del os.environ["MUJOCO_GL"]
     raise RenderError(
         "no offscreen OpenGL: install Mesa EGL (apt-get install libegl1 libegl-mesa0 "
-        "libgl1-mesa-dri) or OSMesa (libosmesa6) and set MUJOCO_GL=egl or osmesa"
+        "libgl1-mesa-dri) or OSMesa (libosmesa6), or set MUJOCO_GL"
     )
-
-
-def _probe_context() -> None:
-    model = mujoco.MjModel.from_xml_string("<mujoco/>")
-    with mujoco.Renderer(model, 8, 8):
-        pass
 
 
 class FrameRenderer:

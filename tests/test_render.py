@@ -1,0 +1,42 @@
+"""Offscreen rendering: backend choice, frames, captions, video files."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotclone_sim import render
+from rotclone_sim.errors import RenderError
+
+
+def test_backend_choice_keeps_an_explicit_setting(monkeypatch):
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    assert render.ensure_gl_backend() == "egl"
+
+
+def test_no_backend_is_one_clear_error(monkeypatch):
+    """With neither backend able to start (a bogus interpreter), RenderError names the fix."""
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.setattr(render.sys, "executable", "/bin/false")
+    with pytest.raises(RenderError, match="libegl1"):
+        render.ensure_gl_backend()
+
+
+def test_frames_captions_and_video(tmp_path):
+    model = mujoco.MjModel.from_xml_string(
+        '<mujoco><worldbody><light pos="0 0 2"/><geom type="sphere" size=".1" rgba="1 0 0 1"/>'
+        '<camera name="c" pos="0 -1 0" xyaxes="1 0 0 0 0 1"/></worldbody></mujoco>'
+    )
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    with render.FrameRenderer(model, 64, 48) as r:
+        frame = r.render(data, "c")
+    assert frame.shape == (48, 64, 3) and frame[24, 32, 0] > 100  # the red sphere
+    captioned = render.with_caption([frame] * 3, "rotation 0 deg")
+    assert captioned[0].shape == frame.shape and not np.array_equal(captioned[0], frame)
+    path = render.write_video(tmp_path / "v.mp4", captioned, fps=10)
+    import imageio
+
+    reader = imageio.get_reader(path)
+    assert reader.count_frames() == 3 and reader.get_data(0).shape == (48, 64, 3)
