@@ -212,8 +212,10 @@ def run_pickup(
     for step in range(n_steps):
         tau = data.time - t_track
         if 0.0 <= tau <= t_ref[-1]:
-            q_now = np.array([np.interp(tau, t_ref, q_ref[:, j]) for j in range(6)])
-            v_now = np.array([np.interp(tau, t_ref, qdot_ref[:, j]) for j in range(6)])
+            k = min(int(np.searchsorted(t_ref, tau, side="right")), len(t_ref) - 1)
+            w = (tau - t_ref[k - 1]) / (t_ref[k] - t_ref[k - 1])
+            q_now = (1 - w) * q_ref[k - 1] + w * q_ref[k]
+            v_now = (1 - w) * qdot_ref[k - 1] + w * qdot_ref[k]
             max_err = max(max_err, float(np.abs(data.qpos[qadr] - q_now).max()))
         else:
             q_now = q_ref[0] if tau < 0 else q_ref[-1]

@@ -215,6 +215,9 @@ class Skewer:
         n = int(round(TINE_LENGTH / SAMPLE_SPACING)) + 1
         z = np.linspace(-TINE_LENGTH, 0.0, n)
         self._samples_tip = np.array([(x, 0.0, zz) for x in TINE_OFFSETS for zz in z])
+        self._sample_span = float(
+            np.linalg.norm(self._samples_tip - self._samples_tip[0], axis=1).max()
+        )
         self._sample_tine = np.repeat(np.arange(len(TINE_OFFSETS)), n)
         self._node_dofs = model.body_dofadr[self._nodes][:, None] + np.arange(3)
         if np.any(model.body_dofnum[self._nodes] != 3) or not np.allclose(
@@ -290,20 +293,17 @@ class Skewer:
             # Past the tips by more than its material reaches along the tines: no tine
             # point lies in the node's material any more.
             past_tip = (nodes[held] - tip) @ axis > np.abs(axis) @ self._reach
-            for n, f_across, off in zip(held, across, past_tip, strict=True):
-                kind: EventKind | None = None
-                if f_across > self.preset.tear_limit:
-                    kind = "tear"
-                elif off:
-                    kind = "slip"
-                if kind is not None:
-                    data.eq_active[self._eqs[n]] = 0
-                    self._held[n] = False
-                    new.append(
-                        SkewerEvent(
-                            data.time, kind, self._grid[n], int(self._tine[n]), float(f_across)
-                        )
+            tear = across > self.preset.tear_limit
+            for i in np.flatnonzero(tear | past_tip):
+                n = held[i]
+                kind: EventKind = "tear" if tear[i] else "slip"
+                data.eq_active[self._eqs[n]] = 0
+                self._held[n] = False
+                new.append(
+                    SkewerEvent(
+                        data.time, kind, self._grid[n], int(self._tine[n]), float(across[i])
                     )
+                )
         new.extend(self._capture(model, data, points, nodes, axis))
         self.events.extend(new)
         return new
@@ -321,7 +321,13 @@ class Skewer:
         axis: np.ndarray,
     ) -> list[SkewerEvent]:
         """Capture the free nodes whose material holds a tine point resting in the slice."""
-        rel = points - nodes.mean(axis=0)
+        centre = nodes.mean(axis=0)
+        # Cheap exit: no tine point (all within _sample_span of the first) can be inside
+        # the slice (within its radius and half thickness of the centre).
+        reach = np.hypot(self.preset.diameter / 2, self.preset.thickness / 2) + self._sample_span
+        if np.linalg.norm(points[0] - centre) > reach:
+            return []
+        rel = points - centre
         inside = (np.hypot(rel[:, 0], rel[:, 1]) < self.preset.diameter / 2) & (
             np.abs(rel[:, 2]) < self.preset.thickness / 2
         )

@@ -37,13 +37,14 @@ PHYSICS_OPTIONS: dict[str, object] = {
     "timestep": 0.002,
     "integrator": "discrete",
     "cone": "elliptic",
-    "solver": "Newton",
+    "solver": "CG",
 }
 """``<option>`` attributes the composed scene must use. MuJoCo 4 raises at step time for flex
 elasticity under the implicit integrators, so ``discrete``. At 2 ms the slice on the board,
 the skewer scene and the UR5 scene with the skewer run without warnings (measured); PGS is
-not supported with flex under ``discrete``, and CG ran about 10 % faster than Newton on the
-skewer scene with the same outcomes."""
+not supported with flex under ``discrete``. CG: the UR5 pickup runs at 1.9x real time
+against 1.6x with Newton, with the same outcomes (measured); fewer Newton iterations
+instead make the flex stiffness solve under-converge (mjWARN_INERTIA)."""
 
 
 @dataclass(frozen=True)

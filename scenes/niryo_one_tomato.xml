@@ -1,6 +1,6 @@
 <mujoco model="niryo_one_tomato">
   <compiler autolimits="true" angle="radian"/>
-  <option timestep="0.002" integrator="discrete" cone="elliptic" solver="Newton"/>
+  <option timestep="0.002" integrator="discrete" cone="elliptic" solver="CG"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
     <headlight ambient="0.29999999999999999 0.29999999999999999 0.29999999999999999" diffuse="0.40000000000000002 0.40000000000000002 0.40000000000000002"/>
