@@ -210,16 +210,6 @@ def compile_scene(root: mjcf.RootElement) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
 
 
-def load_scene(
-    robot: str = "ur5",
-    slice_xy: tuple[float, float] | None = None,
-    slice_kind: SliceKind = "flex",
-    tomato: str = "firm",
-) -> mujoco.MjModel:
-    """``compile_scene(build_scene(...))``."""
-    return compile_scene(build_scene(robot, slice_xy, slice_kind, tomato))
-
-
 def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
     """The MJCF text of ``root`` for a file in ``out_dir``, its meshes referenced in place
     in ``assets/meshes`` (relative paths). Raises SceneError when a mesh of the model is not

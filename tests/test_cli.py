@@ -55,3 +55,10 @@ def test_user_errors_are_one_line_and_exit_2(argv, needle, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_package_exports_resolve():
+    import rotclone_sim
+
+    for name in rotclone_sim.__all__:
+        assert getattr(rotclone_sim, name) is not None
