@@ -431,7 +431,6 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
 
 def _cmd_regress(args: argparse.Namespace) -> None:
-    import sys as _sys
 
     from rotclone_sim import regress
 
@@ -453,7 +452,7 @@ def _cmd_regress(args: argparse.Namespace) -> None:
             },
         )
     if any(r.regressed for r in rates):
-        print("regression: a success rate dropped below its baseline", file=_sys.stderr)
+        print("regression: a success rate dropped below its baseline", file=sys.stderr)
         raise SystemExit(1)
 
 
