@@ -431,7 +431,6 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
 
 def _cmd_regress(args: argparse.Namespace) -> None:
-
     from rotclone_sim import regress
 
     indices = (
