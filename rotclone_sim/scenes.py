@@ -24,6 +24,13 @@ from dm_control import mjcf
 from rotclone_sim.errors import SceneError
 from rotclone_sim.fork import build_fork_mjcf
 from rotclone_sim.robots import ASSETS_DIR, SCENES_DIR, RobotSpec, get_robot
+from rotclone_sim.tomato import (
+    PHYSICS_OPTIONS,
+    SLICE_DIAMETER,
+    SLICE_THICKNESS,
+    add_slice,
+    get_preset,
+)
 from rotclone_sim.transforms import make_transform, quat_wxyz
 
 SliceKind = Literal["flex", "rigid"] | None
@@ -34,8 +41,6 @@ TABLE_THICKNESS = 0.04
 BOARD_SIZE = (0.20, 0.20, 0.012)
 """Cutting board, full extents (x, y, z) [m]."""
 BOARD_TOP_Z = BOARD_SIZE[2]
-SLICE_DIAMETER = 0.066
-SLICE_THICKNESS = 0.008
 SLICE_CENTER_Z = BOARD_TOP_Z + SLICE_THICKNESS / 2
 """Height of the slice centre (mid-thickness) resting on the board [m]."""
 DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.0, 0.33)}
@@ -196,10 +201,8 @@ def build_scene(
             rgba=(0.85, 0.2, 0.15, 1),
         )
     elif slice_kind == "flex":
-        from rotclone_sim import tomato as tomato_mod
-
-        root.option.set_attributes(**tomato_mod.PHYSICS_OPTIONS)
-        tomato_mod.add_slice(root, center, tomato_mod.get_preset(tomato))
+        root.option.set_attributes(**PHYSICS_OPTIONS)
+        add_slice(root, center, get_preset(tomato))
     elif slice_kind is not None:
         raise SceneError(f"slice_kind: {slice_kind!r}; use 'flex', 'rigid' or None")
     return root

@@ -20,6 +20,10 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 
+SLICE_DIAMETER = 0.066
+"""Slice diameter [m]: a medium tomato (facts.md: about 66 mm)."""
+SLICE_THICKNESS = 0.008
+"""Slice thickness [m]."""
 SLICE_CELLS = (5, 5, 1)
 """Trilinear grid cells along x, y, z: 6 x 6 x 2 = 72 node bodies. Five cells put node rows at
 +-6.5 mm, where the tines of a centred fork pass (4 x 4 leaves the outer tines 7 mm from any
@@ -104,8 +108,8 @@ PRESETS: dict[str, TomatoPreset] = {
         poisson=0.40,
         damping=0.003,
         mass=0.025,
-        diameter=0.066,
-        thickness=0.008,
+        diameter=SLICE_DIAMETER,
+        thickness=SLICE_THICKNESS,
         friction=0.5,
         hold_limit=0.5,
         tear_limit=0.6,
@@ -116,8 +120,8 @@ PRESETS: dict[str, TomatoPreset] = {
         poisson=0.40,
         damping=0.008,
         mass=0.025,
-        diameter=0.066,
-        thickness=0.008,
+        diameter=SLICE_DIAMETER,
+        thickness=SLICE_THICKNESS,
         friction=0.5,
         hold_limit=0.1,
         tear_limit=0.25,
