@@ -535,6 +535,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; a user error prints one line and exits 2."""
     args = build_parser().parse_args(argv)
     try:
+        if args.command in ("demo", "stills") or getattr(args, "video", None):
+            from rotclone_sim.glbackend import ensure_gl_backend
+
+            ensure_gl_backend()  # before anything imports mujoco
         args.func(args)
     except RotcloneError as exc:
         print(f"rotclone {args.command}: error: {exc}", file=sys.stderr)

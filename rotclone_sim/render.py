@@ -8,38 +8,13 @@ files, when the caller asks.
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from rotclone_sim.errors import RenderError
-
-
-def ensure_gl_backend() -> str:
-    """Pick the offscreen GL backend before this process's first GL context; its name.
-
-    Keeps ``MUJOCO_GL`` when set. Otherwise tries EGL, then OSMesa, each in a short
-    subprocess (MuJoCo binds the backend once per process), and sets ``MUJOCO_GL``. Raises
-    RenderError naming the packages to install when neither can create a context.
-    """
-    if os.environ.get("MUJOCO_GL"):
-        return os.environ["MUJOCO_GL"]
-    probe = "import mujoco; mujoco.Renderer(mujoco.MjModel.from_xml_string('<mujoco/>'), 8, 8)"
-    for backend in ("egl", "osmesa"):
-        env = dict(os.environ, MUJOCO_GL=backend)
-        done = subprocess.run(
-            [sys.executable, "-c", probe], env=env, capture_output=True, timeout=60, check=False
-        )
-        if done.returncode == 0:
-            os.environ["MUJOCO_GL"] = backend
-            return backend
-    raise RenderError(
-        "no offscreen OpenGL: install Mesa EGL (apt-get install libegl1 libegl-mesa0 "
-        "libgl1-mesa-dri) or OSMesa (libosmesa6), or set MUJOCO_GL"
-    )
+from rotclone_sim.glbackend import ensure_gl_backend
 
 
 class FrameRenderer:
@@ -60,7 +35,10 @@ class FrameRenderer:
         try:
             self._renderer = mujoco.Renderer(model, height, width)
         except Exception as exc:
-            raise RenderError(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: {exc}") from exc
+            raise RenderError(
+                f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: {exc}; set MUJOCO_GL=egl (or "
+                "osmesa) before mujoco is imported"
+            ) from exc
 
     def render(self, data: mujoco.MjData, camera: str | int = -1) -> np.ndarray:
         """Frame (H, W, 3) uint8 of ``data`` (after mj_forward) from ``camera``."""

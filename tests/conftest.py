@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import pytest
 
+from rotclone_sim.glbackend import ensure_gl_backend
 from rotclone_sim.robots import ASSETS_DIR
+
+ensure_gl_backend()  # before any test module imports mujoco
 
 BOARD_TOP = 0.012
 

@@ -6,21 +6,56 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim import render
+from rotclone_sim import glbackend, render
 from rotclone_sim.errors import RenderError
 
 
 def test_backend_choice_keeps_an_explicit_setting(monkeypatch):
     monkeypatch.setenv("MUJOCO_GL", "egl")
-    assert render.ensure_gl_backend() == "egl"
+    assert glbackend.ensure_gl_backend() == "egl"
+
+
+def test_backend_probe_finds_egl_when_unset(monkeypatch):
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    assert glbackend.ensure_gl_backend() in ("egl", "osmesa")
+
+
+def test_cli_renders_with_mujoco_gl_unset(tmp_path):
+    """A fresh process with no MUJOCO_GL: the CLI picks the backend before mujoco loads."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "rotclone_sim.cli",
+            "stills",
+            "--out",
+            str(tmp_path),
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert len(list(tmp_path.glob("*.png"))) == 4
 
 
 def test_no_backend_is_one_clear_error(monkeypatch):
     """With neither backend able to start (a bogus interpreter), RenderError names the fix."""
     monkeypatch.delenv("MUJOCO_GL", raising=False)
-    monkeypatch.setattr(render.sys, "executable", "/bin/false")
+    monkeypatch.setattr(glbackend.sys, "executable", "/bin/false")
     with pytest.raises(RenderError, match="libegl1"):
-        render.ensure_gl_backend()
+        glbackend.ensure_gl_backend()
 
 
 def test_frames_captions_and_video(tmp_path):
