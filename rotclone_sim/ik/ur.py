@@ -14,6 +14,8 @@ from rotclone_sim.ur5_dh import ALPHA, A, D, dh_transform, forward
 N_BRANCHES = 8
 _SINGULAR_SIN5 = 1e-9
 """Below this |sin theta5| the wrist is singular: theta6 is undetermined, no solution."""
+_EDGE = 1e-6
+"""Solutions this close to a domain edge of the formulas are checked by FK."""
 
 
 def wrap_angle(q: np.ndarray) -> np.ndarray:
@@ -26,8 +28,9 @@ def ur5_ik(T_base_flange: np.ndarray, residual_tol: float = 1e-8) -> tuple[np.nd
 
     Args:
         T_base_flange: (..., 4, 4) flange (tool0) poses in the DH base frame.
-        residual_tol: a solution whose FK misses the pose by more than this (position [m]
-            or rotation-matrix entries) is marked invalid (guards near-singular cases).
+        residual_tol: a solution near a domain edge of the formulas (see ``_EDGE``) whose
+            FK misses the pose by more than this (position [m] or rotation-matrix entries)
+            is marked invalid.
     Returns:
         q: (..., 8, 6) joint angles [rad], NaN where invalid.
         valid: (..., 8) bool.
@@ -70,7 +73,8 @@ def ur5_ik(T_base_flange: np.ndarray, residual_tol: float = 1e-8) -> tuple[np.nd
         acos3 = np.arccos(np.clip(c3, -1.0, 1.0))
         th3 = np.stack([acos3, -acos3], axis=-1)  # (..., 2, 2, 2)
         L = np.sqrt(L2)[..., None]
-        th2 = np.arctan2(-py, -px)[..., None] - np.arcsin(np.clip(-a3 * np.sin(th3) / L, -1.0, 1.0))
+        arg2 = -a3 * np.sin(th3) / L
+        th2 = np.arctan2(-py, -px)[..., None] - np.arcsin(np.clip(arg2, -1.0, 1.0))
         th4 = np.arctan2(T14[..., 1, 0], T14[..., 0, 0])[..., None] - th2 - th3
     shape = (*batch, 2, 2, 2)
     q = np.stack(
@@ -87,9 +91,22 @@ def ur5_ik(T_base_flange: np.ndarray, residual_tol: float = 1e-8) -> tuple[np.nd
     ok = ok1[..., None, None, None] & ok5[..., :, None, None] & ok6[..., None] & ok3[..., None]
     valid = np.broadcast_to(ok, shape).reshape(*batch, N_BRANCHES).copy()
     q = wrap_angle(q)
-    T_check = forward(np.where(valid[..., None], q, 0.0))
-    residual = np.abs(T_check[..., :3, :] - T[..., None, :3, :]).max(axis=(-1, -2))
-    valid &= residual < residual_tol
+    # Near a domain edge (an argument of acos/asin at +-1, sin theta5 or r - |d4| near 0)
+    # rounding can push a formula off its exact value: FK-check those solutions only.
+    with np.errstate(invalid="ignore"):
+        near = (
+            (r - abs(d4) < _EDGE)[..., None, None, None]
+            | (np.abs(arg5) > 1 - _EDGE)[..., :, None, None]
+            | (np.abs(s5) < _EDGE)[..., None]
+            | (np.abs(c3) > 1 - _EDGE)[..., None]
+            | (np.abs(arg2) > 1 - _EDGE)
+        )
+    check = valid & np.broadcast_to(near, shape).reshape(*batch, N_BRANCHES)
+    if check.any():
+        T_check = forward(q[check])
+        target = np.broadcast_to(T[..., None, :, :], (*batch, N_BRANCHES, 4, 4))[check]
+        residual = np.abs(T_check[:, :3, :] - target[:, :3, :]).max(axis=(-1, -2))
+        valid[check] = residual < residual_tol
     q[~valid] = np.nan
     return q, valid
 
