@@ -67,32 +67,43 @@ class ClosedFormTracker:
     def track_solutions(
         self, solutions: np.ndarray, valid: np.ndarray, starts: np.ndarray
     ) -> TrackResult:
-        """Walk precomputed IK solutions (R, T, 8, 6), valid (R, T, 8) from starts (R, S, 6)."""
+        """Walk precomputed IK solutions (R, T, 8, 6), valid (R, T, 8) from starts (R, S, 6).
+
+        Only the paths still alive are advanced at each waypoint.
+        """
         R, T = solutions.shape[:2]
         S = starts.shape[1]
-        q = np.empty((R, S, T, 6))
-        q[:, :, 0] = starts
-        failed_at = np.where(np.isnan(starts).any(-1), 0, -1)
-        failure = np.where(failed_at == 0, "unreachable", "").astype("<U11")
+        q = np.empty((R * S, T, 6))
+        q[:, 0] = starts.reshape(R * S, 6)
+        row = np.repeat(np.arange(R), S)  # trajectory of each path
+        failed_at = np.where(np.isnan(q[:, 0]).any(-1), 0, -1)
+        code = np.where(failed_at == 0, 1, 0)  # 0: reached, 1: unreachable, 2: jump
         two_pi = 2 * np.pi
-        rows = np.arange(R)[:, None]
-        cols = np.arange(S)[None, :]
+        alive = np.flatnonzero(failed_at < 0)
         for t in range(1, T):
-            prev = q[:, :, t - 1]  # (R, S, 6)
-            cand = solutions[:, t][:, None]  # (R, 1, 8, 6)
-            cand = cand + two_pi * np.round((prev[:, :, None] - cand) / two_pi)
-            dist = np.linalg.norm(cand - prev[:, :, None], axis=-1)  # (R, S, 8)
-            dist = np.where(valid[:, t][:, None], dist, np.inf)
-            best = np.argmin(np.nan_to_num(dist, nan=np.inf), axis=-1)
-            chosen = cand[rows, cols, best]
-            step = np.abs(chosen - prev).max(-1)
-            alive = failed_at < 0
-            lost = alive & ~np.isfinite(dist[rows, cols, best])
-            jumped = alive & ~lost & (step > self.max_joint_step)
-            failed_at = np.where(lost | jumped, t, failed_at)
-            q[:, :, t] = np.where((failed_at < 0)[..., None], chosen, prev)
-            failure = np.where(lost, "unreachable", np.where(jumped, "jump", failure))
-        return TrackResult(q, failed_at, failure)
+            if not alive.size:
+                break
+            prev = q[alive, t - 1]  # (A, 6)
+            cand = solutions[row[alive], t]  # (A, 8, 6)
+            cand = cand + two_pi * np.round((prev[:, None] - cand) / two_pi)
+            d2 = np.square(cand - prev[:, None]).sum(-1)  # (A, 8)
+            d2 = np.where(valid[row[alive], t], d2, np.inf)
+            best = np.argmin(d2, axis=-1)
+            pick = np.arange(len(alive))
+            chosen = cand[pick, best]
+            lost = ~np.isfinite(d2[pick, best])
+            jumped = ~lost & (np.abs(chosen - prev).max(-1) > self.max_joint_step)
+            ok = ~(lost | jumped)
+            q[alive[ok], t] = chosen[ok]
+            dead = alive[~ok]
+            failed_at[dead] = t
+            code[dead] = np.where(lost[~ok], 1, 2)
+            alive = alive[ok]
+        for p in np.flatnonzero(failed_at > 0):  # the last reached row repeats
+            q[p, failed_at[p] :] = q[p, failed_at[p] - 1]
+        q[failed_at == 0] = q[failed_at == 0, :1]
+        failure = np.array(["", "unreachable", "jump"], dtype="<U11")[code]
+        return TrackResult(q.reshape(R, S, T, 6), failed_at.reshape(R, S), failure.reshape(R, S))
 
 
 class MinkTracker:
