@@ -42,9 +42,12 @@ def compare_on_sample() -> None:
     slow = sweep_planner(SweepConfig(rotations=16, tracker="mink"))
     check_every_waypoint(slow.checker)
     fast.best_per_rotation(SAMPLE[0])
-    t0 = time.perf_counter()
-    fast_rows = [fast.best_per_rotation(xy) for xy in SAMPLE]
-    t_fast = time.perf_counter() - t0
+    times = []
+    for _ in range(3):  # the fast path is short: the median of 3 runs against noise
+        t0 = time.perf_counter()
+        fast_rows = [fast.best_per_rotation(xy) for xy in SAMPLE]
+        times.append(time.perf_counter() - t0)
+    t_fast = sorted(times)[1]
     t0 = time.perf_counter()
     slow_rows = [summarize_rotations(slow.evaluate(xy, exhaustive=True)) for xy in SAMPLE]
     t_slow = time.perf_counter() - t0
@@ -57,7 +60,7 @@ def compare_on_sample() -> None:
     )
     print(f"sample of {len(SAMPLE)} cells x 16 rotations (one process each):")
     print(f"  straightforward (mink, all checked): {t_slow:8.2f} s")
-    print(f"  fast (closed-form, early stop):     {t_fast:8.2f} s")
+    print(f"  fast (closed-form, early stop):     {t_fast:8.2f} s (median of 3)")
     print(f"  ratio: {t_slow / t_fast:.0f}x; every verdict and cost agrees: {agree}")
 
 

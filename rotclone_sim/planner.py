@@ -375,13 +375,16 @@ class Planner:
         speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(self.waypoints.t)[:, None]
         over = speed > spec.max_velocity  # (N, 8, T-1, 6)
         first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
+        # Plain Python lists: the loop below reads one element at a time.
+        failed_l, failure_l, fits_l = failed_at.tolist(), failure.tolist(), fits.tolist()
+        over_l, cost_l = over.any(axis=(-1, -2)).tolist(), cost.tolist()
         out = []
         for k in range(len(self.thetas)):
             theta = float(self.thetas[k])
             row = []
             for b in range(N_BRANCHES):
-                i = int(failed_at[k, b])
-                if i >= 0 and failure[k, b] == "jump":
+                i = failed_l[k][b]
+                if i >= 0 and failure_l[k][b] == "jump":
                     row.append(
                         Verdict(
                             k,
@@ -401,7 +404,7 @@ class Planner:
                     row.append(
                         Verdict(k, theta, b, False, "unreachable", i, f"{where} {text}", None)
                     )
-                elif not fits[k, b]:
+                elif not fits_l[k][b]:
                     out_of = (q[k, b] < spec.lower) | (q[k, b] > spec.upper)
                     wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
                     row.append(
@@ -413,11 +416,11 @@ class Planner:
                             "joint_limit",
                             int(wp),
                             f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
-                            float(cost[k, b]),
+                            cost_l[k][b],
                             q[k, b],
                         )
                     )
-                elif over[k, b].any():
+                elif over_l[k][b]:
                     wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
                     row.append(
                         Verdict(
@@ -429,7 +432,7 @@ class Planner:
                             int(wp) + 1,
                             f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
                             f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}",
-                            float(cost[k, b]),
+                            cost_l[k][b],
                             shifted[k, b],
                         )
                     )
@@ -443,7 +446,7 @@ class Planner:
                             "pending",
                             None,
                             "",
-                            float(cost[k, b]),
+                            cost_l[k][b],
                             shifted[k, b],
                         )
                     )
