@@ -114,7 +114,10 @@ class MinkTracker:
         model: a compiled scene holding the arm and the site ``fork/tip`` (e.g. the
             planning model of ``rotclone_sim.collision``).
         spec: the arm.
-        pos_tol, rot_tol: a waypoint counts as reached within these [m], [rad].
+        pos_tol, rot_tol: a waypoint counts as reached within these [m], [rad]. The
+            defaults (1 um, 1e-5 rad) are tighter than 0.1 mm / 0.01 rad on purpose: with
+            loose tolerances mink "reaches" poses just outside the workspace or across a
+            singularity, which no exact joint path does.
         max_iterations: IK iterations per waypoint.
     """
 
@@ -124,8 +127,8 @@ class MinkTracker:
         self,
         model: mujoco.MjModel,
         spec: RobotSpec = UR5,
-        pos_tol: float = 1e-4,
-        rot_tol: float = 1e-2,
+        pos_tol: float = 1e-6,
+        rot_tol: float = 1e-5,
         max_iterations: int = 50,
         max_joint_step: float = MAX_JOINT_STEP,
     ):
