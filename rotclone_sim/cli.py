@@ -13,6 +13,8 @@ from rotclone_sim.errors import RotcloneError
 from rotclone_sim.robots import ASSETS_DIR, SCENES_DIR
 
 DEFAULT_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_pickup.csv"
+"""The shipped tilt recording, ``demo.SHIPPED_DEMOS["tilt"]`` (not imported: importing
+the CLI must not load MuJoCo before the GL backend is chosen)."""
 
 COMPOSED_ROBOTS = ("ur5", "niryo_one")
 

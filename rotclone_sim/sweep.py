@@ -23,10 +23,10 @@ from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
+from rotclone_sim.demo import SHIPPED_DEMOS
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.robots import ASSETS_DIR, PROJECT_ROOT
+from rotclone_sim.robots import PROJECT_ROOT
 
-DEFAULT_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_pickup.csv"
 CELL_COLUMNS = (
     "x",
     "y",
@@ -60,7 +60,7 @@ class SweepConfig:
     rotations: int = 16
     tracker: str = "closed-form"
     cost: str = "path_length"
-    demo: str = str(DEFAULT_DEMO)
+    demo: str = str(SHIPPED_DEMOS["tilt"])
 
     def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax", "step"):
