@@ -128,8 +128,8 @@ class _SliceProbe:
             model.flex_vertadr[flex], model.flex_vertadr[flex] + model.flex_vertnum[flex]
         )
         self.flex = flex
-        nodes = [b for b in range(model.nbody) if model.body(b).name.startswith("slice_")]
-        self.nodes = np.array(nodes)
+        first = model.flex_nodeadr[flex]
+        self.nodes = model.flex_nodebodyid[first : first + model.flex_nodenum[flex]]
         self.node_mass = model.body_mass[self.nodes]
         self._force = np.zeros(6)
 
