@@ -92,10 +92,7 @@ def _load_trajectory(demo: str | None):
 def _cmd_plan(args: argparse.Namespace) -> None:
     import json
 
-    from rotclone_sim.planner import Planner, PlannerConfig
-
-    config = PlannerConfig(rotations=args.rotations, tracker=args.tracker, cost=args.cost)
-    planner = Planner(_load_trajectory(args.demo), config)
+    planner = _planner_from_args(args)
     plan = planner.plan((args.x, args.y))
     print(format_plan_table(plan))
     if args.out:
@@ -138,13 +135,18 @@ def format_plan_table(plan) -> str:
     return "\n".join(lines)
 
 
-def _add_plan_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--x", type=float, required=True, help="slice centre x [m]")
-    p.add_argument("--y", type=float, required=True, help="slice centre y [m]")
+def _add_planner_flags(p: argparse.ArgumentParser) -> None:
+    """Flags of every command that plans: rotations, tracker, cost, demo."""
     p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
     p.add_argument("--tracker", default="closed-form", choices=("closed-form", "mink"))
     p.add_argument("--cost", default="path_length", help="cost name (rotclone_sim.costs)")
     p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
+
+
+def _add_plan_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--x", type=float, required=True, help="slice centre x [m]")
+    p.add_argument("--y", type=float, required=True, help="slice centre y [m]")
+    _add_planner_flags(p)
     p.add_argument("--out", default=None, help="write the plan as JSON here")
     p.add_argument("--plot", default=None, help="write a PNG of the tip paths here")
 
@@ -225,12 +227,9 @@ def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
     for name, default in (("xmin", -1.0), ("xmax", 1.0), ("ymin", -1.0), ("ymax", 1.0)):
         p.add_argument(f"--{name}", type=float, default=default, help=f"grid {name} [m]")
     p.add_argument("--step", type=float, default=0.025, help="grid spacing [m]")
-    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+    _add_planner_flags(p)
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--backend", default="process", choices=("process", "ray", "inline"))
-    p.add_argument("--tracker", default="closed-form", choices=("closed-form", "mink"))
-    p.add_argument("--cost", default="path_length", help="cost name (rotclone_sim.costs)")
-    p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
     p.add_argument("--out", required=True, help="sweep folder (resumed if it exists)")
     p.add_argument(
         "--baseline",
@@ -248,7 +247,8 @@ def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
 def _planner_from_args(args: argparse.Namespace):
     from rotclone_sim.planner import Planner, PlannerConfig
 
-    return Planner(_load_trajectory(args.demo), PlannerConfig(rotations=args.rotations))
+    config = PlannerConfig(rotations=args.rotations, tracker=args.tracker, cost=args.cost)
+    return Planner(_load_trajectory(args.demo), config)
 
 
 def _write_json(path: str | Path, doc: dict) -> None:
@@ -457,13 +457,11 @@ def _cmd_regress(args: argparse.Namespace) -> None:
         raise SystemExit(1)
 
 
-def _add_physics_flags(p: argparse.ArgumentParser, xy: bool = True) -> None:
-    if xy:
-        p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
-        p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
-    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+def _add_physics_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
+    p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
+    _add_planner_flags(p)
     p.add_argument("--tomato", default="firm", choices=("firm", "ripe"))
-    p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
     p.add_argument("--seed", type=int, default=None, help="seed of the slice position error")
     p.add_argument(
         "--slice-error",
