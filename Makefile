@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 ROTCLONE := $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-all check assets scenes demos plan sweep-quick fig3 fig4 video regress \
+.PHONY: demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	stills bench sysdeps clean
 
 $(STAMP): pyproject.toml
@@ -37,8 +37,8 @@ assets: $(STAMP)
 scenes: $(STAMP)
 	$(ROTCLONE) scenes
 
-demos: $(STAMP)
-	$(ROTCLONE) demos
+record-demos: $(STAMP)
+	$(ROTCLONE) record-demos
 
 plan: $(STAMP)
 	$(ROTCLONE) plan --x 0.45 --y 0.10 --out results/plan/plan.json --plot results/plan/plan.png

@@ -14,8 +14,8 @@ import time
 
 import mujoco
 
-from rotclone_sim import regress
-from rotclone_sim.pickup import build_pickup_model, pickup
+from rotclone_sim.physics import regression as regress
+from rotclone_sim.physics.pickup import build_pickup_model, pickup
 from rotclone_sim.sweep import SweepConfig, sweep_planner
 
 

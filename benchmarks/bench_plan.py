@@ -9,10 +9,10 @@ import time
 
 import numpy as np
 
-from rotclone_sim.demo import Demonstration
-from rotclone_sim.planner import Planner, PlannerConfig
-from rotclone_sim.robots import ASSETS_DIR
-from rotclone_sim.trajectory import TaskTrajectory
+from rotclone_sim.constants import DEFAULT_DEMO
+from rotclone_sim.motion.demonstration import Demonstration
+from rotclone_sim.motion.trajectory import TaskTrajectory
+from rotclone_sim.planning.planner import Planner, PlannerConfig
 
 # 20 locations spread over the reachable ring and its edges, fixed once.
 RADII = (0.25, 0.4, 0.55, 0.7, 0.85)
@@ -31,7 +31,7 @@ def _time_plans(planner: Planner) -> tuple[float, list]:
 
 
 def main() -> None:
-    demo = Demonstration.from_csv(ASSETS_DIR / "demos" / "niryo_tomato_pickup.csv")
+    demo = Demonstration.from_csv(DEFAULT_DEMO)
     trajectory = TaskTrajectory.from_demo(demo)
     fast = Planner(trajectory, PlannerConfig(rotations=16, tracker="closed-form"))
     slow = Planner(trajectory, PlannerConfig(rotations=16, tracker="mink"))

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rotclone_sim.collision import Collision, collision_kind
-from rotclone_sim.planner import summarize_rotations
+from rotclone_sim.planning.collision import Collision, collision_kind
+from rotclone_sim.planning.plan import summarize_rotations
 from rotclone_sim.sweep import SweepConfig, run_sweep, sweep_planner
 
 SAMPLE = [(x, y) for x in np.arange(-0.9, 0.91, 0.3) for y in np.arange(-0.9, 0.91, 0.3)]

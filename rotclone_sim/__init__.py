@@ -1,61 +1,46 @@
 """rotclone_sim: a MuJoCo benchmark of rotating a cloned fork-pickup trajectory.
 
-The public API is re-exported here and imported on first use, so that ``import
-rotclone_sim`` stays cheap (MuJoCo, dm_control and mink load only when needed).
+The subpackages follow the data flow: ``models`` -> ``kinematics`` -> ``motion`` ->
+``planning`` -> ``physics``; ``sweep``, ``show`` and ``cli`` sit on top and ``authoring``
+regenerates the shipped data. The names users start from are re-exported here.
+
+MuJoCo binds its offscreen GL backend when it is first imported, so the backend is chosen
+here, before any subpackage imports MuJoCo (``glbackend``); a machine without one can still
+plan, and rendering then raises a RenderError that names the packages to install.
 """
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from rotclone_sim.errors import RenderError
+from rotclone_sim.glbackend import ensure_gl_backend
 
-__version__ = "0.1.0"
+try:
+    ensure_gl_backend()
+except RenderError:
+    pass  # no offscreen GL here: everything but rendering works
 
-_EXPORTS = {
-    "RotcloneError": "errors",
-    "DemoError": "errors",
-    "SceneError": "errors",
-    "ConfigError": "errors",
-    "RenderError": "errors",
-    "RobotSpec": "robots",
-    "UR5": "robots",
-    "NIRYO_ONE": "robots",
-    "get_robot": "robots",
-    "build_scene": "scenes",
-    "compile_scene": "scenes",
-    "export_scene": "scenes",
-    "TomatoPreset": "tomato",
-    "PRESETS": "tomato",
-    "get_preset": "tomato",
-    "Demonstration": "demo",
-    "TaskTrajectory": "trajectory",
-    "ur5_ik": "ik.ur",
-    "ClosedFormTracker": "ik.tracking",
-    "MinkTracker": "ik.tracking",
-    "CollisionChecker": "collision",
-    "COSTS": "costs",
-    "get_cost": "costs",
-    "Planner": "planner",
-    "PlannerConfig": "planner",
-    "Plan": "planner",
-    "Verdict": "planner",
-    "SweepConfig": "sweep",
-    "run_sweep": "sweep",
-    "Skewer": "skewer",
-    "add_skewer_constraints": "skewer",
-    "PickupResult": "pickup",
-    "pickup": "pickup",
-    "run_pickup": "pickup",
-    "replay_demo": "pickup",
-    "compare_rotations": "compare",
-    "FrameRenderer": "render",
-    "PickupFilm": "render",
-    "write_video": "render",
-}
-__all__ = ["__version__", *_EXPORTS]
+from rotclone_sim.constants import VERSION as __version__  # noqa: E402
+from rotclone_sim.errors import ConfigError, DemoError, RotcloneError, SceneError  # noqa: E402
+from rotclone_sim.motion import Demonstration, TaskTrajectory  # noqa: E402
+from rotclone_sim.physics import PickupResult, pickup  # noqa: E402
+from rotclone_sim.planning import Plan, Planner, PlannerConfig, build_planner  # noqa: E402
+from rotclone_sim.sweep import SweepConfig, run_sweep  # noqa: E402
 
-
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f"rotclone_sim.{_EXPORTS[name]}"), name)
-    raise AttributeError(f"module 'rotclone_sim' has no attribute {name!r}")
+__all__ = [
+    "__version__",
+    "ConfigError",
+    "DemoError",
+    "Demonstration",
+    "PickupResult",
+    "Plan",
+    "Planner",
+    "PlannerConfig",
+    "RenderError",
+    "RotcloneError",
+    "SceneError",
+    "SweepConfig",
+    "TaskTrajectory",
+    "build_planner",
+    "pickup",
+    "run_sweep",
+]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from rotclone_sim.constants import SHIPPED_DEMOS
 from rotclone_sim.glbackend import ensure_gl_backend
-from rotclone_sim.robots import ASSETS_DIR
 
 ensure_gl_backend()  # before any test module imports mujoco
 
@@ -17,7 +17,7 @@ def board_and_slice_root(preset, model: str = "board_and_slice"):
     tines' collision bit, as in the composed scenes) and the slice resting centred on it."""
     from dm_control import mjcf
 
-    from rotclone_sim import tomato
+    from rotclone_sim.models import tomato
 
     root = mjcf.RootElement(model=model)
     root.compiler.angle = "radian"
@@ -35,27 +35,27 @@ def board_and_slice_root(preset, model: str = "board_and_slice"):
     return root
 
 
-PICKUP_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_pickup.csv"
-VERTICAL_DEMO = ASSETS_DIR / "demos" / "niryo_tomato_vertical.csv"
+PICKUP_DEMO = SHIPPED_DEMOS["tilt"]
+VERTICAL_DEMO = SHIPPED_DEMOS["vertical"]
 
 
 @pytest.fixture(scope="session")
 def pickup_trajectory():
-    from rotclone_sim.demo import Demonstration
-    from rotclone_sim.trajectory import TaskTrajectory
+    from rotclone_sim.motion.demonstration import Demonstration
+    from rotclone_sim.motion.trajectory import TaskTrajectory
 
     return TaskTrajectory.from_demo(Demonstration.from_csv(PICKUP_DEMO))
 
 
 @pytest.fixture(scope="session")
 def planner16(pickup_trajectory):
-    from rotclone_sim.planner import Planner, PlannerConfig
+    from rotclone_sim.planning.planner import Planner, PlannerConfig
 
     return Planner(pickup_trajectory, PlannerConfig(rotations=16))
 
 
 @pytest.fixture(scope="session")
 def planner1(pickup_trajectory):
-    from rotclone_sim.planner import Planner, PlannerConfig
+    from rotclone_sim.planning.planner import Planner, PlannerConfig
 
     return Planner(pickup_trajectory, PlannerConfig(rotations=1))

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from rotclone_sim.cli import main
+from rotclone_sim.cli.main import main
 
 
 def test_plan_writes_json_and_plot(tmp_path, capsys):
@@ -62,11 +62,3 @@ def test_package_exports_resolve():
 
     for name in rotclone_sim.__all__:
         assert getattr(rotclone_sim, name) is not None
-
-
-def test_cli_default_demo_is_the_shipped_tilt_recording():
-    """The CLI keeps its own constant so that importing it loads no MuJoCo (GL choice)."""
-    from rotclone_sim.cli import DEFAULT_DEMO
-    from rotclone_sim.demo import SHIPPED_DEMOS
-
-    assert DEFAULT_DEMO == SHIPPED_DEMOS["tilt"]

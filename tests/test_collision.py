@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim.collision import CollisionChecker, planning_model
+from rotclone_sim.planning.collision import CollisionChecker, planning_model
 
 HOME = np.array([0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0])
 
@@ -52,7 +52,7 @@ def test_fork_head_may_enter_the_slice_but_the_handle_may_not(checker):
 
 def test_moving_the_slice_equals_building_the_scene_there(checker):
     """set_slice_xy edits the model in place; a scene built at that spot agrees."""
-    from rotclone_sim.scenes import build_scene, compile_scene
+    from rotclone_sim.models.scenes import build_scene, compile_scene
 
     xy = (0.3, 0.25)
     checker.set_slice_xy(xy)

@@ -6,10 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim.collision import planning_model
-from rotclone_sim.costs import COSTS, CostContext, get_cost
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.robots import UR5
+from rotclone_sim.models.robots import UR5
+from rotclone_sim.planning.collision import planning_model
+from rotclone_sim.planning.costs import COSTS, CostContext, get_cost
 
 
 @pytest.fixture(scope="module")

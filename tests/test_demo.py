@@ -8,16 +8,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rotclone_sim import niryo_kinematics as nk
-from rotclone_sim.demo import (
+from rotclone_sim.authoring.demo_takes import (
     DEFAULT_SLICE_CENTER,
-    SHIPPED_DEMOS,
-    Demonstration,
     record_scripted_demo,
     scripted_tip_trajectory,
 )
+from rotclone_sim.constants import SHIPPED_DEMOS
 from rotclone_sim.errors import DemoError
-from rotclone_sim.robots import NIRYO_ONE
+from rotclone_sim.kinematics import niryo_one as nk
+from rotclone_sim.models.robots import NIRYO_ONE
+from rotclone_sim.motion.demonstration import Demonstration
 from rotclone_sim.transforms import rotation_angle_between
 
 
@@ -178,7 +178,7 @@ def test_shipped_recordings_are_what_the_script_records(shipped) -> None:
 
 def test_shipped_recordings_have_no_collisions_in_the_niryo_scene(shipped) -> None:
     """The planner's contact rule on the Niryo: only the fork head may touch the slice."""
-    from rotclone_sim.collision import CollisionChecker
+    from rotclone_sim.planning.collision import CollisionChecker
 
     checker = CollisionChecker("niryo_one")
     for demo in shipped.values():

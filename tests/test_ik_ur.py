@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotclone_sim.ik.ur import N_BRANCHES, equivalent_solutions, ur5_ik, ur5_ik_all, wrap_angle
-from rotclone_sim.robots import UR5
-from rotclone_sim.ur5_dh import forward
+from rotclone_sim.kinematics.ur5_dh import forward
+from rotclone_sim.kinematics.ur5_ik import (
+    N_BRANCHES,
+    equivalent_solutions,
+    ur5_ik,
+    ur5_ik_all,
+    wrap_angle,
+)
+from rotclone_sim.models.robots import UR5
 
 
 def test_every_solution_reproduces_the_pose_and_every_branch_is_found():

@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim import niryo_kinematics as nk
 from rotclone_sim.errors import DemoError
-from rotclone_sim.robots import NIRYO_ONE
+from rotclone_sim.kinematics import niryo_one as nk
+from rotclone_sim.models.robots import NIRYO_ONE
 from rotclone_sim.transforms import make_transform, rot_x, rot_y, rot_z, rotation_angle_between
 
 LOWER, UPPER = NIRYO_ONE.lower, NIRYO_ONE.upper

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.pickup import perturbed_slice_xy, pickup, replay_demo, run_pickup
+from rotclone_sim.physics.pickup import perturbed_slice_xy, pickup, replay_demo, run_pickup
 from tests.conftest import PICKUP_DEMO, VERTICAL_DEMO
 
 # Ten spread-out feasible locations (checked by the planner in the test).
@@ -48,9 +48,9 @@ def test_tilt_demo_picks_up_at_ten_locations(spread_plans, tomato):
 
 @pytest.fixture(scope="module")
 def vertical_plan():
-    from rotclone_sim.demo import Demonstration
-    from rotclone_sim.planner import Planner
-    from rotclone_sim.trajectory import TaskTrajectory
+    from rotclone_sim.motion.demonstration import Demonstration
+    from rotclone_sim.motion.trajectory import TaskTrajectory
+    from rotclone_sim.planning.planner import Planner
 
     planner = Planner(TaskTrajectory.from_demo(Demonstration.from_csv(VERTICAL_DEMO)))
     return planner.plan(SPREAD[0])
@@ -94,14 +94,14 @@ def test_outcome_does_not_depend_on_the_rotation(planner16):
 
 
 def test_niryo_replays_its_own_recording():
-    from rotclone_sim.demo import Demonstration
+    from rotclone_sim.motion.demonstration import Demonstration
 
     result = replay_demo(Demonstration.from_csv(PICKUP_DEMO), tomato="ripe")
     assert result.success and result.warnings == {}
 
 
 def test_rendering_does_not_change_the_physics(spread_plans):
-    from rotclone_sim.render import PickupFilm
+    from rotclone_sim.show.render import PickupFilm
 
     plan = spread_plans[1]
     film = PickupFilm(width=160, height=120)

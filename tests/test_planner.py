@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.planner import REASONS, Planner, PlannerConfig
+from rotclone_sim.planning import REASONS, Planner, PlannerConfig
 
 LOCATIONS = [(0.45, 0.10), (0.30, -0.40), (-0.50, 0.20), (0.0, 0.55), (-0.35, -0.45)]
 

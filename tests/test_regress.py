@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from rotclone_sim import regress
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.physics import regression as regress
 
 
 def test_wilson_interval_against_the_closed_form_by_hand():

@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim import glbackend, render
+from rotclone_sim import glbackend
 from rotclone_sim.errors import RenderError
+from rotclone_sim.show import render
 
 
 def test_backend_choice_keeps_an_explicit_setting(monkeypatch):
@@ -31,7 +32,7 @@ def test_cli_renders_with_mujoco_gl_unset(tmp_path):
         [
             sys.executable,
             "-m",
-            "rotclone_sim.cli",
+            "rotclone_sim.cli.main",
             "stills",
             "--out",
             str(tmp_path),

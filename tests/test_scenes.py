@@ -9,8 +9,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim.robots import NIRYO_ONE, SCENES_DIR, UR5
-from rotclone_sim.scenes import build_scene, compile_scene, scene_xml
+from rotclone_sim.constants import SCENES_DIR
+from rotclone_sim.models.robots import NIRYO_ONE, UR5
+from rotclone_sim.models.scenes import build_scene, compile_scene, scene_xml
 from rotclone_sim.transforms import make_transform, rotation_angle_between
 
 SCENE_FILES = sorted(SCENES_DIR.glob("*.xml"))

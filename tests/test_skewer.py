@@ -14,20 +14,19 @@ import functools
 import time
 from collections import Counter
 from dataclasses import dataclass
-from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 from dm_control import mjcf
 
-from rotclone_sim import skewer, tomato
+from rotclone_sim.constants import MESH_DIR, TINE_LENGTH
 from rotclone_sim.errors import SceneError
-from rotclone_sim.fork import T_MOUNT_TIP, TINE_LENGTH, build_fork_mjcf
+from rotclone_sim.models import tomato
+from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
+from rotclone_sim.physics import skewer
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz, rot_y, rot_z
 from tests.conftest import BOARD_TOP, board_and_slice_root
-
-MESH_DIR = Path(__file__).resolve().parent.parent / "assets" / "meshes"
 
 SLICE_CENTER = np.array([0.0, 0.0, BOARD_TOP + 0.004])
 R_TINES_DOWN = np.column_stack([(0, -1, 0), (-1, 0, 0), (0, 0, -1)]).astype(float)

@@ -33,11 +33,11 @@ def test_outputs(reference):
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["config"]["rotations"] == 4
     for key in ("python", "mujoco", "numpy", "mink", "rotclone_sim", "git_sha", "cpu"):
-        assert key in manifest["environment"]
+        assert key in manifest["sessions"][-1]["environment"]
     assert manifest["finished"] and manifest["wall_s"] > 0
     session = manifest["sessions"][-1]
     assert session["started"] and session["finished"] and session["computed_cells"] == 25
-    assert any(c["feasible"] for c in cells) and not all(c["feasible"] for c in cells)
+    assert any(c.feasible for c in cells) and not all(c.feasible for c in cells)
 
 
 def test_killed_sweep_resumes_without_losing_rows(reference, tmp_path):
@@ -83,11 +83,11 @@ def test_ray_equals_process_pool(reference, tmp_path):
 
 
 def test_rotation_never_lowers_feasible_area_nor_raises_cost(reference, tmp_path):
-    unrotated = {(c["x"], c["y"]): c for c in _sweep(tmp_path, "n1", rotations=1).cells}
+    unrotated = {(c.x, c.y): c for c in _sweep(tmp_path, "n1", rotations=1).cells}
     for c in reference.cells:
-        u = unrotated[(c["x"], c["y"])]
-        if u["feasible"]:
-            assert c["feasible"] and c["best_cost"] <= u["best_cost"] + 1e-12
+        u = unrotated[(c.x, c.y)]
+        if u.feasible:
+            assert c.feasible and c.best_cost <= u.best_cost + 1e-12
 
 
 @pytest.mark.parametrize(

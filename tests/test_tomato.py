@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from dm_control import mjcf
 
-from rotclone_sim import tomato
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.models import tomato
 from tests.conftest import BOARD_TOP, board_and_slice_root
 
 SETTLE_TIME = 2.0

@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 
 from rotclone_sim.errors import DemoError
-from rotclone_sim.trajectory import TaskTrajectory
+from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.transforms import rotation_angle_between
 
 
 def test_from_demo_matches_the_numpy_urdf_chain(pickup_trajectory):
     """MuJoCo FK on the composed Niryo scene against the independent numpy chain."""
-    from rotclone_sim import niryo_kinematics
-    from rotclone_sim.demo import Demonstration
+    from rotclone_sim.kinematics import niryo_one as niryo_kinematics
+    from rotclone_sim.motion.demonstration import Demonstration
     from tests.conftest import PICKUP_DEMO
 
     demo = Demonstration.from_csv(PICKUP_DEMO)

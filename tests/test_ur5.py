@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from rotclone_sim.robots import UR5
+from rotclone_sim.kinematics.ur5_dh import dh_transform
+from rotclone_sim.models.robots import UR5
 from rotclone_sim.transforms import rotation_angle_between
-from rotclone_sim.ur5_dh import dh_transform
 
 
 def _dh_product_written_out(q: np.ndarray) -> np.ndarray:
@@ -59,7 +59,7 @@ def test_flange_equals_dh_product_at_200_configurations(model):
 
 
 def test_library_dh_matches_written_out_product():
-    from rotclone_sim.ur5_dh import forward
+    from rotclone_sim.kinematics.ur5_dh import forward
 
     q = np.random.default_rng(3).uniform(-np.pi, np.pi, (50, 6))
     np.testing.assert_allclose(forward(q), [_dh_product_written_out(x) for x in q], atol=1e-12)
@@ -83,7 +83,7 @@ def test_home_has_no_contacts(model):
 def test_position_actuators_track_a_moving_target(model):
     """A 0.5 rad, 0.5 Hz sine on every joint about home (up to 0.8 rad/s), commanded with
     velocity feedforward: the tracking error stays below 0.01 rad (about 0.005 measured)."""
-    from rotclone_sim.servo import feedforward_ctrl
+    from rotclone_sim.physics.servo import feedforward_ctrl
 
     data = mujoco.MjData(model)
     home = model.key("home").qpos.copy()

@@ -1,0 +1,155 @@
+"""The scripted demonstration takes: fork-tip motions in the slice frame, recorded as Niryo
+One joint angles by its numerical IK (what ``rotclone record-demos`` writes).
+
+The fork-tip motion is scripted in the slice frame (origin at the slice centre,
+mid-thickness; axes parallel to the Niryo base frame) and turned into joint angles by the
+Niryo IK (``rotclone_sim.kinematics.niryo_one``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.constants import (
+    DEFAULT_SLICE_XY,
+    SHIPPED_DEMOS,
+    SLICE_CENTER_Z,
+    SLICE_THICKNESS,
+)
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.kinematics import niryo_one as niryo_kinematics
+from rotclone_sim.models.robots import NIRYO_ONE
+from rotclone_sim.motion.demonstration import Demonstration
+from rotclone_sim.transforms import make_transform, rot_y
+
+DEMO_RATE_HZ = 50.0
+"""Sample rate of the scripted recordings [Hz]."""
+DEFAULT_SLICE_CENTER = np.array([*DEFAULT_SLICE_XY["niryo_one"], SLICE_CENTER_Z])
+"""Slice centre of the shipped recordings, Niryo base frame [m].
+
+Chosen by a grid search (x, y in -0.35..0.35 in 25 mm steps, then 10 mm steps near the
+best; every IK branch of the first pose tracked through both takes; score = the smaller
+of the joint speed margin and the joint limit margin). Only slices to the arm's +y side
+(x in -0.225..0.05, y in 0.05..0.35) can be picked with the tines ending along -X at all,
+and the joint speed falls with the distance while joint_5 nears its lower limit. Here the
+tilt take peaks at 0.93 of joint_4's speed limit (in mid-tilt; every other joint <= 0.67),
+joint_5 stays 0.077 rad above its lower limit, and the vertical take stays below 0.26 of
+every speed limit. Start pose: base turned to +y, elbow up, wrist bent down (``DEMO_Q_SEED``).
+A 2.5 s tilt instead of 2.0 s would scale the speed peak to 0.74.
+"""
+DEMO_Q_SEED = np.array([1.9, -0.7, 0.37, -0.5, -1.45, 0.44])
+"""IK seed of the first pose at ``DEFAULT_SLICE_CENTER`` (elbow up, wrist bent down) [rad]."""
+
+START_X = -0.020
+"""Tip x in the slice frame throughout [m] (the tines end up centred under the slice)."""
+START_HEIGHT = 0.10
+"""Tip start height above the slice centre [m]."""
+APPROACH_HEIGHT = 0.020
+"""Tip height at the end of the approach [m]."""
+PIERCE_HEIGHT = -SLICE_THICKNESS / 2 + 0.0025
+"""Tip height at the end of the pierce: 2.5 mm above the board [m]."""
+LIFT_HEIGHT = 0.15
+"""Lift at the end [m]."""
+R_TINES_DOWN = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T
+"""Start tip orientation (columns x, y, z): tines straight down, face normal -X."""
+
+KINDS = ("tilt", "vertical")
+"""Scripted takes: the paper's pierce-tilt-lift, and a pierce-lift with tines vertical."""
+_DESCRIPTIONS = {
+    "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
+    "(+90 deg about world Y through the tip), lift 0.15 m.",
+    "vertical": "Scripted Niryo One fork pickup: approach, pierce, lift 0.15 m with the "
+    "tines vertical.",
+}
+
+
+def _min_jerk(s: np.ndarray) -> np.ndarray:
+    """Minimum-jerk (quintic) time law 10 s^3 - 15 s^4 + 6 s^5 on s in [0, 1]."""
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
+
+
+def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Segment ends of a take: times [s], tip heights [m], tilt angles [rad], each (K,)."""
+    top, near, low, lift = START_HEIGHT, APPROACH_HEIGHT, PIERCE_HEIGHT, LIFT_HEIGHT
+    flat = np.pi / 2
+    if kind == "tilt":
+        # hold, approach, pierce, tilt, lift, hold
+        durations = [0.5, 1.2, 1.0, 2.0, 1.5, 0.5]
+        heights = [top, top, near, low, low, low + lift, low + lift]
+        angles = [0.0, 0.0, 0.0, 0.0, flat, flat, flat]
+    elif kind == "vertical":
+        # hold, approach, pierce, hold, lift, hold
+        durations = [0.5, 1.2, 1.0, 0.5, 1.5, 0.5]
+        heights = [top, top, near, low, low, low + lift, low + lift]
+        angles = [0.0] * 7
+    else:
+        raise ConfigError(f"demo kind: unknown {kind!r}; use one of {list(KINDS)}")
+    return np.concatenate([[0.0], np.cumsum(durations)]), np.array(heights), np.array(angles)
+
+
+def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]:
+    """Fork tip motion of a scripted take, in the slice frame, sampled at ``DEMO_RATE_HZ``.
+
+    The tip stays at x = ``START_X``, y = 0; its height and the tilt angle phi follow
+    minimum-jerk segments. Orientation R = Ry(phi) @ ``R_TINES_DOWN`` (tilt about the
+    slice frame's Y axis through the tip: at phi = pi/2 the tines point -X, face up).
+
+    Args:
+        kind: 'tilt' or 'vertical'.
+
+    Returns:
+        t (T,) [s] and T_slice_tip (T, 4, 4).
+    """
+    times, heights, angles = _keyframes(kind)
+    t = np.arange(round(times[-1] * DEMO_RATE_HZ) + 1) / DEMO_RATE_HZ
+    seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+    s = _min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
+    z = heights[seg] + s * (heights[seg + 1] - heights[seg])
+    phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
+    p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)
+    return t, make_transform(rot_y(phi) @ R_TINES_DOWN, p)
+
+
+def record_scripted_demo(
+    kind: str = "tilt",
+    slice_center: np.ndarray = DEFAULT_SLICE_CENTER,
+    q_seed: np.ndarray = DEMO_Q_SEED,
+) -> Demonstration:
+    """Joint recording of a scripted take on the Niryo One (continuous tip IK).
+
+    Args:
+        kind: 'tilt' or 'vertical'.
+        slice_center: (3,) slice centre in the Niryo base frame [m].
+        q_seed: (6,) IK seed of the first pose [rad].
+
+    Raises:
+        DemoError: a pose is out of the arm's reach or joint limits.
+    """
+    t, T_slice_tip = scripted_tip_trajectory(kind)
+    slice_center = np.asarray(slice_center, dtype=float)
+    T_base_tip = make_transform(np.eye(3), slice_center) @ T_slice_tip
+    q = niryo_kinematics.solve_tip_ik(T_base_tip, q_seed)
+    return Demonstration(
+        t=t,
+        q=q,
+        robot=NIRYO_ONE.name,
+        slice_center=slice_center,
+        T_flange_mount=NIRYO_ONE.T_flange_mount,
+        kind=kind,
+        description=_DESCRIPTIONS[kind],
+    )
+
+
+def write_shipped_demos(out_dir: Path) -> list[Path]:
+    """Record both scripted takes and write them (CSV + sidecar) to ``out_dir``.
+
+    Returns:
+        The written paths: CSV and JSON of the tilt take, then of the vertical take.
+    """
+    paths: list[Path] = []
+    for kind in KINDS:
+        demo = record_scripted_demo(kind)
+        paths.extend(demo.to_csv(Path(out_dir) / SHIPPED_DEMOS[kind].name))
+    return paths

@@ -1,0 +1,7 @@
+"""The ``rotclone`` command line."""
+
+from __future__ import annotations
+
+from rotclone_sim.cli.main import build_parser, main
+
+__all__ = ["build_parser", "main"]

@@ -1,0 +1,430 @@
+"""The ``rotclone`` command line: each subcommand parses flags and calls the library."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.cli.reports import (
+    COMPARISON_COLUMNS,
+    caption,
+    comparison_doc,
+    format_comparison,
+    format_plan_table,
+)
+from rotclone_sim.constants import DEFAULT_DEMO, DEMOS_DIR, MESH_DIR
+from rotclone_sim.errors import RotcloneError
+from rotclone_sim.glbackend import ensure_gl_backend
+from rotclone_sim.kinematics import TRACKERS
+from rotclone_sim.models import PRESETS
+from rotclone_sim.planning import COSTS, PLANNERS, PlannerConfig, build_planner
+from rotclone_sim.sweep import BACKENDS
+
+COMPOSED_ROBOTS = ("ur5", "niryo_one")
+
+
+def _cmd_assets(args: argparse.Namespace) -> None:
+    from rotclone_sim.authoring.meshes import write_meshes
+
+    paths = write_meshes(MESH_DIR)
+    print(f"wrote {len(paths)} meshes to {MESH_DIR}")
+
+
+def _cmd_scenes(args: argparse.Namespace) -> None:
+    from rotclone_sim.models.fork import build_fork_mjcf
+    from rotclone_sim.models.scenes import build_scene, export_scene
+
+    print(export_scene(build_fork_mjcf(str(MESH_DIR))))
+    for robot in COMPOSED_ROBOTS:
+        print(export_scene(build_scene(robot)))
+
+
+def _cmd_record_demos(args: argparse.Namespace) -> None:
+    from rotclone_sim.authoring.demo_takes import write_shipped_demos
+
+    for path in write_shipped_demos(DEMOS_DIR):
+        print(path)
+
+
+def _cmd_stills(args: argparse.Namespace) -> None:
+    from rotclone_sim.show.stills import write_stills
+
+    for path in write_stills(Path(args.out), args.width, args.height):
+        print(path)
+
+
+def _cmd_plan(args: argparse.Namespace) -> None:
+    import json
+
+    planner = _planner_from_args(args)
+    plan = planner.plan((args.x, args.y))
+    print(format_plan_table(plan))
+    if args.out:
+        out = Path(args.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(plan.to_json(), indent=1))
+        print(f"wrote {out}")
+    if args.plot:
+        from rotclone_sim.show.plots import plot_plan, save
+
+        fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
+        print(f"wrote {save(fig, args.plot)}")
+
+
+def _add_planner_flags(p: argparse.ArgumentParser) -> None:
+    """Flags of every command that plans: planner, rotations, tracker, cost, demo."""
+    p.add_argument("--planner", default="grid", choices=sorted(PLANNERS), help="planner")
+    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+    p.add_argument("--tracker", default="closed-form", choices=sorted(TRACKERS))
+    p.add_argument("--cost", default="path_length", choices=sorted(COSTS), help="path cost")
+    p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
+
+
+def _add_plan_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--x", type=float, required=True, help="slice centre x [m]")
+    p.add_argument("--y", type=float, required=True, help="slice centre y [m]")
+    _add_planner_flags(p)
+    p.add_argument("--out", default=None, help="write the plan as JSON here")
+    p.add_argument("--plot", default=None, help="write a PNG of the tip paths here")
+
+
+def _cmd_sweep(args: argparse.Namespace) -> None:
+    import json
+
+    from rotclone_sim.show import plots
+    from rotclone_sim.sweep import SweepConfig, read_cells_csv, run_sweep, sweep_planner
+
+    config = SweepConfig(
+        xmin=args.xmin,
+        xmax=args.xmax,
+        ymin=args.ymin,
+        ymax=args.ymax,
+        step=args.step,
+        rotations=args.rotations,
+        tracker=args.tracker,
+        cost=args.cost,
+        demo=args.demo or str(DEFAULT_DEMO),
+    )
+    out = Path(args.out)
+    result = run_sweep(
+        config, out, workers=args.workers, backend=args.backend, progress=not args.no_progress
+    )
+    cells = result.cells
+    n_feasible = sum(c.feasible for c in cells)
+    if result.computed_cells:
+        print(
+            f"{len(cells)} cells, {n_feasible} feasible; computed {result.computed_cells} "
+            f"cells in {result.wall_s:.1f} s "
+            f"({result.computed_cells / result.wall_s:.1f} cells/s)"
+        )
+    else:
+        print(f"{len(cells)} cells, {n_feasible} feasible; all were done already (resumed)")
+    planner = sweep_planner(config)
+    label = "unrotated clone" if config.rotations == 1 else f"best of {config.rotations} rotations"
+    figures = [
+        (
+            plots.plot_cost_map(
+                cells, f"min joint path length, {label}", planner.waypoints.T_slice_tip
+            ),
+            "cost_map.png",
+        ),
+        (plots.plot_reason_map(cells, f"why infeasible, {label}"), "reasons.png"),
+    ]
+    if config.rotations > 1:
+        figures.append((plots.plot_rotation_map(cells, config.rotations), "rotation_map.png"))
+    lines = []
+    if args.baseline:
+        from rotclone_sim.sweep.summary import summarize
+
+        base = read_cells_csv(Path(args.baseline) / "cells.csv")
+        summary = summarize(base, cells, config.step)
+        lines += summary.lines()
+        figures.append((plots.plot_difference_map(base, cells), "difference_map.png"))
+        (out / "summary.json").write_text(json.dumps(summary.__dict__, indent=1))
+    if args.symmetry:
+        from rotclone_sim.sweep.summary import symmetry_rings
+
+        rings = symmetry_rings(planner)
+        lines += ["rotational symmetry (best cost over the polar angle):"]
+        lines += ["  " + ring.line() for ring in rings]
+        figures.append((plots.plot_symmetry(rings), "symmetry.png"))
+        with (out / "symmetry.csv").open("w") as f:
+            f.write("radius_m,angle_rad,best_cost\n")
+            for ring in rings:
+                for a, c in zip(ring.angles, ring.cost, strict=True):
+                    f.write(f"{ring.radius},{a:.12g},{'' if np.isnan(c) else f'{c:.12g}'}\n")
+    for fig, name in figures:
+        print(f"wrote {plots.save(fig, out / name)}")
+    if lines:
+        (out / "summary.txt").write_text("\n".join(lines) + "\n")
+        print("\n".join(lines))
+
+
+def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
+    for name, default in (("xmin", -1.0), ("xmax", 1.0), ("ymin", -1.0), ("ymax", 1.0)):
+        p.add_argument(f"--{name}", type=float, default=default, help=f"grid {name} [m]")
+    p.add_argument("--step", type=float, default=0.025, help="grid spacing [m]")
+    _add_planner_flags(p)
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--backend", default="process", choices=sorted(BACKENDS))
+    p.add_argument("--out", required=True, help="sweep folder (resumed if it exists)")
+    p.add_argument(
+        "--baseline",
+        default=None,
+        help="an unrotated sweep folder: adds the summary and difference map",
+    )
+    p.add_argument(
+        "--symmetry",
+        action="store_true",
+        help="measure the best cost around circles about the base",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _planner_from_args(args: argparse.Namespace):
+    config = PlannerConfig(rotations=args.rotations, tracker=args.tracker, cost=args.cost)
+    return build_planner(args.demo or DEFAULT_DEMO, config, args.planner)
+
+
+def _write_json(path: str | Path, doc: dict) -> None:
+    import json
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc, indent=1))
+    print(f"wrote {path}")
+
+
+def _cmd_pickup(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics.pickup import pickup
+
+    plan = _planner_from_args(args).plan((args.x, args.y))
+    film = _film(args)
+    try:
+        result = pickup(
+            plan, tomato=args.tomato, seed=args.seed, slice_error_m=args.slice_error, on_frame=film
+        )
+    finally:
+        if film is not None:
+            film.close()
+    best = plan.best
+    print(f"plan: rotation {np.degrees(best.rotation_rad):.1f} deg, cost {best.cost:.4f} rad")
+    print(
+        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; slice "
+        f"{100 * result.slice_height_m:.1f} cm above the board, "
+        f"{100 * result.slice_to_tip_m:.1f} cm from the tip; {result.captures} captures, "
+        f"{result.slips} slips, {result.tears} tears; real-time factor "
+        f"{result.real_time_factor:.2f}"
+    )
+    if film is not None:
+        _write_film(
+            film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result.success)
+        )
+    if args.out:
+        doc = result.to_json()
+        doc.update(
+            target_xy=list(plan.target_xy),
+            tomato=args.tomato,
+            seed=args.seed,
+            rotation_rad=best.rotation_rad,
+            cost=best.cost,
+        )
+        _write_json(args.out, doc)
+
+
+def _film(args: argparse.Namespace):
+    if not getattr(args, "video", None):
+        return None
+    from rotclone_sim.show.render import PickupFilm
+
+    return PickupFilm(width=args.width, height=args.height)
+
+
+def _write_film(film, path: str | Path, caption: str) -> None:
+    from rotclone_sim.show.render import with_caption, write_video
+
+    print(
+        f"wrote {write_video(Path(path), with_caption(film.frames, caption), fps=30)} "
+        f"({len(film.frames)} frames)"
+    )
+
+
+def _write_comparison(out: Path, doc: dict) -> None:
+    import csv
+
+    _write_json(out / "compare.json", doc)
+    with (out / "compare.csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, COMPARISON_COLUMNS, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(doc["rotations"])
+    print(f"wrote {out / 'compare.csv'}")
+
+
+def _cmd_compare(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics.rotation_comparison import compare_rotations
+
+    outcomes = compare_rotations(
+        _planner_from_args(args),
+        (args.x, args.y),
+        args.tomato,
+        seed=args.seed,
+        slice_error_m=args.slice_error,
+        workers=args.workers,
+    )
+    print(format_comparison(outcomes))
+    if args.out:
+        _write_comparison(Path(args.out), comparison_doc((args.x, args.y), args.tomato, outcomes))
+
+
+def _cmd_demo(args: argparse.Namespace) -> None:
+    """The main job: plan, compare the rotations in physics, film the best, print tables."""
+    import time
+
+    from rotclone_sim.physics.pickup import pickup
+    from rotclone_sim.physics.rotation_comparison import compare_rotations
+    from rotclone_sim.show.plots import plot_plan, save
+
+    t0 = time.perf_counter()
+    out = Path(args.out)
+    planner = _planner_from_args(args)
+    plan = planner.plan((args.x, args.y))
+    print(format_plan_table(plan))
+    _write_json(out / "plan.json", plan.to_json())
+    fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
+    print(f"wrote {save(fig, out / 'plan.png')}")
+    if plan.best is None:
+        return
+    outcomes = compare_rotations(planner, plan.target_xy, args.tomato, workers=args.workers)
+    print(format_comparison(outcomes))
+    _write_comparison(out, comparison_doc((args.x, args.y), args.tomato, outcomes))
+    film = _film(args)
+    try:
+        result = pickup(plan, tomato=args.tomato, on_frame=film)
+    finally:
+        film.close()
+    _write_film(
+        film,
+        out / "pickup.mp4",
+        caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result.success),
+    )
+    print(f"demo done in {time.perf_counter() - t0:.0f} s")
+
+
+def _cmd_regress(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics import regression as regress
+
+    indices = (
+        regress.subset_indices(args.subset) if args.subset else list(range(len(regress.LOCATIONS)))
+    )
+    rows = regress.run_set(indices, workers=args.workers)
+    if args.update_baseline:
+        print(f"wrote {regress.write_baseline(rows)}")
+    rates = regress.rates(rows, regress.load_baseline())
+    for r in rates:
+        print(r.line())
+    if args.out:
+        _write_json(
+            Path(args.out) / "regress.json",
+            {
+                "rows": [r.__dict__ for r in rows],
+                "rates": [dict(p.__dict__, rate=p.rate, regressed=p.regressed) for p in rates],
+            },
+        )
+    if any(r.regressed for r in rates):
+        print("regression: a success rate dropped below its baseline", file=sys.stderr)
+        raise SystemExit(1)
+
+
+def _add_physics_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
+    p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
+    _add_planner_flags(p)
+    p.add_argument("--tomato", default="firm", choices=sorted(PRESETS))
+    p.add_argument("--seed", type=int, default=None, help="seed of the slice position error")
+    p.add_argument(
+        "--slice-error",
+        type=float,
+        default=0.0,
+        help="distance of the real slice from the target [m]",
+    )
+    p.add_argument("--workers", type=int, default=2, help="processes for physics runs")
+    p.add_argument("--width", type=int, default=640, help="video view width [px]")
+    p.add_argument("--height", type=int, default=480, help="video view height [px]")
+
+
+def _add_stills_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="results/stills", help="output folder")
+    p.add_argument("--width", type=int, default=640, help="image width [px]")
+    p.add_argument("--height", type=int, default=480, help="image height [px]")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="rotclone", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    commands: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
+        "assets": (_cmd_assets, "write the procedural meshes to assets/meshes"),
+        "scenes": (_cmd_scenes, "export scenes/fork.xml and scenes/<robot>_tomato.xml"),
+        "record-demos": (_cmd_record_demos, "re-record the shipped Niryo One demonstrations"),
+        "stills": (_cmd_stills, "render a picture of each composed scene"),
+        "plan": (_cmd_plan, "plan the cloned pickup for one slice location"),
+        "sweep": (_cmd_sweep, "plan over a grid of slice locations; figures and summary"),
+        "pickup": (_cmd_pickup, "plan one location and run the pickup in physics"),
+        "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
+        "regress": (_cmd_regress, "success-rate regression set against the baseline"),
+        "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
+    }
+    for name, (func, help_text) in commands.items():
+        p = sub.add_parser(name, help=help_text)
+        p.set_defaults(func=func)
+        if name == "stills":
+            _add_stills_flags(p)
+        elif name == "plan":
+            _add_plan_flags(p)
+        elif name == "sweep":
+            _add_sweep_flags(p)
+        elif name in ("pickup", "compare", "demo"):
+            _add_physics_flags(p)
+            if name == "pickup":
+                p.add_argument("--video", default=None, help="write an MP4 here")
+                p.add_argument("--out", default=None, help="write the result JSON here")
+            elif name == "compare":
+                p.add_argument("--out", default=None, help="folder for compare.json/.csv")
+            else:
+                p.add_argument("--out", default="results/demo", help="output folder")
+                p.set_defaults(video=True)
+        elif name == "regress":
+            p.add_argument(
+                "--subset",
+                type=int,
+                default=None,
+                help="run only this many locations, spread over the set",
+            )
+            p.add_argument("--workers", type=int, default=2, help="processes")
+            p.add_argument(
+                "--update-baseline",
+                action="store_true",
+                help="write this run's rates as the new baseline first",
+            )
+            p.add_argument("--out", default=None, help="folder for regress.json")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; a user error prints one line and exits 2."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command in ("demo", "stills") or getattr(args, "video", None):
+            ensure_gl_backend()  # fail before any work when nothing can render
+        args.func(args)
+    except RotcloneError as exc:
+        print(f"rotclone {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

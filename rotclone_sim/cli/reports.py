@@ -1,0 +1,95 @@
+"""The text and documents the CLI prints and writes: plan tables, comparisons, captions."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+
+COMPARISON_COLUMNS = (
+    "rotation_rad",
+    "rotation_index",
+    "start_index",
+    "cost",
+    "success",
+    "slice_height_m",
+    "slice_to_tip_m",
+    "slips",
+    "tears",
+)
+"""Columns of ``compare.csv``."""
+
+
+def format_plan_table(plan) -> str:
+    """One line per rotation: angle, feasible starts, best cost, failure reasons."""
+    lines = [
+        f"slice at ({plan.target_xy[0]:.3f}, {plan.target_xy[1]:.3f}) m, {len(plan.t)} waypoints",
+        f"{'rot [deg]':>9} {'feasible':>8} {'best cost [rad]':>15}  failures",
+    ]
+    for s in plan.rotation_summaries():
+        group = [v for v in plan.candidates if v.rotation_index == s.rotation_index]
+        reasons = Counter(v.reason for v in group if not v.feasible)
+        cost = f"{s.cost:.4f}" if s.cost is not None else "-"
+        marker = " <- plan" if plan.best and plan.best.rotation_index == s.rotation_index else ""
+        text = ", ".join(f"{r} x{n}" for r, n in sorted(reasons.items()))
+        lines.append(
+            f"{np.degrees(s.rotation_rad):9.1f} {sum(v.feasible for v in group):>5}/"
+            f"{len(group):<2} {cost:>15}  {text}{marker}"
+        )
+    if plan.best is None:
+        lines.append("no feasible rotation: best is null")
+    else:
+        lines.append(
+            f"plan: rotation {np.degrees(plan.best.rotation_rad):.1f} deg, start "
+            f"branch {plan.best.start_index}, cost {plan.best.cost:.4f} rad"
+        )
+    return "\n".join(lines)
+
+
+def caption(rotation_rad: float, cost: float, tomato: str, success: bool) -> str:
+    """The video caption of a pickup: rotation, cost, preset, outcome."""
+    return (
+        f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} rad | {tomato} | "
+        f"pickup {'SUCCESS' if success else 'FAILED'}"
+    )
+
+
+def format_comparison(outcomes) -> str:
+    """One line per rotation run in physics: cost against outcome."""
+    lines = [
+        f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'pickup':>8} "
+        f"{'height [cm]':>11} {'to tip [cm]':>11}"
+    ]
+    for o in outcomes:
+        r = o.result
+        lines.append(
+            f"{np.degrees(o.rotation_rad):9.1f} {o.start_index:>5} {o.cost:10.4f} "
+            f"{'success' if r.success else 'failed':>8} "
+            f"{100 * r.slice_height_m:11.1f} {100 * r.slice_to_tip_m:11.1f}"
+        )
+    ok = sum(o.result.success for o in outcomes)
+    lines.append(f"{ok}/{len(outcomes)} feasible rotations picked the slice up")
+    return "\n".join(lines)
+
+
+def comparison_doc(target_xy: tuple[float, float], tomato: str, outcomes) -> dict:
+    """The JSON document of ``rotclone compare --out``: one entry per feasible rotation."""
+    return {
+        "target_xy": list(target_xy),
+        "tomato": tomato,
+        "rotations": [
+            {
+                "rotation_rad": o.rotation_rad,
+                "rotation_index": o.rotation_index,
+                "start_index": o.start_index,
+                "cost": o.cost,
+                "success": o.result.success,
+                "slice_height_m": o.result.slice_height_m,
+                "slice_to_tip_m": o.result.slice_to_tip_m,
+                "slips": o.result.slips,
+                "tears": o.result.tears,
+                "warnings": o.result.warnings,
+            }
+            for o in outcomes
+        ],
+    }

@@ -1,0 +1,57 @@
+"""Figures and paths that many modules share; importing this module loads no MuJoCo.
+
+Lengths in metres. The scene, fork and slice models build from these figures; plots,
+planners and the CLI read them here instead of importing the model builders.
+"""
+
+from __future__ import annotations
+
+from importlib.resources import files
+from pathlib import Path
+
+VERSION = "0.1.0"
+"""The package version (``rotclone_sim.__version__``), recorded in every manifest."""
+
+DATA_DIR = Path(str(files("rotclone_sim") / "data"))
+"""Package data: ``scenes/`` (MJCF), ``meshes/`` (STL), ``demos/`` (recordings),
+``baselines/`` (regression baseline). Written by ``make scenes``, ``make assets`` and
+``make record-demos``; read through importlib.resources, so a wheel install has them."""
+SCENES_DIR = DATA_DIR / "scenes"
+MESH_DIR = DATA_DIR / "meshes"
+DEMOS_DIR = DATA_DIR / "demos"
+BASELINES_DIR = DATA_DIR / "baselines"
+
+SHIPPED_DEMOS = {
+    "tilt": DEMOS_DIR / "niryo_tomato_pickup.csv",
+    "vertical": DEMOS_DIR / "niryo_tomato_vertical.csv",
+}
+"""Shipped recording of each scripted take (the sidecar is the same name with ``.json``):
+the paper's pierce-tilt-lift, and a pierce-lift with the tines vertical."""
+DEFAULT_DEMO = SHIPPED_DEMOS["tilt"]
+"""The recording every command plans from unless given ``--demo``."""
+
+TABLE_HALF_EXTENT = 1.2
+"""Half side of the square table top [m]: covers slice locations in [-1, 1] m."""
+TABLE_THICKNESS = 0.04
+"""Table top thickness [m]."""
+BOARD_SIZE = (0.20, 0.20, 0.012)
+"""Cutting board, full extents (x, y, z) [m]."""
+BOARD_TOP_Z = BOARD_SIZE[2]
+"""Height of the board's top face above the table [m]."""
+
+SLICE_DIAMETER = 0.066
+"""Slice diameter [m]: a medium tomato (facts.md: about 66 mm)."""
+SLICE_THICKNESS = 0.008
+"""Slice thickness [m]."""
+SLICE_CENTER_Z = BOARD_TOP_Z + SLICE_THICKNESS / 2
+"""Height of the slice centre (mid-thickness) resting on the board [m]."""
+DEFAULT_SLICE_XY = {"ur5": (0.45, 0.10), "niryo_one": (0.0, 0.33)}
+"""Slice location (x, y) [m] of the exported ``scenes/<robot>_tomato.xml`` files; the
+Niryo One's is that of its recordings."""
+
+TINE_LENGTH = 0.045
+"""Fork tine length, tine roots to tips [m] (facts.md: 35-45 mm)."""
+TINE_RADIUS = 0.0015
+"""Tine half-width: 3 mm wide tines [m]."""
+TINE_OFFSETS = (-0.0095, -0.00317, 0.00317, 0.0095)
+"""Tine centre lines across the fork's width [m]: 3 mm tines, 3.3 mm gaps, 22 mm head."""

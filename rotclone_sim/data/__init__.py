@@ -1,0 +1,1 @@
+"""Package data: scenes, meshes, demos, baselines (read through importlib.resources)."""

@@ -1,0 +1,25 @@
+"""Kinematics: the UR5 DH chain and closed-form IK, the Niryo One chain, the trackers."""
+
+from __future__ import annotations
+
+from rotclone_sim.kinematics.tracking import (
+    TRACKERS,
+    ClosedFormTracker,
+    MinkTracker,
+    Tracker,
+    TrackResult,
+)
+from rotclone_sim.kinematics.ur5_dh import forward
+from rotclone_sim.kinematics.ur5_ik import N_BRANCHES, ur5_ik, ur5_ik_all
+
+__all__ = [
+    "forward",
+    "N_BRANCHES",
+    "ur5_ik",
+    "ur5_ik_all",
+    "TRACKERS",
+    "ClosedFormTracker",
+    "MinkTracker",
+    "TrackResult",
+    "Tracker",
+]

@@ -1,0 +1,25 @@
+"""The MuJoCo models: the arms, the fork, the tomato slice and the composed scenes."""
+
+from __future__ import annotations
+
+from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
+from rotclone_sim.models.robots import NIRYO_ONE, ROBOTS, UR5, RobotSpec, get_robot
+from rotclone_sim.models.scenes import build_scene, compile_scene, export_scene
+from rotclone_sim.models.tomato import PRESETS, TomatoPreset, add_slice, get_preset
+
+__all__ = [
+    "NIRYO_ONE",
+    "ROBOTS",
+    "UR5",
+    "RobotSpec",
+    "get_robot",
+    "T_MOUNT_TIP",
+    "build_fork_mjcf",
+    "PRESETS",
+    "TomatoPreset",
+    "add_slice",
+    "get_preset",
+    "build_scene",
+    "compile_scene",
+    "export_scene",
+]

@@ -1,0 +1,229 @@
+"""Scene composition with dm_control.mjcf: arm + fork + table + cutting board + slice.
+
+World frame: the arm's base frame (z up), the table top at z = 0 with the arm mounted on
+it at the origin. The board (``BOARD_SIZE``) lies on the table under the slice, whose
+centre is at ``(x, y, SLICE_CENTER_Z)``. The fork is attached at the arm's ``flange`` site
+through ``RobotSpec.T_flange_mount``; its names get the prefix ``fork/``.
+
+Slice kinds: ``"flex"`` (the soft flexcomp of ``rotclone_sim.models.tomato``, for physics),
+``"rigid"`` (a cylinder geom ``slice_proxy`` of the same size on the board body, for fast
+planning contacts),
+``None`` (no slice).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Literal
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from rotclone_sim.constants import (
+    BOARD_SIZE,
+    BOARD_TOP_Z,
+    DEFAULT_SLICE_XY,
+    MESH_DIR,
+    SCENES_DIR,
+    SLICE_CENTER_Z,
+    SLICE_DIAMETER,
+    SLICE_THICKNESS,
+    TABLE_HALF_EXTENT,
+    TABLE_THICKNESS,
+)
+from rotclone_sim.errors import SceneError
+from rotclone_sim.models.fork import build_fork_mjcf
+from rotclone_sim.models.robots import RobotSpec, get_robot
+from rotclone_sim.models.tomato import PHYSICS_OPTIONS, add_slice, get_preset
+from rotclone_sim.transforms import make_transform, quat_wxyz
+
+SliceKind = Literal["flex", "rigid"] | None
+
+ENVIRONMENT_CONAFFINITY = 3
+"""Table and board accept contype bits 1 and 2: bit 2 is the tines' in the physics scene
+(``rotclone_sim.physics.skewer``), which pass through the slice but not through the board."""
+
+
+def _attach_fork(root: mjcf.RootElement, spec: RobotSpec) -> None:
+    """Attach the fork model at the flange site, through the mounting transform."""
+    flange = root.find("site", "flange")
+    if flange is None:
+        raise SceneError(f"{spec.mjcf_path}: no site named 'flange'; add it to the robot model")
+    T_body_flange = make_transform(_quat_to_mat(flange.quat), flange.pos)
+    T_body_mount = T_body_flange @ spec.T_flange_mount
+    mount = flange.parent.add(
+        "site",
+        name="fork_mount",
+        pos=T_body_mount[:3, 3],
+        quat=quat_wxyz(T_body_mount[:3, :3]),
+        group=5,
+    )
+    mount.attach(build_fork_mjcf(str(MESH_DIR)))
+
+
+def _quat_to_mat(quat) -> np.ndarray:
+    """(3, 3) rotation of an MJCF quat attribute (w x y z); identity when unset."""
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, np.asarray((1, 0, 0, 0) if quat is None else quat, float))
+    return R.reshape(3, 3)
+
+
+def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
+    root.asset.add(
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        width=512,
+        height=512,
+        rgb1=(0.25, 0.27, 0.30),
+        rgb2=(0.20, 0.22, 0.25),
+    )
+    root.asset.add("material", name="floor", texture="grid", texrepeat=(8, 8), reflectance=0.1)
+    root.asset.add("material", name="table", rgba=(0.55, 0.45, 0.35, 1))
+    root.asset.add("material", name="board", rgba=(0.35, 0.55, 0.85, 1))
+    world = root.worldbody
+    world.add("light", name="key", pos=(0.3, -0.6, 2.0), dir=(-0.1, 0.3, -1), castshadow=True)
+    world.add("light", name="fill", pos=(-1.0, 1.0, 1.5), dir=(0.5, -0.5, -1), diffuse=(0.3,) * 3)
+    world.add(
+        "geom",
+        name="floor",
+        type="plane",
+        size=(3, 3, 0.1),
+        pos=(0, 0, -0.75),
+        material="floor",
+        contype=0,
+        conaffinity=0,
+    )
+    world.add(
+        "geom",
+        name="table",
+        type="box",
+        material="table",
+        size=(TABLE_HALF_EXTENT, TABLE_HALF_EXTENT, TABLE_THICKNESS / 2),
+        pos=(0, 0, -TABLE_THICKNESS / 2),
+        conaffinity=ENVIRONMENT_CONAFFINITY,
+    )
+    leg = TABLE_HALF_EXTENT - 0.06
+    for i, (sx, sy) in enumerate([(1, 1), (1, -1), (-1, 1), (-1, -1)]):
+        world.add(
+            "geom",
+            name=f"table_leg_{i}",
+            type="box",
+            size=(0.03, 0.03, 0.355),
+            pos=(sx * leg, sy * leg, -0.395),
+            material="table",
+            contype=0,
+            conaffinity=0,
+        )
+    board = world.add("body", name="board", pos=(slice_xy[0], slice_xy[1], BOARD_TOP_Z / 2))
+    board.add(
+        "geom",
+        name="board",
+        type="box",
+        size=np.array(BOARD_SIZE) / 2,
+        material="board",
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=ENVIRONMENT_CONAFFINITY,
+    )
+
+
+def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
+    """Cameras: ``pickup`` (close, three-quarter view of the board), ``side`` (low, from
+    beyond the slice and to its right, looking back at the robot) and ``overview`` (robot
+    and slice)."""
+    x, y = slice_xy
+    heading = np.arctan2(y, x)
+    away = np.array([np.cos(heading), np.sin(heading)])  # from the base towards the slice
+    left = np.array([-away[1], away[0]])
+    center = np.array([x, y])
+    p = center + 0.45 * away + 0.35 * left
+    root.worldbody.add(
+        "camera", name="pickup", pos=(p[0], p[1], 0.40), mode="targetbody", target="board"
+    )
+    s = center + 0.55 * away - 0.45 * left
+    root.worldbody.add(
+        "camera", name="side", pos=(s[0], s[1], 0.12), mode="targetbody", target="board"
+    )
+    mid = root.worldbody.add("body", name="overview_target", pos=(x / 2, y / 2, 0.25))
+    o = center / 2 - 1.6 * left + 0.5 * away
+    root.worldbody.add(
+        "camera", name="overview", pos=(o[0], o[1], 0.9), mode="targetbody", target=mid.name
+    )
+
+
+def build_scene(
+    robot: str = "ur5",
+    slice_xy: tuple[float, float] | None = None,
+    slice_kind: SliceKind = "flex",
+    tomato: str = "firm",
+) -> mjcf.RootElement:
+    """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
+
+    Args:
+        robot: 'ur5' or 'niryo_one'.
+        slice_xy: slice centre on the table; ``DEFAULT_SLICE_XY[robot]`` when None.
+        slice_kind: 'flex', 'rigid' or None (see the module docstring).
+        tomato: preset name of ``rotclone_sim.models.tomato`` for a 'flex' slice.
+    Returns:
+        The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
+    """
+    spec = get_robot(robot)
+    x, y = DEFAULT_SLICE_XY[robot] if slice_xy is None else slice_xy
+    xy = (float(x), float(y))
+    if not all(np.isfinite(xy)) or max(abs(v) for v in xy) > TABLE_HALF_EXTENT - 0.1:
+        raise SceneError(
+            f"slice_xy: {xy} is off the table; use |x|, |y| <= {TABLE_HALF_EXTENT - 0.1} m"
+        )
+    root = mjcf.from_path(str(spec.mjcf_path))
+    root.model = f"{robot}_tomato"
+    root.visual.headlight.set_attributes(ambient=(0.3,) * 3, diffuse=(0.4,) * 3)
+    getattr(root.visual, "global").set_attributes(offwidth=1280, offheight=960)
+    _attach_fork(root, spec)
+    _add_table_and_board(root, xy)
+    _add_cameras(root, xy)
+    center = (xy[0], xy[1], SLICE_CENTER_Z)
+    if slice_kind == "rigid":
+        root.find("body", "board").add(
+            "geom",
+            name="slice_proxy",
+            type="cylinder",
+            pos=(0, 0, SLICE_CENTER_Z - BOARD_TOP_Z / 2),
+            size=(SLICE_DIAMETER / 2, SLICE_THICKNESS / 2),
+            rgba=(0.85, 0.2, 0.15, 1),
+        )
+    elif slice_kind == "flex":
+        root.option.set_attributes(**PHYSICS_OPTIONS)
+        add_slice(root, center, get_preset(tomato))
+    elif slice_kind is not None:
+        raise SceneError(f"slice_kind: {slice_kind!r}; use 'flex', 'rigid' or None")
+    return root
+
+
+def compile_scene(root: mjcf.RootElement) -> mujoco.MjModel:
+    """Compile an mjcf root into an MjModel (assets passed in memory)."""
+    return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+
+
+def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
+    """The MJCF text of ``root`` for a file in ``out_dir``, its meshes referenced in place
+    in ``assets/meshes`` (relative paths). Raises SceneError when a mesh of the model is not
+    among the files of ``make assets``."""
+    xml = root.to_xml_string(precision=17)
+    for filename, payload in root.get_assets().items():
+        stem = filename.split("-")[0]
+        matches = [p for p in MESH_DIR.rglob(f"{stem}.*") if p.read_bytes() == payload]
+        if not matches:
+            raise SceneError(f"{filename}: mesh not found in {MESH_DIR}; run `make assets`")
+        rel = Path(os.path.relpath(matches[0], out_dir)).as_posix()
+        xml = xml.replace(f'file="{filename}"', f'file="{rel}"')
+    return xml
+
+
+def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
+    """Write ``<out_dir>/<model>.xml`` (see ``scene_xml``)."""
+    path = Path(out_dir) / f"{root.model}.xml"
+    path.write_text(scene_xml(root, Path(out_dir)))
+    return path

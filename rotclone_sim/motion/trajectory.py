@@ -1,0 +1,143 @@
+"""Task-space trajectories of the fork tip relative to the slice, and their placements.
+
+The slice frame S has its origin at the slice centre (mid-thickness) and axes parallel to
+the robot base (z up). A ``TaskTrajectory`` holds tip poses ``T_slice_tip`` (T, 4, 4) with
+times ``t`` (T,) [s]; ``placed`` moves it to a slice on the UR5 table and turns it by theta
+about the vertical axis through the slice centre: ``T_world_tip = Trans(c) Rz(theta) T_S_tip``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.errors import DemoError
+from rotclone_sim.motion.csvio import read_numeric_csv
+from rotclone_sim.transforms import make_transform, rot_z, rotation_angle_between
+
+POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
+"""Columns of a task-space pose file: time [s], tip position in S [m], unit quaternion."""
+
+
+@dataclass(frozen=True)
+class TaskTrajectory:
+    """Fork-tip poses in the slice frame.
+
+    Attributes:
+        t: (T,) strictly increasing times [s].
+        T_slice_tip: (T, 4, 4) tip poses in the slice frame S.
+    """
+
+    t: np.ndarray
+    T_slice_tip: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @classmethod
+    def from_demo(cls, demo) -> TaskTrajectory:
+        """FK of a recording on its robot's composed scene (site ``fork/tip``).
+
+        Args:
+            demo: a ``Demonstration`` (t (T,), q (T, 6), robot, slice_center).
+        """
+        from rotclone_sim.models.scenes import build_scene, compile_scene
+
+        model = compile_scene(build_scene(demo.robot, slice_kind=None))
+        data = mujoco.MjData(model)
+        site = model.site("fork/tip").id
+        qadr = [model.jnt_qposadr[model.joint(n).id] for n in _joint_names(demo.robot)]
+        poses = np.empty((len(demo.t), 4, 4))
+        for k, q in enumerate(demo.q):
+            data.qpos[qadr] = q
+            mujoco.mj_kinematics(model, data)
+            poses[k] = make_transform(data.site_xmat[site].reshape(3, 3), data.site_xpos[site])
+        poses[:, :3, 3] -= np.asarray(demo.slice_center, dtype=float)
+        return cls(np.asarray(demo.t, dtype=float).copy(), poses)
+
+    def placed(self, slice_center: np.ndarray, theta: float = 0.0) -> np.ndarray:
+        """World tip poses (T, 4, 4) for a slice centred at ``slice_center`` (3,), turned by
+        ``theta`` [rad] about the vertical axis through it."""
+        return make_transform(rot_z(theta), np.asarray(slice_center, float)) @ self.T_slice_tip
+
+    def sparsified(self, max_step_m: float = 0.01, max_step_rad: float = math.radians(5)):
+        """The subsequence of waypoints in which consecutive kept poses differ by at most
+        ``max_step_m`` in tip position and ``max_step_rad`` in orientation, where the
+        recording allows (first and last always kept). Times are kept as recorded."""
+        P, R = self.T_slice_tip[:, :3, 3], self.T_slice_tip[:, :3, :3]
+
+        def apart(a: int, b: int) -> bool:
+            return bool(
+                np.linalg.norm(P[b] - P[a]) > max_step_m
+                or rotation_angle_between(R[a], R[b]) > max_step_rad
+            )
+
+        def same(a: int, b: int) -> bool:
+            return bool(np.abs(self.T_slice_tip[a] - self.T_slice_tip[b]).max() < 1e-12)
+
+        keep = [0]
+        for k in range(1, len(self.t) - 1):
+            if apart(keep[-1], k + 1) and not same(keep[-1], k):
+                keep.append(k)
+        keep.append(len(self.t) - 1)
+        idx = np.array(keep)
+        return TaskTrajectory(self.t[idx], self.T_slice_tip[idx])
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> TaskTrajectory:
+        """The task trajectory of a demo file: a joint recording (``t,joint_1..``, with its
+        JSON sidecar) through FK, or a pose file (``POSE_COLUMNS``) as it is.
+
+        Raises DemoError naming the file and the fix on bad content, a recording without
+        its sidecar included.
+        """
+        from rotclone_sim.motion.demonstration import Demonstration
+
+        path = Path(path)
+        if Demonstration.is_recording(path):
+            return cls.from_demo(Demonstration.from_csv(path))
+        return cls.from_pose_csv(path)
+
+    @classmethod
+    def from_pose_csv(cls, path: Path) -> TaskTrajectory:
+        """Read a pose file (columns ``POSE_COLUMNS``); raises DemoError on bad content."""
+        path = Path(path)
+        values = read_numeric_csv(path, POSE_COLUMNS)
+        t = values[:, 0]
+        quat = values[:, 4:8]
+        norms = np.linalg.norm(quat, axis=1)
+        bad = np.flatnonzero(np.abs(norms - 1.0) > 1e-6)
+        if bad.size:
+            raise DemoError(
+                f"{path}: row {bad[0] + 1}, field qw..qz: quaternion norm "
+                f"{norms[bad[0]]:.6g}; write unit quaternions (w, x, y, z)"
+            )
+        poses = np.empty((len(t), 4, 4))
+        for k in range(len(t)):
+            R = np.zeros(9)
+            mujoco.mju_quat2Mat(R, quat[k])
+            poses[k] = make_transform(R.reshape(3, 3), values[k, 1:4])
+        return cls(t, poses)
+
+    def to_pose_csv(self, path: Path) -> Path:
+        """Write the poses in the ``POSE_COLUMNS`` format (17 significant digits)."""
+        from rotclone_sim.transforms import quat_wxyz
+
+        path = Path(path)
+        with path.open("w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(POSE_COLUMNS)
+            for t, T in zip(self.t, self.T_slice_tip, strict=True):
+                writer.writerow([f"{v:.17g}" for v in (t, *T[:3, 3], *quat_wxyz(T[:3, :3]))])
+        return path
+
+
+def _joint_names(robot: str) -> tuple[str, ...]:
+    from rotclone_sim.models.robots import get_robot
+
+    return get_robot(robot).joint_names

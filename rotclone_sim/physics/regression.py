@@ -1,0 +1,184 @@
+"""Regression benchmark of pickup success rates, with Wilson intervals and a baseline.
+
+The fixed set: ``LOCATIONS`` (40 feasible slice locations on five circles about the base) x
+both presets; at each, the slice lies ``SLICE_ERROR_M`` from the planned target in a
+direction drawn from the location's seed. A preset regresses when the upper bound of its
+95 % Wilson interval falls below the baseline rate: a real drop, never noise.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.constants import BASELINES_DIR, DEFAULT_DEMO
+from rotclone_sim.errors import ConfigError
+
+RADII = (0.30, 0.40, 0.50, 0.60, 0.70)
+ANGLES_DEG = tuple(range(0, 360, 45))
+LOCATIONS: tuple[tuple[float, float], ...] = tuple(
+    (
+        round(r * math.cos(math.radians(a + 9 * i)), 6),
+        round(r * math.sin(math.radians(a + 9 * i)), 6),
+    )
+    for i, r in enumerate(RADII)
+    for a in ANGLES_DEG
+)
+"""40 slice locations [m]: 8 angles on each circle, each circle turned by 9 deg more."""
+PRESETS = ("firm", "ripe")
+SLICE_ERROR_M = 0.003
+BASELINE_PATH = BASELINES_DIR / "regress_baseline.json"
+Z_95 = 1.959963984540054
+
+
+def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, float]:
+    """95 % Wilson score interval of a binomial rate."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+@dataclass(frozen=True)
+class RegressionRow:
+    """One run of the set."""
+
+    index: int
+    x: float
+    y: float
+    tomato: str
+    success: bool
+    slice_height_m: float
+    rotation_rad: float | None
+    cost: float | None
+
+
+@functools.cache
+def _planner():
+    """The set's planner (shipped demo, 16 rotations), built once per process."""
+    from rotclone_sim.planning import PlannerConfig, build_planner
+
+    return build_planner(DEFAULT_DEMO, PlannerConfig(rotations=16))
+
+
+def run_case(args: tuple[int, str]) -> RegressionRow:
+    """Plan location ``index`` and run it on ``tomato`` (a worker task)."""
+    index, tomato = args
+    from rotclone_sim.physics.pickup import pickup
+
+    planner = _planner()
+    x, y = LOCATIONS[index]
+    plan = planner.plan((x, y))
+    if plan.best is None:
+        return RegressionRow(index, x, y, tomato, False, 0.0, None, None)
+    result = pickup(plan, tomato=tomato, seed=index, slice_error_m=SLICE_ERROR_M)
+    return RegressionRow(
+        index,
+        x,
+        y,
+        tomato,
+        result.success,
+        result.slice_height_m,
+        plan.best.rotation_rad,
+        plan.best.cost,
+    )
+
+
+def run_set(indices: list[int], workers: int = 2) -> list[RegressionRow]:
+    """Every (location, preset) of ``indices``, on a process pool; sorted."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    tasks = [(i, t) for i in indices for t in PRESETS]
+    if workers <= 1:
+        rows = [run_case(task) for task in tasks]
+    else:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
+            rows = list(ex.map(run_case, tasks))
+    return sorted(rows, key=lambda r: (r.tomato, r.index))
+
+
+@dataclass(frozen=True)
+class PresetRate:
+    """Success rate of one preset with its interval and the verdict against the baseline."""
+
+    tomato: str
+    successes: int
+    n: int
+    low: float
+    high: float
+    baseline: float | None
+
+    @property
+    def rate(self) -> float:
+        return self.successes / self.n if self.n else float("nan")
+
+    @property
+    def regressed(self) -> bool:
+        return self.baseline is not None and self.high < self.baseline
+
+    def line(self) -> str:
+        base = "no baseline" if self.baseline is None else f"baseline {self.baseline:.3f}"
+        verdict = "REGRESSED" if self.regressed else "ok"
+        return (
+            f"{self.tomato:5s}: {self.successes}/{self.n} = {self.rate:.3f}, 95 % Wilson "
+            f"[{self.low:.3f}, {self.high:.3f}], {base}: {verdict}"
+        )
+
+
+def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
+    """Baseline success rate per preset."""
+    try:
+        doc = json.loads(Path(path).read_text())
+        return {t: float(doc["rates"][t]) for t in PRESETS}
+    except FileNotFoundError:
+        raise ConfigError(
+            f"{path}: no baseline; run `rotclone regress --update-baseline`"
+        ) from None
+    except (KeyError, TypeError, ValueError, json.JSONDecodeError) as exc:
+        raise ConfigError(
+            f"{path}: field rates.<preset> unreadable ({exc}); write "
+            '{"rates": {"firm": r, "ripe": r}}'
+        ) from None
+
+
+def rates(rows: list[RegressionRow], baseline: dict[str, float] | None) -> list[PresetRate]:
+    out = []
+    for tomato in PRESETS:
+        group = [r for r in rows if r.tomato == tomato]
+        k = sum(r.success for r in group)
+        low, high = wilson_interval(k, len(group))
+        out.append(
+            PresetRate(
+                tomato, k, len(group), low, high, None if baseline is None else baseline[tomato]
+            )
+        )
+    return out
+
+
+def write_baseline(rows: list[RegressionRow], path: Path = BASELINE_PATH) -> Path:
+    doc = {
+        "set": {
+            "locations": len({r.index for r in rows}),
+            "presets": list(PRESETS),
+            "slice_error_m": SLICE_ERROR_M,
+        },
+        "rates": {p.tomato: p.rate for p in rates(rows, None)},
+    }
+    Path(path).write_text(json.dumps(doc, indent=1) + "\n")
+    return Path(path)
+
+
+def subset_indices(count: int) -> list[int]:
+    """``count`` locations spread over the set (for CI)."""
+    if not 1 <= count <= len(LOCATIONS):
+        raise ConfigError(f"subset: {count}; give 1..{len(LOCATIONS)} locations")
+    return sorted({int(i) for i in np.linspace(0, len(LOCATIONS) - 1, count).round()})

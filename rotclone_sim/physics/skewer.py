@@ -1,0 +1,369 @@
+"""The skewer: how fork tines pierce, hold and lose the flex tomato slice.
+
+MuJoCo cannot pierce a flex (a thin tine only sinks into it), so piercing is modelled:
+
+- The tines do not collide with the slice (``TINE_CONTYPE`` / ``TINE_CONAFFINITY``); the
+  rest of the fork keeps its contacts with the slice's vertices.
+- A *carrier* body rides on the tines: a child of the fork body at the tip frame with one
+  slide joint along the tines and dry friction ``frictionloss = preset.hold_limit``.
+- Every node body of the slice has a ``connect`` equality to the carrier, declared inactive.
+  Each trilinear node stands for the material around it: half a cell across the slice, the
+  whole thickness through it. When a tine point inside the slice (inside its outline,
+  between its faces) lies in a node's material and the tine is not moving across it faster
+  than ``CUT_SPEED``, the node is captured: the connect's anchor is rewritten to the node's
+  current place on the carrier and the connect is switched on (``data.eq_active``), so
+  nothing snaps.
+- Captured material moves with the fork across the tines, and along them only when the
+  total axial load beats the friction: MuJoCo's own friction solve lets the carrier slide.
+  The axial loads of single nodes during a tilt are large opposite couples; the carrier sees
+  only their sum, which is what decides whether a slice slides.
+- A node whose material has slid past the tine tips is released (``slip``): a slice on
+  vertical tines whose weight beats the friction slides off. A node loaded across the tines
+  beyond ``preset.tear_limit`` is released (``tear``).
+- A tine sweeping sideways through the slice (the tilt) cuts it: material dragged along is
+  torn off, and the material the tines come to rest in is captured, so a slice on horizontal
+  tines rests on rows of nodes along them.
+
+Released nodes are free again and are captured anew only where a tine rests in them.
+Nothing is moved by hand and nothing is welded: the slice can be missed, slide off or tear
+loose. ``Skewer`` rewrites ``model.eq_data`` of the capture connects: one Skewer a model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS
+from rotclone_sim.errors import SceneError
+from rotclone_sim.models.fork import T_MOUNT_TIP
+from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, node_grid_shape
+from rotclone_sim.transforms import quat_wxyz
+
+CARRIER_NAME = "skewer_carrier"
+"""Name of the carrier body inside the fork model (``fork/skewer_carrier`` once attached)."""
+CARRIER_MASS = 1.0e-3
+"""Carrier mass [kg], gravity-compensated; small against the slice (25 g)."""
+TINE_CONTYPE = 2
+"""contype of the tines: bit 2 only, so the slice (bit 1) passes through them."""
+TINE_CONAFFINITY = 2
+"""conaffinity of the tines. A board or table that the tines should touch needs bit 2 in its
+conaffinity (for example 3)."""
+CAPTURE_SOLREF = (0.004, 1.0)
+"""Capture connects: time constant 2 timesteps, critically damped. On the node's small
+effective mass softer settings act like weak springs (anchors drift mm in a tilt)."""
+CAPTURE_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+"""Capture connects: stiff impedance."""
+CARRIER_ARMATURE = 0.02
+"""Armature of the carrier slide [kg] (inertia without weight). MuJoCo softens the friction
+constraint by the carrier's own inverse mass: with 1 g alone the friction acted as a viscous
+drag (0.05 N at 5 cm/s, measured) and a firm slice crept off; with 20 g it sticks (0.2 mm/s
+at half the hold limit)."""
+FRICTION_SOLREF = (0.004, 1.0)
+"""Carrier friction: stiff, so the captured material sticks below the hold limit."""
+FRICTION_SOLIMP = (0.99, 0.999, 0.001, 0.5, 2.0)
+"""Carrier friction impedance."""
+SAMPLE_SPACING = 0.002
+"""Spacing of the points along each tine tested against the slice [m] (cells are 13 mm
+across and 8 mm thick)."""
+CUT_SPEED = 0.005
+"""A tine moving across the tissue faster than this [m/s] cuts through it instead of
+engaging it: material is captured only where a tine rests in it or moves along itself."""
+
+EventKind = Literal["capture", "slip", "tear"]
+
+
+@dataclass(frozen=True)
+class SkewerEvent:
+    """One change of the skewer.
+
+    Attributes:
+        time: simulation time [s].
+        kind: ``capture`` (node attached), ``slip`` (its cell slid past the tine tips) or
+            ``tear`` (force across the tine above the tear limit).
+        node: index of the node in the slice grid, (i, j, k).
+        tine: tine whose point captured the node (0..3).
+        force: force across the tine at release [N]; 0 for a capture.
+    """
+
+    time: float
+    kind: EventKind
+    node: tuple[int, int, int]
+    tine: int
+    force: float
+
+
+def _prefix(fork_body: str) -> str:
+    """Namespace prefix of an attached fork body name (``fork/fork`` -> ``fork/``)."""
+    return fork_body.rsplit("/", 1)[0] + "/" if "/" in fork_body else ""
+
+
+def _node_names(slice_name: str) -> list[tuple[tuple[int, int, int], str]]:
+    """Grid index and body name of every trilinear node of the slice."""
+    nx, ny, nz = node_grid_shape()
+    return [
+        ((i, j, k), f"{slice_name}_{i}_{j}_{k}")
+        for i in range(nx)
+        for j in range(ny)
+        for k in range(nz)
+    ]
+
+
+def add_skewer_constraints(
+    root, preset: TomatoPreset, fork_body: str = "fork/fork", slice_name: str = "slice"
+) -> None:
+    """Add the carrier, the inactive capture connects and the tine collision bits.
+
+    Call after the fork is attached and the slice added (``tomato.add_slice``).
+
+    Args:
+        root: dm_control ``mjcf.RootElement`` holding the fork body and the slice.
+        preset: gives the carrier friction (``hold_limit``).
+        fork_body: full name of the fork body (``fork/fork`` when attached as ``fork``).
+        slice_name: name of the slice flexcomp.
+    """
+    fork = root.find("body", fork_body)
+    if fork is None:
+        raise SceneError(
+            f"add_skewer_constraints: no body {fork_body!r} in the model; pass "
+            "fork_body as the attached fork's full body name, e.g. 'fork/fork'"
+        )
+    prefix = _prefix(fork_body)
+    for i in range(len(TINE_OFFSETS)):
+        tine = root.find("geom", f"{prefix}tine_{i}")
+        if tine is None:
+            raise SceneError(
+                f"add_skewer_constraints: no geom {prefix}tine_{i}; the fork "
+                "must come from rotclone_sim.models.fork.build_fork_mjcf"
+            )
+        tine.contype = TINE_CONTYPE
+        tine.conaffinity = TINE_CONAFFINITY
+    if root.find("flexcomp", slice_name) is None:
+        raise SceneError(
+            f"add_skewer_constraints: no flexcomp {slice_name!r}; call "
+            "tomato.add_slice before adding the skewer"
+        )
+    carrier = fork.add(
+        "body",
+        name=CARRIER_NAME,
+        pos=T_MOUNT_TIP[:3, 3],
+        quat=quat_wxyz(T_MOUNT_TIP[:3, :3]),
+        gravcomp=1,
+    )
+    carrier.add("inertial", pos=(0, 0, 0), mass=CARRIER_MASS, diaginertia=(1e-8, 1e-8, 1e-8))
+    carrier.add(
+        "joint",
+        name=f"{CARRIER_NAME}_slide",
+        type="slide",
+        axis=(0, 0, 1),
+        frictionloss=preset.hold_limit,
+        armature=CARRIER_ARMATURE,
+        solreffriction=FRICTION_SOLREF,
+        solimpfriction=FRICTION_SOLIMP,
+    )
+    for (i, j, k), body in _node_names(slice_name):
+        root.equality.add(
+            "connect",
+            name=f"skewer_{slice_name}_{i}_{j}_{k}",
+            body1=body,
+            body2=carrier,
+            anchor=(0, 0, 0),
+            active="false",
+            solref=CAPTURE_SOLREF,
+            solimp=CAPTURE_SOLIMP,
+        )
+
+
+class Skewer:
+    """Run-time state of the skewer: captures, slips and tears, one update a physics step.
+
+    Args:
+        model: compiled model built with ``add_skewer_constraints``.
+        data: its data; the capture connects must be inactive (a fresh MjData).
+        preset: the slice material (tear limit, outline).
+        fork_body: full name of the fork body.
+        slice_name: name of the slice flexcomp.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        preset: TomatoPreset,
+        fork_body: str = "fork/fork",
+        slice_name: str = "slice",
+    ) -> None:
+        self.preset = preset
+        self._fork = self._id(model, mujoco.mjtObj.mjOBJ_BODY, fork_body)
+        self._carrier = self._id(model, mujoco.mjtObj.mjOBJ_BODY, _prefix(fork_body) + CARRIER_NAME)
+        names = _node_names(slice_name)
+        self._grid = [ijk for ijk, _ in names]
+        self._nodes = np.array([self._id(model, mujoco.mjtObj.mjOBJ_BODY, b) for _, b in names])
+        self._eqs = np.array(
+            [
+                self._id(model, mujoco.mjtObj.mjOBJ_EQUALITY, f"skewer_{slice_name}_{i}_{j}_{k}")
+                for (i, j, k), _ in names
+            ]
+        )
+        rest = model.body_pos[self._nodes]
+        cell = (rest.max(axis=0) - rest.min(axis=0)) / np.array(SLICE_CELLS)
+        # A node's material: half a cell around it across the slice, the whole thickness
+        # through it (the slice is one cell thick), so a tine engages both faces together.
+        self._reach = np.array([cell[0] / 2, cell[1] / 2, np.ptp(rest[:, 2])])
+        n = int(round(TINE_LENGTH / SAMPLE_SPACING)) + 1
+        z = np.linspace(-TINE_LENGTH, 0.0, n)
+        self._samples_tip = np.array([(x, 0.0, zz) for x in TINE_OFFSETS for zz in z])
+        self._sample_span = float(
+            np.linalg.norm(self._samples_tip - self._samples_tip[0], axis=1).max()
+        )
+        self._sample_tine = np.repeat(np.arange(len(TINE_OFFSETS)), n)
+        self._node_dofs = model.body_dofadr[self._nodes][:, None] + np.arange(3)
+        if np.any(model.body_dofnum[self._nodes] != 3) or not np.allclose(
+            model.jnt_axis[model.dof_jntid[self._node_dofs]], np.eye(3)
+        ):
+            raise SceneError(
+                "Skewer: slice nodes must have x, y, z slide joints in the world "
+                "frame; add the slice with tomato.add_slice (no rotation)"
+            )
+        self._eq_row = np.full(model.neq, -1)
+        self._eq_row[self._eqs] = np.arange(len(self._eqs))
+        self.reset(data)
+
+    @staticmethod
+    def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
+        """Id of a named model element; SceneError when the model lacks it."""
+        i = mujoco.mj_name2id(model, kind, name)
+        if i < 0:
+            raise SceneError(
+                f"Skewer: the model has no {kind.name[6:].lower()} {name!r}; "
+                "build it with skewer.add_skewer_constraints"
+            )
+        return i
+
+    def reset(self, data: mujoco.MjData) -> None:
+        """Forget every capture and switch the capture connects off."""
+        data.eq_active[self._eqs] = 0
+        self.events: list[SkewerEvent] = []
+        self._held = np.zeros(len(self._nodes), dtype=bool)
+        self._tine = np.full(len(self._nodes), -1)
+
+    @property
+    def captured_count(self) -> int:
+        """Number of slice nodes held by the tines now."""
+        return int(np.count_nonzero(self._held))
+
+    @property
+    def captured_nodes(self) -> list[tuple[int, int, int]]:
+        """Grid indices of the nodes held now."""
+        return [self._grid[n] for n in np.flatnonzero(self._held)]
+
+    def _tip_frame(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """World position (3,) and rotation (3, 3) of the fork tip frame."""
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        return data.xpos[self._fork] + R_fork @ T_MOUNT_TIP[:3, 3], R_fork @ T_MOUNT_TIP[:3, :3]
+
+    def _node_forces(self, data: mujoco.MjData) -> np.ndarray:
+        """(n_nodes, 3) world force of each active capture connect on its node [N]."""
+        forces = np.zeros((len(self._nodes), 3))
+        # Equality rows come first (data.ne of them); a connect has three consecutive rows,
+        # the x, y, z of its force on body1 in the world frame.
+        node = self._eq_row[data.efc_id[: data.ne]]
+        rows = np.flatnonzero(node >= 0)
+        if rows.size:
+            forces[node[rows[::3]]] = data.efc_force[rows].reshape(-1, 3)
+        return forces
+
+    def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
+        """Release overloaded or slid-off nodes, capture newly pierced ones.
+
+        Call once after every ``mj_step``. Returns the events of this step (also appended
+        to ``events``).
+        """
+        new: list[SkewerEvent] = []
+        tip, R_tip = self._tip_frame(data)
+        points = tip + self._samples_tip @ R_tip.T
+        nodes = data.xpos[self._nodes]
+        axis = R_tip[:, 2]
+        held = np.flatnonzero(self._held)
+        if held.size:
+            f = self._node_forces(data)[held]
+            across = np.linalg.norm(f - np.outer(f @ axis, axis), axis=1)
+            # Past the tips by more than its material reaches along the tines: no tine
+            # point lies in the node's material any more.
+            past_tip = (nodes[held] - tip) @ axis > np.abs(axis) @ self._reach
+            tear = across > self.preset.tear_limit
+            for i in np.flatnonzero(tear | past_tip):
+                n = held[i]
+                kind: EventKind = "tear" if tear[i] else "slip"
+                data.eq_active[self._eqs[n]] = 0
+                self._held[n] = False
+                new.append(
+                    SkewerEvent(
+                        data.time, kind, self._grid[n], int(self._tine[n]), float(across[i])
+                    )
+                )
+        new.extend(self._capture(model, data, points, nodes, axis))
+        self.events.extend(new)
+        return new
+
+    def _in_cell(self, points: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """(n_points, n_nodes) whether each point lies in each node's material."""
+        return np.all(np.abs(points[:, None, :] - nodes[None, :, :]) <= self._reach, axis=2)
+
+    def _capture(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        points: np.ndarray,
+        nodes: np.ndarray,
+        axis: np.ndarray,
+    ) -> list[SkewerEvent]:
+        """Capture the free nodes whose material holds a tine point resting in the slice."""
+        centre = nodes.mean(axis=0)
+        # Cheap exit: no tine point (all within _sample_span of the first) can be inside
+        # the slice (within its radius and half thickness of the centre).
+        reach = np.hypot(self.preset.diameter / 2, self.preset.thickness / 2) + self._sample_span
+        if np.linalg.norm(points[0] - centre) > reach:
+            return []
+        rel = points - centre
+        inside = (np.hypot(rel[:, 0], rel[:, 1]) < self.preset.diameter / 2) & (
+            np.abs(rel[:, 2]) < self.preset.thickness / 2
+        )
+        free = np.flatnonzero(~self._held)
+        if not inside.any() or not free.size:
+            return []
+        points, tines = points[inside], self._sample_tine[inside]
+        in_cell = self._in_cell(points, nodes[free])
+        hit = np.flatnonzero(in_cell.any(axis=0))
+        if not hit.size:
+            return []
+        # A tine moving across the tissue cuts through it: keep the nodes it rests in.
+        sample = np.argmax(in_cell[:, hit], axis=0)
+        v_fork = np.zeros(6)
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, self._fork, v_fork, 0)
+        v_rel = (
+            v_fork[3:]
+            + np.cross(v_fork[:3], points[sample] - data.xpos[self._fork])
+            - data.qvel[self._node_dofs[free[hit]]]
+        )
+        v_across = np.linalg.norm(v_rel - np.outer(v_rel @ axis, axis), axis=1)
+        slow = v_across <= CUT_SPEED
+        if not slow.any():
+            return []
+        mujoco.mj_kinematics(model, data)  # anchors from the current qpos, not the last step
+        p_c = data.xpos[self._carrier]
+        R_c = data.xmat[self._carrier].reshape(3, 3)
+        events = []
+        for col, smp in zip(hit[slow], sample[slow], strict=True):
+            n = free[col]
+            eq = self._eqs[n]
+            model.eq_data[eq, 0:3] = 0.0
+            model.eq_data[eq, 3:6] = R_c.T @ (data.xpos[self._nodes[n]] - p_c)
+            data.eq_active[eq] = 1
+            self._held[n] = True
+            self._tine[n] = int(tines[smp])
+            events.append(SkewerEvent(data.time, "capture", self._grid[n], int(self._tine[n]), 0.0))
+        return events

@@ -1,0 +1,311 @@
+"""The rotated-trajectory planner (the paper's Section 3).
+
+For a slice at ``target_xy`` the task trajectory is turned by theta_k = 2 pi k / N about the
+vertical axis through the slice centre. Each rotation's first pose gives up to 8
+closed-form start configurations (IK branches); each start is tracked through every
+waypoint and checked in this order: reach (every waypoint, no jump), joint limits, joint
+speed under the demo timing, contacts. The cost of a path is ``config.cost`` (default:
+joint path length [rad]); the plan is the cheapest feasible candidate.
+
+2 pi variants: on +-2 pi joints each branch has 2 pi-equivalent starts. They give the same
+path shifted by 2 pi k per joint, with the same cost and contacts, so each branch is
+tracked once and the variant kept is the one whose whole path fits the joint limits (the
+one with the smallest |q0| when several do).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import partial
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.constants import SLICE_CENTER_Z
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.kinematics.tracking import TRACKERS, ClosedFormTracker, MinkTracker, Tracker
+from rotclone_sim.kinematics.ur5_ik import N_BRANCHES, ur5_ik
+from rotclone_sim.models.robots import UR5
+from rotclone_sim.motion.trajectory import TaskTrajectory
+from rotclone_sim.planning.collision import CollisionChecker
+from rotclone_sim.planning.costs import CostContext, get_cost
+from rotclone_sim.planning.plan import Plan, RotationSummary, Verdict, cost_key, summarize_rotations
+from rotclone_sim.transforms import invert
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Planner settings.
+
+    Attributes:
+        rotations: N, the number of rotations theta_k = 2 pi k / N (1: the unrotated clone).
+        tracker: a name of ``rotclone_sim.kinematics.TRACKERS``: 'closed-form' (fast) or
+            'mink' (differential IK).
+        cost: a name registered in ``rotclone_sim.planning.costs.COSTS``.
+        max_step_m: largest tip move between planning waypoints [m].
+        max_step_deg: largest tip turn between planning waypoints [deg].
+    """
+
+    rotations: int = 16
+    tracker: str = "closed-form"
+    cost: str = "path_length"
+    max_step_m: float = 0.01
+    max_step_deg: float = 5.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.rotations, int) or self.rotations < 1:
+            raise ConfigError(f"rotations: {self.rotations!r}; give an integer N >= 1")
+        if self.tracker not in TRACKERS:
+            raise ConfigError(f"tracker: {self.tracker!r}; use one of {sorted(TRACKERS)}")
+        get_cost(self.cost)
+        for name in ("max_step_m", "max_step_deg"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"{name}: {value!r}; give a positive number")
+
+
+class Planner:
+    """Plans the cloned trajectory for slices on the UR5 table.
+
+    Args:
+        trajectory: the task trajectory (slice frame); sparsified to planning waypoints.
+        config: planner settings.
+    """
+
+    def __init__(self, trajectory: TaskTrajectory, config: PlannerConfig = PlannerConfig()):
+        self.config = config
+        self.spec = UR5
+        self.trajectory = trajectory
+        self.waypoints = trajectory.sparsified(config.max_step_m, math.radians(config.max_step_deg))
+        self.checker = CollisionChecker(self.spec.name)
+        model = self.checker.model
+        self._qadr = np.array([model.jnt_qposadr[model.joint(n).id] for n in self.spec.joint_names])
+        self.cost_context = CostContext(
+            model, self._qadr, self.spec.max_velocity, model.actuator_forcerange[:, 1].copy()
+        )
+        self.cost_fn = get_cost(config.cost)
+        self.tracker: Tracker = (
+            ClosedFormTracker(self.spec)
+            if config.tracker == "closed-form"
+            else MinkTracker(model, self.spec)
+        )
+        self.T_tip_flange = invert(self.spec.T_flange_tip)
+        self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
+
+    def world_tip_poses(self, target_xy: tuple[float, float]) -> np.ndarray:
+        """(N, T, 4, 4) tip poses of every rotation for a slice at target_xy."""
+        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        return np.stack([self.waypoints.placed(center, th) for th in self.thetas])
+
+    def plan(self, target_xy: tuple[float, float]) -> Plan:
+        """Every candidate fully checked; the cheapest feasible one is the plan."""
+        verdicts = self.evaluate(target_xy, exhaustive=True)
+        feasible = [v for v in verdicts if v.feasible]
+        best = min(
+            feasible,
+            key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index),
+            default=None,
+        )
+        xy = (float(target_xy[0]), float(target_xy[1]))
+        if best is None:
+            return Plan(xy, self.waypoints.t, tuple(verdicts), None, None)
+        path_t, path_q = self.dense_path(xy, best)
+        assert best.q is not None
+        return Plan(
+            xy, self.waypoints.t, tuple(verdicts), best, self.tip_positions(best.q), path_t, path_q
+        )
+
+    def best_per_rotation(self, target_xy: tuple[float, float]) -> list[RotationSummary]:
+        """Per rotation, the cheapest feasible candidate, checking candidates cheapest first
+        and stopping at the first feasible one (same results as ``plan``)."""
+        return summarize_rotations(self.evaluate(target_xy, exhaustive=False))
+
+    def dense_path(
+        self, target_xy: tuple[float, float], verdict: Verdict
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The candidate's joint path at every sample of the task trajectory (not only the
+        planning waypoints): closed-form tracking from the candidate's start, so it passes
+        through the planned configurations. Returns t (T,) [s], q (T, 6) [rad].
+
+        Raises ConfigError if the path cannot be followed between two planning waypoints.
+        """
+        if verdict.q is None:
+            raise ConfigError(f"plan: candidate {verdict} has no tracked path to execute")
+        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        W = self.trajectory.placed(center, verdict.rotation_rad)[None]
+        result = ClosedFormTracker(self.spec).track(W, verdict.q[0][None, None])
+        if result.failed_at[0, 0] >= 0:
+            raise ConfigError(
+                f"plan: the path of rotation {verdict.rotation_rad:.4f} rad is "
+                f"lost at sample {result.failed_at[0, 0]} between waypoints; "
+                "plan with smaller max_step_m / max_step_deg"
+            )
+        return self.trajectory.t, result.q[0, 0]
+
+    def tip_positions(self, q: np.ndarray) -> np.ndarray:
+        """(T, 3) world positions of site ``fork/tip`` along a path q (T, 6) (MuJoCo FK)."""
+        model, data = self.checker.model, self.checker.data
+        site = model.site("fork/tip").id
+        out = np.empty((len(q), 3))
+        for k, config in enumerate(q):
+            data.qpos[self._qadr] = config
+            mujoco.mj_kinematics(model, data)
+            out[k] = data.site_xpos[site]
+        return out
+
+    def evaluate(self, target_xy: tuple[float, float], exhaustive: bool) -> list[Verdict]:
+        """Verdicts of all rotation x branch candidates.
+
+        With ``exhaustive=False`` the contact check of a rotation stops at its first
+        feasible candidate in cost order; the cheaper ones were all checked and failed, so
+        the rotation summaries equal the exhaustive ones. Unchecked candidates are omitted.
+        """
+        xy = (float(target_xy[0]), float(target_xy[1]))
+        if not all(math.isfinite(v) for v in xy):
+            raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
+        self.checker.set_slice_xy(xy)
+        W = self.world_tip_poses(xy)  # (N, T, 4, 4)
+        starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
+        reachable = ~np.isnan(starts).all(-1).all(-1)
+        q, failed_at, failure = self._track(W, starts, reachable)
+        self._classify_lost_waypoints(W, failed_at, failure)
+        pre = self._pre_contact_verdicts(q, failed_at, failure, reachable)
+        verdicts = []
+        for k in range(len(self.thetas)):
+            pending = [v for v in pre[k] if v.reason == "pending"]
+            verdicts += [v for v in pre[k] if v.reason != "pending"]
+            pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
+            for v in pending:
+                final = self._contact_verdict(v)
+                verdicts.append(final)
+                if final.feasible and not exhaustive:
+                    break
+        verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
+        return verdicts
+
+    def _track(self, W, starts, reachable):
+        """Track only rotations with a start; others stay unreached at waypoint 0."""
+        N, T = W.shape[:2]
+        q = np.full((N, N_BRANCHES, T, 6), np.nan)
+        failed_at = np.zeros((N, N_BRANCHES), dtype=int)
+        failure = np.full((N, N_BRANCHES), "unreachable", dtype="<U11")
+        if reachable.any():
+            result = self.tracker.track(W[reachable], starts[reachable])
+            q[reachable], failed_at[reachable] = result.q, result.failed_at
+            failure[reachable] = result.failure
+        return q, failed_at, failure
+
+    def _classify_lost_waypoints(self, W, failed_at, failure) -> None:
+        """A waypoint a tracker lost although the arm can reach it was lost to a branch
+        switch or singularity on the way: mark it 'jump'. 'unreachable' stays for poses
+        with no IK solution at all, whichever tracker ran."""
+        lost = np.argwhere((failure == "unreachable") & (failed_at > 0))
+        if len(lost):
+            poses = W[lost[:, 0], failed_at[lost[:, 0], lost[:, 1]]] @ self.T_tip_flange
+            _, valid = ur5_ik(poses)
+            for (k, b), reachable_pose in zip(lost, np.any(valid, axis=-1), strict=True):
+                if reachable_pose:
+                    failure[k, b] = "jump"
+
+    def _pre_contact_verdicts(self, q, failed_at, failure, reachable) -> list[list[Verdict]]:
+        """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
+
+        Candidates that pass get reason 'pending' (contacts still to check), with the path
+        shifted by 2 pi per joint into the limits.
+        """
+        spec, names = self.spec, self.spec.joint_names
+        shifted, fits = fit_joint_limits(q, spec.lower, spec.upper)
+        cost = self.cost_fn(
+            np.where(fits[..., None, None], shifted, q), self.waypoints.t, self.cost_context
+        )
+        speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(self.waypoints.t)[:, None]
+        over = speed > spec.max_velocity  # (N, 8, T-1, 6)
+        first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
+        # Plain Python lists: the loop below reads one element at a time.
+        failed_l, failure_l, fits_l = failed_at.tolist(), failure.tolist(), fits.tolist()
+        over_l, cost_l = over.any(axis=(-1, -2)).tolist(), cost.tolist()
+        out = []
+        for k in range(len(self.thetas)):
+            theta = float(self.thetas[k])
+            row = []
+            for b in range(N_BRANCHES):
+                failed = partial(
+                    Verdict.failed, rotation_index=k, rotation_rad=theta, start_index=b
+                )
+                i = failed_l[k][b]
+                if i >= 0 and failure_l[k][b] == "jump":
+                    row.append(
+                        failed(
+                            "speed",
+                            i,
+                            f"waypoint {i} not reached continuously: a joint step above "
+                            f"{self.tracker.max_joint_step} rad or a singularity on the way",
+                        )
+                    )
+                elif i >= 0:
+                    where = "the start pose" if i == 0 else f"waypoint {i}"
+                    text = "has no IK solution" if i == 0 or not reachable[k] else "not reached"
+                    row.append(failed("unreachable", i, f"{where} {text}"))
+                elif not fits_l[k][b]:
+                    out_of = (q[k, b] < spec.lower) | (q[k, b] > spec.upper)
+                    wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
+                    row.append(
+                        failed(
+                            "joint_limit",
+                            int(wp),
+                            f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
+                            cost_l[k][b],
+                            q[k, b],
+                        )
+                    )
+                elif over_l[k][b]:
+                    wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
+                    row.append(
+                        failed(
+                            "speed",
+                            int(wp) + 1,
+                            f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
+                            f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}",
+                            cost_l[k][b],
+                            shifted[k, b],
+                        )
+                    )
+                else:
+                    row.append(failed("pending", None, "", cost_l[k][b], shifted[k, b]))
+            out.append(row)
+        return out
+
+    def _contact_verdict(self, v: Verdict) -> Verdict:
+        assert v.q is not None  # pending candidates carry their path
+        hit = self.checker.first_collision(v.q)
+        if hit is None:
+            return replace(v, feasible=True, reason="")
+        return replace(
+            v,
+            reason=hit.kind,
+            waypoint=hit.waypoint,
+            detail=f"{hit.geoms[0]} touches {hit.geoms[1]}",
+        )
+
+
+def fit_joint_limits(
+    q: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Shift each joint of each path by the 2 pi k that keeps it inside [lower, upper].
+
+    Args:
+        q: (..., T, 6) paths [rad] (NaN paths never fit).
+        lower, upper: (6,) limits [rad].
+    Returns:
+        shifted: (..., T, 6), using per joint the fitting k with the smallest |q0 + 2 pi k|.
+        fits: (...) bool, whether every joint has a fitting k.
+    """
+    k = np.arange(-2, 3) * 2 * np.pi  # (5,)
+    with np.errstate(invalid="ignore"):
+        lo = q.min(axis=-2)[..., None] + k >= lower[:, None]
+        hi = q.max(axis=-2)[..., None] + k <= upper[:, None]
+    ok = lo & hi  # (..., 6, 5)
+    score = np.where(ok, np.abs(q[..., 0, :, None] + k), np.inf)
+    shift = k[np.argmin(score, axis=-1)]  # (..., 6)
+    return q + shift[..., None, :], ok.any(axis=-1).all(axis=-1)

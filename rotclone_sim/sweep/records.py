@@ -1,0 +1,72 @@
+"""The typed records of a sweep: one row per cell x rotation, one cell per grid point."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from rotclone_sim.planning.plan import selection_key
+
+
+@dataclass(frozen=True)
+class SweepRow:
+    """The best candidate of one rotation at one cell (a line of ``rows.jsonl``).
+
+    Attributes:
+        ix, iy: grid indices of the cell.
+        x, y: slice centre [m].
+        rotation_index, rotation_rad: k and theta_k [rad].
+        feasible: some start of this rotation passed every check.
+        reason: '' or the failure reason of the candidate that got furthest.
+        cost: best cost [rad] when feasible, else None.
+        start_index: IK branch of the best start when feasible, else None.
+    """
+
+    ix: int
+    iy: int
+    x: float
+    y: float
+    rotation_index: int
+    rotation_rad: float
+    feasible: bool
+    reason: str
+    cost: float | None
+    start_index: int | None
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """The best rotation of one cell (a line of ``cells.csv``); the best_* fields are None
+    when no rotation is feasible, and ``reason`` is then the furthest failure's."""
+
+    x: float
+    y: float
+    feasible: int
+    best_cost: float | None
+    best_rotation_rad: float | None
+    best_rotation_index: int | None
+    best_start: int | None
+    reason: str
+
+    @classmethod
+    def best_of(cls, rows: list[SweepRow]) -> Cell:
+        """The cell of one grid point's rows: cheapest feasible rotation, else the furthest
+        failure (``selection_key``, ties to the lower rotation index)."""
+        best = min(rows, key=lambda r: selection_key(r.reason, r.cost, r.rotation_index))
+        ok = best.feasible
+        return cls(
+            x=best.x,
+            y=best.y,
+            feasible=int(ok),
+            best_cost=best.cost if ok else None,
+            best_rotation_rad=best.rotation_rad if ok else None,
+            best_rotation_index=best.rotation_index if ok else None,
+            best_start=best.start_index if ok else None,
+            reason=best.reason,
+        )
+
+
+CELL_COLUMNS = tuple(Cell.__dataclass_fields__)
+"""Columns of ``cells.csv``, in order."""

@@ -1,0 +1,132 @@
+"""Numbers from sweeps: the summary table (with vs without rotation) and the symmetry test."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotclone_sim.sweep.records import Cell
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """Rotated sweep against the unrotated one on the same grid.
+
+    Attributes:
+        step: grid spacing [m].
+        area_unrotated, area_rotated: feasible area [m^2].
+        both: cells feasible in both.
+        mean_unrotated, mean_rotated, median_unrotated, median_rotated: cost [rad] on them.
+        mean_saved: mean cost saved by rotating [rad] on them; mean_saved_rel: / mean unrotated.
+        rotated_only_cells, unrotated_only_cells: cells feasible in one sweep only.
+    """
+
+    step: float
+    area_unrotated: float
+    area_rotated: float
+    both: int
+    mean_unrotated: float
+    mean_rotated: float
+    median_unrotated: float
+    median_rotated: float
+    mean_saved: float
+    mean_saved_rel: float
+    rotated_only_cells: int
+    unrotated_only_cells: int
+
+    def lines(self) -> list[str]:
+        return [
+            f"feasible area: unrotated {self.area_unrotated:.4f} m^2, rotated "
+            f"{self.area_rotated:.4f} m^2 ({self.rotated_only_cells} cells gained, "
+            f"{self.unrotated_only_cells} lost)",
+            f"cells feasible in both: {self.both}",
+            f"cost on them [rad]: mean {self.mean_unrotated:.4f} -> {self.mean_rotated:.4f}, "
+            f"median {self.median_unrotated:.4f} -> {self.median_rotated:.4f}",
+            f"cost saved by rotating: {self.mean_saved:.4f} rad on average "
+            f"({100 * self.mean_saved_rel:.1f} %)",
+        ]
+
+
+def _by_xy(cells: list[Cell]) -> dict[tuple[float, float], Cell]:
+    return {(round(c.x, 9), round(c.y, 9)): c for c in cells}
+
+
+def summarize(unrotated: list[Cell], rotated: list[Cell], step: float) -> SweepSummary:
+    """Compare two sweeps' cells (``rotclone_sim.sweep.run.cell_table`` rows) on one grid."""
+    a, b = _by_xy(unrotated), _by_xy(rotated)
+    common = sorted(set(a) & set(b))
+    both = [k for k in common if a[k].feasible and b[k].feasible]
+    ca = np.array([a[k].best_cost for k in both], dtype=float)
+    cb = np.array([b[k].best_cost for k in both], dtype=float)
+    nan = math.nan
+    mean_a = float(ca.mean()) if both else nan
+    return SweepSummary(
+        step=step,
+        area_unrotated=sum(a[k].feasible for k in common) * step**2,
+        area_rotated=sum(b[k].feasible for k in common) * step**2,
+        both=len(both),
+        mean_unrotated=mean_a,
+        mean_rotated=float(cb.mean()) if both else nan,
+        median_unrotated=float(np.median(ca)) if both else nan,
+        median_rotated=float(np.median(cb)) if both else nan,
+        mean_saved=float((ca - cb).mean()) if both else nan,
+        mean_saved_rel=float((ca - cb).mean() / mean_a) if both else nan,
+        rotated_only_cells=sum(b[k].feasible and not a[k].feasible for k in common),
+        unrotated_only_cells=sum(a[k].feasible and not b[k].feasible for k in common),
+    )
+
+
+@dataclass(frozen=True)
+class SymmetryRing:
+    """Best cost around one circle about the robot base.
+
+    Attributes:
+        radius: [m].
+        angles: (A,) polar angles [rad].
+        cost: (A,) best cost over rotations [rad], NaN where infeasible.
+    """
+
+    radius: float
+    angles: np.ndarray
+    cost: np.ndarray
+
+    @property
+    def feasible_fraction(self) -> float:
+        return float(np.isfinite(self.cost).mean())
+
+    @property
+    def spread(self) -> float:
+        """max - min of the best cost over the feasible angles [rad]."""
+        c = self.cost[np.isfinite(self.cost)]
+        return float(c.max() - c.min()) if c.size else math.nan
+
+    @property
+    def relative_spread(self) -> float:
+        c = self.cost[np.isfinite(self.cost)]
+        return float((c.max() - c.min()) / c.mean()) if c.size else math.nan
+
+    def line(self) -> str:
+        return (
+            f"r = {self.radius:.3f} m: feasible at {100 * self.feasible_fraction:.0f} % "
+            f"of {len(self.angles)} angles, best cost spread {self.spread:.4f} rad "
+            f"({100 * self.relative_spread:.2f} % of the mean)"
+        )
+
+
+def symmetry_rings(
+    planner, radii: tuple[float, ...] = (0.3, 0.45, 0.6, 0.75), n_angles: int = 72
+) -> list[SymmetryRing]:
+    """Best cost over the planner's rotations at points on circles about the base."""
+    rings = []
+    angles = 2 * np.pi * np.arange(n_angles) / n_angles
+    for r in radii:
+        cost = np.full(n_angles, np.nan)
+        for i, a in enumerate(angles):
+            summaries = planner.best_per_rotation((r * np.cos(a), r * np.sin(a)))
+            feasible = [s.cost for s in summaries if s.feasible]
+            if feasible:
+                cost[i] = min(feasible)
+        rings.append(SymmetryRing(r, angles, cost))
+    return rings
