@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
 
+from rotclone_sim.cli.outputs import atomic_path, check_file, check_folder, write_text
 from rotclone_sim.cli.reports import (
     COMPARISON_COLUMNS,
     caption,
@@ -17,7 +19,7 @@ from rotclone_sim.cli.reports import (
     format_plan_table,
 )
 from rotclone_sim.constants import DEFAULT_DEMO, DEMOS_DIR, MESH_DIR
-from rotclone_sim.errors import RotcloneError
+from rotclone_sim.errors import ConfigError, RenderError, RotcloneError
 from rotclone_sim.glbackend import ensure_gl_backend
 from rotclone_sim.kinematics import TRACKERS
 from rotclone_sim.models import PRESETS
@@ -25,6 +27,54 @@ from rotclone_sim.planning import COSTS, PLANNERS, PlannerConfig, build_planner
 from rotclone_sim.sweep import BACKENDS
 
 COMPOSED_ROBOTS = ("ur5", "niryo_one")
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+"""Figure formats ``--plot`` accepts."""
+VIDEO_SUFFIXES = (".mp4",)
+"""Video formats ``--video`` accepts (``show.render.write_video`` writes H.264 MP4)."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line, ``rotclone CMD: error: ...``, exit 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
+def _number(cast: type, minimum: float | None = None):
+    """An argparse type: ``cast`` of the text, finite, and at least ``minimum`` if given.
+
+    The returned parser carries ``minimum`` (tests read it to pick out-of-range values).
+    """
+    kind = "an integer" if cast is int else "a number"
+    want = kind if minimum is None else f"{kind} >= {minimum}"
+
+    def parse(text: str):
+        try:
+            value = cast(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {kind}; give {want}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not finite; give {want}")
+        if minimum is not None and value < minimum:
+            raise argparse.ArgumentTypeError(f"{text!r} is below {minimum}; give {want}")
+        return value
+
+    parse.__name__ = cast.__name__  # argparse names the type in its messages
+    parse.minimum = minimum  # type: ignore[attr-defined]
+    return parse
+
+
+FLOAT = _number(float)
+DISTANCE = _number(float, 0)
+POSITIVE_INT = _number(int, 1)
+SEED = _number(int, 0)
+
+
+def _path(text: str) -> str:
+    """An argparse type for a path flag: any non-empty text."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty path; give a file or folder name")
+    return text
 
 
 def _cmd_assets(args: argparse.Namespace) -> None:
@@ -58,38 +108,35 @@ def _cmd_stills(args: argparse.Namespace) -> None:
 
 
 def _cmd_plan(args: argparse.Namespace) -> None:
-    import json
-
     planner = _planner_from_args(args)
     plan = planner.plan((args.x, args.y))
     print(format_plan_table(plan))
     if args.out:
-        out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(plan.to_json(), indent=1))
-        print(f"wrote {out}")
+        _write_json(args.out, plan.to_json())
     if args.plot:
-        from rotclone_sim.show.plots import plot_plan, save
+        from rotclone_sim.show.plots import plot_plan
 
         fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
-        print(f"wrote {save(fig, args.plot)}")
+        _save_figure(fig, args.plot)
 
 
 def _add_planner_flags(p: argparse.ArgumentParser) -> None:
     """Flags of every command that plans: planner, rotations, tracker, cost, demo."""
     p.add_argument("--planner", default="grid", choices=sorted(PLANNERS), help="planner")
-    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+    p.add_argument("--rotations", type=POSITIVE_INT, default=16, help="N rotations (1: unrotated)")
     p.add_argument("--tracker", default="closed-form", choices=sorted(TRACKERS))
     p.add_argument("--cost", default="path_length", choices=sorted(COSTS), help="path cost")
-    p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
+    p.add_argument(
+        "--demo", type=_path, default=None, help="recording CSV (+ JSON sidecar) or pose CSV"
+    )
 
 
 def _add_plan_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--x", type=float, required=True, help="slice centre x [m]")
-    p.add_argument("--y", type=float, required=True, help="slice centre y [m]")
+    p.add_argument("--x", type=FLOAT, required=True, help="slice centre x [m]")
+    p.add_argument("--y", type=FLOAT, required=True, help="slice centre y [m]")
     _add_planner_flags(p)
-    p.add_argument("--out", default=None, help="write the plan as JSON here")
-    p.add_argument("--plot", default=None, help="write a PNG of the tip paths here")
+    p.add_argument("--out", type=_path, default=None, help="write the plan as JSON here")
+    p.add_argument("--plot", type=_path, default=None, help="write a PNG of the tip paths here")
 
 
 def _cmd_sweep(args: argparse.Namespace) -> None:
@@ -144,7 +191,7 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         summary = summarize(base, cells, config.step)
         lines += summary.lines()
         figures.append((plots.plot_difference_map(base, cells), "difference_map.png"))
-        (out / "summary.json").write_text(json.dumps(summary.__dict__, indent=1))
+        write_text(out / "summary.json", json.dumps(summary.__dict__, indent=1))
     if args.symmetry:
         from rotclone_sim.sweep.summary import symmetry_rings
 
@@ -152,28 +199,31 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         lines += ["rotational symmetry (best cost over the polar angle):"]
         lines += ["  " + ring.line() for ring in rings]
         figures.append((plots.plot_symmetry(rings), "symmetry.png"))
-        with (out / "symmetry.csv").open("w") as f:
-            f.write("radius_m,angle_rad,best_cost\n")
-            for ring in rings:
-                for a, c in zip(ring.angles, ring.cost, strict=True):
-                    f.write(f"{ring.radius},{a:.12g},{'' if np.isnan(c) else f'{c:.12g}'}\n")
+        rows = ["radius_m,angle_rad,best_cost"]
+        for ring in rings:
+            for a, c in zip(ring.angles, ring.cost, strict=True):
+                rows.append(f"{ring.radius},{a:.12g},{'' if np.isnan(c) else f'{c:.12g}'}")
+        write_text(out / "symmetry.csv", "\n".join(rows) + "\n")
     for fig, name in figures:
-        print(f"wrote {plots.save(fig, out / name)}")
+        _save_figure(fig, out / name)
     if lines:
-        (out / "summary.txt").write_text("\n".join(lines) + "\n")
+        write_text(out / "summary.txt", "\n".join(lines) + "\n")
         print("\n".join(lines))
 
 
 def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
     for name, default in (("xmin", -1.0), ("xmax", 1.0), ("ymin", -1.0), ("ymax", 1.0)):
-        p.add_argument(f"--{name}", type=float, default=default, help=f"grid {name} [m]")
-    p.add_argument("--step", type=float, default=0.025, help="grid spacing [m]")
+        p.add_argument(f"--{name}", type=FLOAT, default=default, help=f"grid {name} [m]")
+    p.add_argument("--step", type=FLOAT, default=0.025, help="grid spacing [m]")
     _add_planner_flags(p)
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument(
+        "--workers", type=POSITIVE_INT, default=None, help="processes (default: all cores)"
+    )
     p.add_argument("--backend", default="process", choices=sorted(BACKENDS))
-    p.add_argument("--out", required=True, help="sweep folder (resumed if it exists)")
+    p.add_argument("--out", type=_path, required=True, help="sweep folder (resumed if it exists)")
     p.add_argument(
         "--baseline",
+        type=_path,
         default=None,
         help="an unrotated sweep folder: adds the summary and difference map",
     )
@@ -193,9 +243,15 @@ def _planner_from_args(args: argparse.Namespace):
 def _write_json(path: str | Path, doc: dict) -> None:
     import json
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(doc, indent=1))
+    print(f"wrote {write_text(path, json.dumps(doc, indent=1))}")
+
+
+def _save_figure(fig, path: str | Path) -> None:
+    """Save a matplotlib figure atomically (format by suffix) and say so."""
+    from rotclone_sim.show.plots import save
+
+    with atomic_path(path) as tmp:
+        save(fig, tmp)
     print(f"wrote {path}")
 
 
@@ -220,20 +276,21 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
         f"{result.slips} slips, {result.tears} tears; real-time factor "
         f"{result.real_time_factor:.2f}"
     )
-    if film is not None:
-        _write_film(
-            film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result.success)
-        )
-    if args.out:
+    if args.out:  # before the video, so a failing video never loses the result
         doc = result.to_json()
         doc.update(
             target_xy=list(plan.target_xy),
             tomato=args.tomato,
             seed=args.seed,
+            slice_error_m=args.slice_error,
             rotation_rad=best.rotation_rad,
             cost=best.cost,
         )
         _write_json(args.out, doc)
+    if film is not None:
+        _write_film(
+            film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result.success)
+        )
 
 
 def _film(args: argparse.Namespace):
@@ -245,23 +302,29 @@ def _film(args: argparse.Namespace):
 
 
 def _write_film(film, path: str | Path, caption: str) -> None:
+    """Write the film's frames as a video atomically; RenderError if nothing came out."""
     from rotclone_sim.show.render import with_caption, write_video
 
-    print(
-        f"wrote {write_video(Path(path), with_caption(film.frames, caption), fps=30)} "
-        f"({len(film.frames)} frames)"
-    )
+    with atomic_path(path) as tmp:
+        write_video(tmp, with_caption(film.frames, caption), fps=30)
+        if not film.frames or tmp.stat().st_size == 0:
+            raise RenderError(
+                f"{path}: the video came out empty ({len(film.frames)} frames); check "
+                "--width/--height and MUJOCO_GL"
+            )
+    print(f"wrote {path} ({len(film.frames)} frames)")
 
 
 def _write_comparison(out: Path, doc: dict) -> None:
     import csv
+    import io
 
     _write_json(out / "compare.json", doc)
-    with (out / "compare.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, COMPARISON_COLUMNS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(doc["rotations"])
-    print(f"wrote {out / 'compare.csv'}")
+    table = io.StringIO(newline="")
+    writer = csv.DictWriter(table, COMPARISON_COLUMNS, extrasaction="ignore")
+    writer.writeheader()
+    writer.writerows(doc["rotations"])
+    print(f"wrote {write_text(out / 'compare.csv', table.getvalue())}")
 
 
 def _cmd_compare(args: argparse.Namespace) -> None:
@@ -277,7 +340,14 @@ def _cmd_compare(args: argparse.Namespace) -> None:
     )
     print(format_comparison(outcomes))
     if args.out:
-        _write_comparison(Path(args.out), comparison_doc((args.x, args.y), args.tomato, outcomes))
+        _write_comparison(Path(args.out), _comparison_doc(args, outcomes))
+
+
+def _comparison_doc(args: argparse.Namespace, outcomes) -> dict:
+    """``comparison_doc`` with the seed and slice error that drew the slice position."""
+    doc = comparison_doc((args.x, args.y), args.tomato, outcomes)
+    doc.update(seed=args.seed, slice_error_m=args.slice_error)
+    return doc
 
 
 def _cmd_demo(args: argparse.Namespace) -> None:
@@ -286,7 +356,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
     from rotclone_sim.physics.pickup import pickup
     from rotclone_sim.physics.rotation_comparison import compare_rotations
-    from rotclone_sim.show.plots import plot_plan, save
+    from rotclone_sim.show.plots import plot_plan
 
     t0 = time.perf_counter()
     out = Path(args.out)
@@ -295,15 +365,24 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     print(format_plan_table(plan))
     _write_json(out / "plan.json", plan.to_json())
     fig = plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
-    print(f"wrote {save(fig, out / 'plan.png')}")
+    _save_figure(fig, out / "plan.png")
     if plan.best is None:
         return
-    outcomes = compare_rotations(planner, plan.target_xy, args.tomato, workers=args.workers)
+    outcomes = compare_rotations(
+        planner,
+        plan.target_xy,
+        args.tomato,
+        seed=args.seed,
+        slice_error_m=args.slice_error,
+        workers=args.workers,
+    )
     print(format_comparison(outcomes))
-    _write_comparison(out, comparison_doc((args.x, args.y), args.tomato, outcomes))
+    _write_comparison(out, _comparison_doc(args, outcomes))
     film = _film(args)
     try:
-        result = pickup(plan, tomato=args.tomato, on_frame=film)
+        result = pickup(
+            plan, tomato=args.tomato, seed=args.seed, slice_error_m=args.slice_error, on_frame=film
+        )
     finally:
         film.close()
     _write_film(
@@ -340,30 +419,32 @@ def _cmd_regress(args: argparse.Namespace) -> None:
 
 
 def _add_physics_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
-    p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
+    p.add_argument("--x", type=FLOAT, default=0.45, help="slice centre x [m]")
+    p.add_argument("--y", type=FLOAT, default=0.10, help="slice centre y [m]")
     _add_planner_flags(p)
     p.add_argument("--tomato", default="firm", choices=sorted(PRESETS))
-    p.add_argument("--seed", type=int, default=None, help="seed of the slice position error")
+    p.add_argument(
+        "--seed", type=SEED, default=0, help="seed of the slice position error (default 0)"
+    )
     p.add_argument(
         "--slice-error",
-        type=float,
+        type=DISTANCE,
         default=0.0,
         help="distance of the real slice from the target [m]",
     )
-    p.add_argument("--workers", type=int, default=2, help="processes for physics runs")
-    p.add_argument("--width", type=int, default=640, help="video view width [px]")
-    p.add_argument("--height", type=int, default=480, help="video view height [px]")
+    p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes for physics runs")
+    p.add_argument("--width", type=POSITIVE_INT, default=640, help="video view width [px]")
+    p.add_argument("--height", type=POSITIVE_INT, default=480, help="video view height [px]")
 
 
 def _add_stills_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", default="results/stills", help="output folder")
-    p.add_argument("--width", type=int, default=640, help="image width [px]")
-    p.add_argument("--height", type=int, default=480, help="image height [px]")
+    p.add_argument("--out", type=_path, default="results/stills", help="output folder")
+    p.add_argument("--width", type=POSITIVE_INT, default=640, help="image width [px]")
+    p.add_argument("--height", type=POSITIVE_INT, default=480, help="image height [px]")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="rotclone", description=__doc__)
+    parser = OneLineParser(prog="rotclone", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     commands: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
         "assets": (_cmd_assets, "write the procedural meshes to assets/meshes"),
@@ -389,34 +470,69 @@ def build_parser() -> argparse.ArgumentParser:
         elif name in ("pickup", "compare", "demo"):
             _add_physics_flags(p)
             if name == "pickup":
-                p.add_argument("--video", default=None, help="write an MP4 here")
-                p.add_argument("--out", default=None, help="write the result JSON here")
+                p.add_argument("--video", type=_path, default=None, help="write an MP4 here")
+                p.add_argument("--out", type=_path, default=None, help="write the result JSON here")
             elif name == "compare":
-                p.add_argument("--out", default=None, help="folder for compare.json/.csv")
+                p.add_argument(
+                    "--out", type=_path, default=None, help="folder for compare.json/.csv"
+                )
             else:
-                p.add_argument("--out", default="results/demo", help="output folder")
+                p.add_argument("--out", type=_path, default="results/demo", help="output folder")
                 p.set_defaults(video=True)
         elif name == "regress":
             p.add_argument(
                 "--subset",
-                type=int,
+                type=POSITIVE_INT,
                 default=None,
                 help="run only this many locations, spread over the set",
             )
-            p.add_argument("--workers", type=int, default=2, help="processes")
+            p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes")
             p.add_argument(
                 "--update-baseline",
                 action="store_true",
                 help="write this run's rates as the new baseline first",
             )
-            p.add_argument("--out", default=None, help="folder for regress.json")
+            p.add_argument("--out", type=_path, default=None, help="folder for regress.json")
     return parser
 
 
+def _check_paths(args: argparse.Namespace) -> None:
+    """Refuse bad output paths (and a sweep baseline without cells) before any work."""
+    for flag, kind, suffixes in OUTPUTS.get(args.command, ()):
+        value = getattr(args, flag.removeprefix("--"), None)
+        if value is None:
+            continue
+        if kind == "folder":
+            check_folder(value, flag)
+        else:
+            check_file(value, flag, suffixes)
+    baseline = getattr(args, "baseline", None)
+    if baseline is not None and not (Path(baseline) / "cells.csv").is_file():
+        raise ConfigError(
+            f"--baseline {baseline}: no cells.csv in it; give the folder of a finished sweep"
+        )
+
+
+OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
+    "stills": (("--out", "folder", ()),),
+    "plan": (("--out", "file", ()), ("--plot", "file", PLOT_SUFFIXES)),
+    "sweep": (("--out", "folder", ()),),
+    "pickup": (("--out", "file", ()), ("--video", "file", VIDEO_SUFFIXES)),
+    "compare": (("--out", "folder", ()),),
+    "demo": (("--out", "folder", ()),),
+    "regress": (("--out", "folder", ()),),
+}
+"""Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; a user error prints one line and exits 2."""
-    args = build_parser().parse_args(argv)
+    """Entry point; a user error prints one line and returns 2."""
     try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a one-line error (2)
+        return int(exc.code or 0)
+    try:
+        _check_paths(args)
         if args.command in ("demo", "stills") or getattr(args, "video", None):
             ensure_gl_backend()  # fail before any work when nothing can render
         args.func(args)

@@ -54,6 +54,7 @@ class PickupResult:
         max_tracking_error_rad: largest |q - q_ref| of the arm while tracking [rad].
         warnings: MuJoCo warnings raised, by name (a warning fails the run).
         sim_time_s: simulated time [s]; wall_s: wall time of the physics [s].
+        slice_xy: where the slice centre lay at the start (x, y) [m].
         events: every skewer event.
     """
 
@@ -72,6 +73,7 @@ class PickupResult:
     warnings: dict[str, int]
     sim_time_s: float
     wall_s: float
+    slice_xy: tuple[float, float]
     events: tuple[SkewerEvent, ...] = field(repr=False)
 
     @property
@@ -99,6 +101,7 @@ class PickupResult:
                 "wall_s",
             )
         }
+        doc["slice_xy"] = list(self.slice_xy)
         doc["real_time_factor"] = self.real_time_factor
         doc["events"] = [
             {
@@ -265,15 +268,19 @@ def run_pickup(
         warnings=warnings,
         sim_time_s=float(data.time),
         wall_s=wall,
+        slice_xy=(float(slice_xy[0]), float(slice_xy[1])),
         events=events,
     )
 
 
 def perturbed_slice_xy(
-    target_xy: tuple[float, float], seed: int | None, error_m: float
+    target_xy: tuple[float, float], seed: int, error_m: float
 ) -> tuple[float, float]:
     """Where the slice really lies: ``error_m`` [m] from the target in a direction drawn
-    from ``seed`` (the same seed, the same direction). ``error_m = 0``: the target itself."""
+    from ``seed`` (an integer >= 0; the same seed, the same direction). ``error_m = 0``:
+    the target itself."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ConfigError(f"seed: {seed!r}; give an integer >= 0")
     if not (np.isfinite(error_m) and error_m >= 0):
         raise ConfigError(f"slice_error_m: {error_m!r}; give a distance >= 0 [m]")
     angle = np.random.default_rng(seed).uniform(0.0, 2 * np.pi)
@@ -286,7 +293,7 @@ def perturbed_slice_xy(
 def pickup(
     plan,
     tomato: str = "firm",
-    seed: int | None = None,
+    seed: int = 0,
     slice_error_m: float = 0.0,
     hold_s: float = 1.0,
     on_frame: FrameCallback | None = None,

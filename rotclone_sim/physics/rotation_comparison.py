@@ -32,7 +32,7 @@ def compare_rotations(
     planner,
     target_xy: tuple[float, float],
     tomato: str = "firm",
-    seed: int | None = None,
+    seed: int = 0,
     slice_error_m: float = 0.0,
     workers: int = 2,
 ) -> list[RotationOutcome]:
