@@ -45,7 +45,7 @@ def test_unreachable_plan_prints_null_best(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, needle",
     [
-        (["plan", "--x", "nan", "--y", "0"], "target_xy"),
+        (["plan", "--x", "nan", "--y", "0"], "--x"),
         (["plan", "--x", "0.4", "--y", "0", "--rotations", "0"], "rotations"),
         (["plan", "--x", "0.4", "--y", "0", "--demo", "/nonexistent.csv"], "/nonexistent.csv"),
         (["sweep", "--step", "-1", "--out", "/tmp/never"], "step"),

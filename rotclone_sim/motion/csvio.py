@@ -3,12 +3,29 @@
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 
 import numpy as np
 
 from rotclone_sim.errors import DemoError
+
+
+def read_text_file(path: Path) -> str:
+    """The content of a text file, or a DemoError naming it when it is binary or not UTF-8."""
+    data = Path(path).read_bytes()
+    if b"\0" in data:
+        raise DemoError(
+            f"{path}: binary file (NUL byte at offset {data.index(0)}); give the CSV/JSON text"
+        )
+    try:
+        return data.decode("utf-8-sig")  # a byte-order mark is fine
+    except UnicodeDecodeError as err:
+        raise DemoError(
+            f"{path}: not UTF-8 text (byte {data[err.start]:#04x} at offset {err.start}); "
+            "save it as UTF-8"
+        ) from None
 
 
 def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) -> np.ndarray:
@@ -20,8 +37,16 @@ def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) ->
     path = Path(path)
     if not path.is_file():
         raise DemoError(f"{path}: file not found; pass a CSV with the header {','.join(columns)}")
-    with path.open(newline="") as f:
-        lines = [(n, row) for n, row in enumerate(csv.reader(f), start=1) if row]
+    text = read_text_file(path)
+    if text and not text.endswith("\n"):
+        raise DemoError(
+            f"{path}: file ends without a newline: the last row may be cut; re-export it"
+        )
+    try:
+        rows = csv.reader(io.StringIO(text, newline=""))
+        lines = [(n, row) for n, row in enumerate(rows, start=1) if row]
+    except csv.Error as err:
+        raise DemoError(f"{path}: not a CSV file ({err}); export the data as CSV text") from None
     if not lines:
         raise DemoError(f"{path}: empty; the first line must be the header {','.join(columns)}")
     header = [name.strip() for name in lines[0][1]]

@@ -20,7 +20,7 @@ import numpy as np
 
 from rotclone_sim.errors import DemoError
 from rotclone_sim.models.robots import ROBOTS, get_robot
-from rotclone_sim.motion.csvio import read_numeric_csv
+from rotclone_sim.motion.csvio import read_numeric_csv, read_text_file
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
 """Keys every sidecar JSON must hold."""
@@ -147,7 +147,7 @@ def _read_sidecar(path: Path) -> dict:
             f"keys {', '.join(SIDECAR_KEYS)}"
         )
     try:
-        meta = json.loads(sidecar.read_text())
+        meta = json.loads(read_text_file(sidecar))
     except json.JSONDecodeError as err:
         raise DemoError(
             f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "

@@ -16,12 +16,20 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from rotclone_sim.constants import SLICE_DIAMETER
 from rotclone_sim.errors import DemoError
 from rotclone_sim.motion.csvio import read_numeric_csv
 from rotclone_sim.transforms import make_transform, rot_z, rotation_angle_between
 
 POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
 """Columns of a task-space pose file: time [s], tip position in S [m], unit quaternion."""
+SLICE_REACH_XY = SLICE_DIAMETER / 2
+"""A recording's lowest tip point must lie this close to the sidecar's slice centre,
+horizontally [m]: the tines pierce the slice, so they go down inside its outline."""
+SLICE_REACH_Z = 0.02
+"""... and this close vertically [m]: the tip dips to the slice (a few mm thick), not a
+hand's width above or below it. A sidecar failing either disagrees with its CSV (wrong
+units, another take's sidecar, a mistyped slice_center) and is refused."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,7 @@ class TaskTrajectory:
             mujoco.mj_kinematics(model, data)
             poses[k] = make_transform(data.site_xmat[site].reshape(3, 3), data.site_xpos[site])
         poses[:, :3, 3] -= np.asarray(demo.slice_center, dtype=float)
+        _check_reaches_slice(demo, poses[:, :3, 3])
         return cls(np.asarray(demo.t, dtype=float).copy(), poses)
 
     def placed(self, slice_center: np.ndarray, theta: float = 0.0) -> np.ndarray:
@@ -135,6 +144,22 @@ class TaskTrajectory:
             for t, T in zip(self.t, self.T_slice_tip, strict=True):
                 writer.writerow([f"{v:.17g}" for v in (t, *T[:3, 3], *quat_wxyz(T[:3, :3]))])
         return path
+
+
+def _check_reaches_slice(demo, tip_in_slice: np.ndarray) -> None:
+    """DemoError unless the lowest tip point (tip positions (T, 3) in the slice frame) lies
+    within ``SLICE_REACH_XY`` / ``SLICE_REACH_Z`` of the slice centre."""
+    low = tip_in_slice[np.argmin(tip_in_slice[:, 2])]
+    horizontal, vertical = float(np.hypot(low[0], low[1])), float(abs(low[2]))
+    if horizontal <= SLICE_REACH_XY and vertical <= SLICE_REACH_Z:
+        return
+    where = demo.source.with_suffix(".json") if demo.source is not None else "Demonstration"
+    raise DemoError(
+        f"{where}: field 'slice_center': the recorded tip's lowest point is "
+        f"{1000 * horizontal:.0f} mm horizontally and {1000 * vertical:.0f} mm vertically from it "
+        f"(at most {1000 * SLICE_REACH_XY:.0f} mm and {1000 * SLICE_REACH_Z:.0f} mm allowed); "
+        "give the slice centre of this recording in the demo robot's base frame [m]"
+    )
 
 
 def _joint_names(robot: str) -> tuple[str, ...]:
