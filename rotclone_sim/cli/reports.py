@@ -86,6 +86,7 @@ def comparison_doc(target_xy: tuple[float, float], tomato: str, outcomes) -> dic
                 "success": o.result.success,
                 "slice_height_m": o.result.slice_height_m,
                 "slice_to_tip_m": o.result.slice_to_tip_m,
+                "slice_xy": list(o.result.slice_xy),
                 "slips": o.result.slips,
                 "tears": o.result.tears,
                 "warnings": o.result.warnings,
