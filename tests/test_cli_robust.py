@@ -276,3 +276,12 @@ def test_real_command_one_line_exit_2(argv, tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
     assert os.listdir(tmp_path) == []  # --out r.json not half-written, nothing else
+
+
+@pytest.mark.parametrize("seed", [-1, None, 1.5, True])
+def test_slice_position_needs_a_seed_that_is_an_integer_from_0(seed):
+    from rotclone_sim.errors import ConfigError
+    from rotclone_sim.physics.pickup import perturbed_slice_xy
+
+    with pytest.raises(ConfigError, match="seed"):
+        perturbed_slice_xy((0.4, 0.1), seed, 0.01)
