@@ -30,6 +30,9 @@ the paper's pierce-tilt-lift, and a pierce-lift with the tines vertical."""
 DEFAULT_DEMO = SHIPPED_DEMOS["tilt"]
 """The recording every command plans from unless given ``--demo``."""
 
+MAX_ROTATIONS = 3600
+"""Most rotations a planner takes (0.1 deg apart): each one is a row per sweep cell."""
+
 TABLE_HALF_EXTENT = 1.2
 """Half side of the square table top [m]: covers slice locations in [-1, 1] m."""
 TABLE_THICKNESS = 0.04

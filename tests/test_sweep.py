@@ -9,6 +9,7 @@ import pytest
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.sweep import SweepConfig, load_rows, read_cells_csv, run_sweep
+from rotclone_sim.sweep.store import config_hash
 
 SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3)  # 5 x 5 cells
 
@@ -47,7 +48,7 @@ def test_killed_sweep_resumes_without_losing_rows(reference, tmp_path):
     # A kill: 41 complete rows (10 cells and 1 of 4 rotations of the next), a torn line.
     (out / "rows.jsonl").write_text("\n".join(lines[:41]) + "\n" + lines[41][:17])
     (out / "cells.csv").unlink()
-    assert len(load_rows(out, 4)) == 40
+    assert len(load_rows(out, 4, config_hash(SweepConfig(**SMALL, rotations=4).identity()))) == 40
     resumed = run_sweep(
         SweepConfig(**SMALL, rotations=4),
         out,

@@ -16,7 +16,7 @@ from rotclone_sim.cli.reports import (
     format_comparison,
     format_plan_table,
 )
-from rotclone_sim.constants import DEFAULT_DEMO, DEMOS_DIR, MESH_DIR
+from rotclone_sim.constants import DEFAULT_DEMO, DEMOS_DIR, MAX_ROTATIONS, MESH_DIR
 from rotclone_sim.errors import RotcloneError
 from rotclone_sim.glbackend import ensure_gl_backend
 from rotclone_sim.kinematics import TRACKERS
@@ -78,7 +78,12 @@ def _cmd_plan(args: argparse.Namespace) -> None:
 def _add_planner_flags(p: argparse.ArgumentParser) -> None:
     """Flags of every command that plans: planner, rotations, tracker, cost, demo."""
     p.add_argument("--planner", default="grid", choices=sorted(PLANNERS), help="planner")
-    p.add_argument("--rotations", type=int, default=16, help="N rotations (1: unrotated)")
+    p.add_argument(
+        "--rotations",
+        type=int,
+        default=16,
+        help=f"N rotations (1: unrotated; at most {MAX_ROTATIONS}, i.e. {360 / MAX_ROTATIONS} deg)",
+    )
     p.add_argument("--tracker", default="closed-form", choices=sorted(TRACKERS))
     p.add_argument("--cost", default="path_length", choices=sorted(COSTS), help="path cost")
     p.add_argument("--demo", default=None, help="recording CSV (+ JSON sidecar) or pose CSV")
@@ -96,7 +101,13 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     import json
 
     from rotclone_sim.show import plots
-    from rotclone_sim.sweep import SweepConfig, read_cells_csv, run_sweep, sweep_planner
+    from rotclone_sim.sweep import (
+        SweepConfig,
+        SweepInterrupted,
+        read_cells_csv,
+        run_sweep,
+        sweep_planner,
+    )
 
     config = SweepConfig(
         xmin=args.xmin,
@@ -110,9 +121,13 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         demo=args.demo or str(DEFAULT_DEMO),
     )
     out = Path(args.out)
-    result = run_sweep(
-        config, out, workers=args.workers, backend=args.backend, progress=not args.no_progress
-    )
+    try:
+        result = run_sweep(
+            config, out, workers=args.workers, backend=args.backend, progress=not args.no_progress
+        )
+    except SweepInterrupted as exc:
+        print(f"{exc}; resume with: {_sweep_command(args)}", file=sys.stderr)
+        raise SystemExit(130) from None
     cells = result.cells
     n_feasible = sum(c.feasible for c in cells)
     if result.computed_cells:
@@ -169,9 +184,19 @@ def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
         p.add_argument(f"--{name}", type=float, default=default, help=f"grid {name} [m]")
     p.add_argument("--step", type=float, default=0.025, help="grid spacing [m]")
     _add_planner_flags(p)
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes, 1 up to this machine's cores (default: all cores)",
+    )
     p.add_argument("--backend", default="process", choices=sorted(BACKENDS))
-    p.add_argument("--out", required=True, help="sweep folder (resumed if it exists)")
+    p.add_argument(
+        "--out",
+        required=True,
+        help="sweep folder (resumed if it exists; locked while a sweep writes it; Ctrl-C "
+        "keeps the finished cells and exits 130)",
+    )
     p.add_argument(
         "--baseline",
         default=None,
@@ -183,6 +208,21 @@ def _add_sweep_flags(p: argparse.ArgumentParser) -> None:
         help="measure the best cost around circles about the base",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _sweep_command(args: argparse.Namespace) -> str:
+    """The ``rotclone sweep`` command line of these args (flags at their default left out)."""
+    import shlex
+
+    parser = argparse.ArgumentParser(add_help=False)
+    _add_sweep_flags(parser)
+    words = ["rotclone", "sweep"]
+    for action in parser._actions:
+        value, flag = getattr(args, action.dest), action.option_strings[0]
+        if value == action.default:
+            continue
+        words += [flag] if isinstance(action, argparse._StoreTrueAction) else [flag, str(value)]
+    return shlex.join(words)
 
 
 def _planner_from_args(args: argparse.Namespace):
@@ -318,7 +358,9 @@ def _cmd_regress(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import regression as regress
 
     indices = (
-        regress.subset_indices(args.subset) if args.subset else list(range(len(regress.LOCATIONS)))
+        list(range(len(regress.LOCATIONS)))
+        if args.subset is None
+        else regress.subset_indices(args.subset)
     )
     rows = regress.run_set(indices, workers=args.workers)
     if args.update_baseline:
@@ -401,7 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
                 "--subset",
                 type=int,
                 default=None,
-                help="run only this many locations, spread over the set",
+                help="run only this many locations (1 up to the set's size), spread over the set",
             )
             p.add_argument("--workers", type=int, default=2, help="processes")
             p.add_argument(

@@ -22,7 +22,7 @@ from functools import partial
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import SLICE_CENTER_Z
+from rotclone_sim.constants import MAX_ROTATIONS, SLICE_CENTER_Z
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.tracking import TRACKERS, ClosedFormTracker, MinkTracker, Tracker
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES, ur5_ik
@@ -39,7 +39,8 @@ class PlannerConfig:
     """Planner settings.
 
     Attributes:
-        rotations: N, the number of rotations theta_k = 2 pi k / N (1: the unrotated clone).
+        rotations: N, the number of rotations theta_k = 2 pi k / N (1: the unrotated clone;
+            at most ``MAX_ROTATIONS``).
         tracker: a name of ``rotclone_sim.kinematics.TRACKERS``: 'closed-form' (fast) or
             'mink' (differential IK).
         cost: a name registered in ``rotclone_sim.planning.costs.COSTS``.
@@ -54,8 +55,11 @@ class PlannerConfig:
     max_step_deg: float = 5.0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.rotations, int) or self.rotations < 1:
-            raise ConfigError(f"rotations: {self.rotations!r}; give an integer N >= 1")
+        if not isinstance(self.rotations, int) or not 1 <= self.rotations <= MAX_ROTATIONS:
+            raise ConfigError(
+                f"rotations: {self.rotations!r}; give an integer N from 1 to {MAX_ROTATIONS} "
+                f"({360 / MAX_ROTATIONS} deg apart)"
+            )
         if self.tracker not in TRACKERS:
             raise ConfigError(f"tracker: {self.tracker!r}; use one of {sorted(TRACKERS)}")
         get_cost(self.cost)

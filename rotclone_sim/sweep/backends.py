@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import itertools
 import os
+import signal
 from collections.abc import Callable, Iterator
+from typing import TypeVar
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.planner import Planner
@@ -13,6 +16,12 @@ from rotclone_sim.sweep.records import SweepRow
 
 Task = list[tuple[int, int, float, float]]
 """Cells (ix, iy, x, y) planned together: the unit of work and of resuming."""
+
+WINDOW_PER_WORKER = 2
+"""Tasks submitted and not yet returned, per worker: enough to keep the workers busy, few
+enough that an interrupted sweep has little queued work to cancel."""
+
+Handle = TypeVar("Handle")
 
 _WORKER_PLANNER: tuple[SweepConfig, Planner] | None = None
 
@@ -51,18 +60,58 @@ def _limit_blas_threads() -> None:
         os.environ[var] = "1"
 
 
+def _init_worker() -> None:
+    """A pool worker: BLAS at 1 thread, and Ctrl-C left to the parent, which stops it."""
+    _limit_blas_threads()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _windowed(
+    tasks: list[Task],
+    window: int,
+    submit: Callable[[Task], Handle],
+    next_done: Callable[[list[Handle]], tuple[list[SweepRow], list[Handle]]],
+) -> Iterator[list[SweepRow]]:
+    """Task rows as they finish, with at most ``window`` tasks submitted and not yet
+    returned: ``submit`` starts a task, ``next_done`` waits for one of the pending and
+    returns its rows and the others."""
+    queue = iter(tasks)
+    pending = [submit(task) for task in itertools.islice(queue, window)]
+    while pending:
+        rows, pending = next_done(pending)
+        pending += [submit(task) for task in itertools.islice(queue, 1)]
+        yield rows
+
+
 def _run_process_pool(config: SweepConfig, tasks: list[Task], workers: int):
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
+    if not tasks:
+        return
+
+    def next_done(pending: list[Future]) -> tuple[list[SweepRow], list[Future]]:
+        first = next(iter(wait(pending, return_when=FIRST_COMPLETED)[0]))
+        return first.result(), [f for f in pending if f is not first]
 
     _limit_blas_threads()
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(
-        max_workers=workers, mp_context=context, initializer=_limit_blas_threads
-    ) as pool:
-        futures = [pool.submit(plan_cells, config, task) for task in tasks]
-        for future in as_completed(futures):
-            yield future.result()
+    pool = ProcessPoolExecutor(
+        max_workers=min(workers, len(tasks)),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_init_worker,
+    )
+    try:
+        window = WINDOW_PER_WORKER * workers
+        yield from _windowed(tasks, window, lambda t: pool.submit(plan_cells, config, t), next_done)
+    except BaseException:  # Ctrl-C, the consumer closing early, or a task's error
+        processes = list((pool._processes or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:  # stop the running tasks too
+            process.terminate()
+        for process in processes:
+            process.join()
+        raise
+    pool.shutdown()
 
 
 def _run_ray(config: SweepConfig, tasks: list[Task], workers: int):
@@ -80,13 +129,23 @@ def _run_ray(config: SweepConfig, tasks: list[Task], workers: int):
             log_to_driver=False,
             runtime_env={"env_vars": {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}},
         )
+    pending: list = []
+
+    def submit(task: Task):
+        pending.append(remote.remote(config, task))
+        return pending[-1]
+
+    def next_done(refs: list) -> tuple[list[SweepRow], list]:
+        done, rest = ray.wait(refs, num_returns=1)
+        pending.remove(done[0])
+        return ray.get(done[0]), rest
+
     try:
         remote = ray.remote(num_cpus=1)(plan_cells)
-        pending = [remote.remote(config, task) for task in tasks]
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
+        yield from _windowed(tasks, WINDOW_PER_WORKER * workers, submit, next_done)
     finally:
+        for ref in pending:  # left by Ctrl-C or an error
+            ray.cancel(ref, force=True)
         if started_here:
             ray.shutdown()
 

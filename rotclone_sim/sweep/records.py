@@ -35,6 +35,22 @@ class SweepRow:
     def to_json(self) -> dict:
         return asdict(self)
 
+    @classmethod
+    def from_json(cls, doc: object) -> SweepRow:
+        """A row back from its JSON object; ValueError names the first missing, extra or
+        mistyped field."""
+        if not isinstance(doc, dict):
+            raise ValueError(f"a JSON {type(doc).__name__}, not an object")
+        fields = set(_ROW_TYPES)
+        if set(doc) != fields:
+            missing, extra = sorted(fields - set(doc)), sorted(set(doc) - fields)
+            raise ValueError(f"missing fields {missing}" if missing else f"extra fields {extra}")
+        for name, types in _ROW_TYPES.items():
+            value = doc[name]
+            if isinstance(value, bool) != (bool in types) or not isinstance(value, types):
+                raise ValueError(f"{name}: {value!r} is not {' or '.join(_type_names(types))}")
+        return cls(**doc)
+
 
 @dataclass(frozen=True)
 class Cell:
@@ -66,6 +82,26 @@ class Cell:
             best_start=best.start_index if ok else None,
             reason=best.reason,
         )
+
+
+_NONE = type(None)
+_ROW_TYPES: dict[str, tuple[type, ...]] = {
+    "ix": (int,),
+    "iy": (int,),
+    "x": (float, int),
+    "y": (float, int),
+    "rotation_index": (int,),
+    "rotation_rad": (float, int),
+    "feasible": (bool,),
+    "reason": (str,),
+    "cost": (float, int, _NONE),
+    "start_index": (int, _NONE),
+}
+"""JSON types accepted per ``SweepRow`` field (a bool is never taken for an int)."""
+
+
+def _type_names(types: tuple[type, ...]) -> list[str]:
+    return ["null" if t is _NONE else t.__name__ for t in types]
 
 
 CELL_COLUMNS = tuple(Cell.__dataclass_fields__)

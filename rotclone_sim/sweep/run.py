@@ -6,19 +6,23 @@ import json
 import os
 import sys
 import time
+from contextlib import closing
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.sweep.backends import BACKENDS
+from rotclone_sim.sweep.backends import BACKENDS, sweep_planner
 from rotclone_sim.sweep.config import SweepConfig
 from rotclone_sim.sweep.records import Cell
 from rotclone_sim.sweep.store import (
     append_rows,
     cell_table,
+    config_hash,
     environment,
+    folder_lock,
     load_rows,
+    read_manifest,
     write_cells_csv,
 )
 
@@ -33,6 +37,55 @@ class SweepResult:
     computed_cells: int
 
 
+class SweepInterrupted(Exception):
+    """Ctrl-C stopped a sweep; its finished cells are stored and a rerun resumes it.
+
+    Attributes:
+        out_dir: the sweep folder.
+        stored_cells: cells stored in ``rows.jsonl``.
+        total_cells: cells of the grid.
+    """
+
+    def __init__(self, out_dir: Path, stored_cells: int, total_cells: int) -> None:
+        super().__init__(f"interrupted: {stored_cells} of {total_cells} cells stored in {out_dir}")
+        self.out_dir, self.stored_cells, self.total_cells = out_dir, stored_cells, total_cells
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def check_workers(workers: int | None) -> int:
+    """Worker processes: 1 up to the cores of this machine; None means all cores."""
+    cores = os.cpu_count() or 1
+    if workers is None:
+        return cores
+    if not 1 <= workers <= cores:
+        raise ConfigError(f"workers: {workers}; give 1..{cores} (this machine's cores)")
+    return workers
+
+
+def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
+    """The sessions of ``out_dir``'s manifest when it holds this config; [] for a new folder
+    or one of another config that stores no complete cell (taken over: its rows go).
+    ConfigError for a folder storing cells of another config."""
+    previous = read_manifest(out_dir / "manifest.json")
+    if previous is None:
+        return []
+    old = previous["config"]
+    diff = [k for k in sorted(set(old) | set(identity)) if old.get(k) != identity.get(k)]
+    if not diff:
+        return previous["sessions"]
+    if load_rows(out_dir, old["rotations"], config_hash(old)):
+        k = diff[0]
+        raise ConfigError(
+            f"{out_dir}: holds a sweep of another config ({k}: {old.get(k)!r} there, "
+            f"{identity.get(k)!r} now); use another --out folder or delete it"
+        )
+    (out_dir / "rows.jsonl").unlink(missing_ok=True)
+    return []
+
+
 def run_sweep(
     config: SweepConfig,
     out_dir: Path,
@@ -41,76 +94,101 @@ def run_sweep(
     cells_per_task: int = 9,
     progress: bool = True,
 ) -> SweepResult:
-    """Run (or resume) a sweep into ``out_dir``.
+    """Run (or resume) a sweep into ``out_dir``, holding its lock (``folder_lock``).
 
     Args:
         config: the grid and planner settings.
-        out_dir: the sweep folder (created; a folder of another config raises ConfigError).
-        workers: processes (default: all cores).
+        out_dir: the sweep folder (created; a folder storing cells of another config, or
+            one another sweep is writing, raises ConfigError).
+        workers: processes, 1 up to the cores of this machine (default: all cores).
         backend: a name of ``BACKENDS``: 'process', 'ray' or 'inline' (no subprocesses).
         cells_per_task: cells planned per task (the unit of work and of resuming).
         progress: show a progress bar on stderr.
+
+    Raises:
+        SweepInterrupted: on Ctrl-C, once the workers are stopped; the rows of every
+            finished task are kept.
     """
     if backend not in BACKENDS:
         raise ConfigError(f"backend: {backend!r}; use one of {sorted(BACKENDS)}")
-    workers = workers or os.cpu_count() or 1
-    if workers < 1:
-        raise ConfigError(f"workers: {workers}; give at least 1")
+    workers = check_workers(workers)
+    sweep_planner(config)  # a bad demo fails here, before the folder is touched
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    with folder_lock(out_dir):
+        return _run_locked(config, out_dir, workers, backend, cells_per_task, progress)
+
+
+def _run_locked(
+    config: SweepConfig,
+    out_dir: Path,
+    workers: int,
+    backend: str,
+    cells_per_task: int,
+    progress: bool,
+) -> SweepResult:
     manifest_path = out_dir / "manifest.json"
     identity = config.identity()
-    previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
-    if previous:
-        old = previous.get("config", {})
-        diff = [k for k in sorted(set(old) | set(identity)) if old.get(k) != identity.get(k)]
-        if diff:
-            k = diff[0]
-            raise ConfigError(
-                f"{out_dir}: holds a sweep of another config ({k}: {old.get(k)!r} there, "
-                f"{identity.get(k)!r} now); use another --out folder or delete it"
-            )
-    manifest = {"config": identity, "sessions": previous.get("sessions", []), "finished": None}
+    key = config_hash(identity)
+    manifest = {
+        "config": identity,
+        "sessions": _previous_sessions(out_dir, identity),
+        "finished": None,
+    }
     session = {
-        "started": datetime.now(UTC).isoformat(timespec="seconds"),
+        "started": _now(),
         "backend": backend,
         "workers": workers,
         "environment": environment(),
         "finished": None,
     }
+    rows = load_rows(out_dir, config.rotations, key)  # checked before the manifest changes
     manifest["sessions"].append(session)
     manifest_path.write_text(json.dumps(manifest, indent=1))
-
-    rows = load_rows(out_dir, config.rotations)
     done = {(r.ix, r.iy) for r in rows}
     todo = [c for c in config.cells() if (c[0], c[1]) not in done]
     tasks = [todo[i : i + cells_per_task] for i in range(0, len(todo), cells_per_task)]
+    total = len(config.cells())
     t0 = time.perf_counter()
     bar = None
     if progress:
         from tqdm import tqdm
 
         bar = tqdm(
-            total=len(config.cells()),
-            initial=len(config.cells()) - len(todo),
+            total=total,
+            initial=total - len(todo),
             unit="cell",
             desc=out_dir.name,
             file=sys.stderr,
             smoothing=0.1,
         )
-    with (out_dir / "rows.jsonl").open("a") as f:
-        for task_rows in BACKENDS[backend](config, tasks, workers):
-            append_rows(f, task_rows)
-            rows.extend(task_rows)
-            if bar is not None:
-                bar.update(len(task_rows) // config.rotations)
-    if bar is not None:
-        bar.close()
+    try:
+        with (
+            (out_dir / "rows.jsonl").open("a") as f,
+            closing(BACKENDS[backend](config, tasks, workers)) as results,
+        ):
+            for task_rows in results:
+                append_rows(f, task_rows, key)
+                rows.extend(task_rows)
+                if bar is not None:
+                    bar.update(len(task_rows) // config.rotations)
+    except KeyboardInterrupt:
+        stored = len(rows) // config.rotations
+        session.update(
+            interrupted=_now(),
+            wall_s=time.perf_counter() - t0,
+            computed_cells=stored - (total - len(todo)),
+        )
+        manifest_path.write_text(json.dumps(manifest, indent=1))
+        raise SweepInterrupted(out_dir, stored, total) from None
+    finally:
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - t0
     cells = cell_table(rows)
     write_cells_csv(out_dir / "cells.csv", cells)
     session.update(
-        finished=datetime.now(UTC).isoformat(timespec="seconds"),
+        finished=_now(),
         wall_s=wall,
         computed_cells=len(todo),
         cells_per_s=len(todo) / wall if wall > 0 and todo else None,

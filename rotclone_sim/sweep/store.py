@@ -1,23 +1,93 @@
-"""A sweep folder on disk: ``rows.jsonl``, ``cells.csv`` and ``manifest.json``.
+"""A sweep folder on disk: ``rows.jsonl``, ``cells.csv``, ``manifest.json`` and ``lock``.
 
 ``rows.jsonl`` holds one JSON object per cell x rotation, appended and flushed as tasks
-finish; ``cells.csv`` the best over rotations per cell; ``manifest.json`` the config
-identity and one entry per session (start, end, wall time, cells/s and the environment it
-ran in: versions, git sha, CPU).
+finish, each with the short hash of its config (``config_hash``); ``cells.csv`` the best
+over rotations per cell; ``manifest.json`` the config identity and one entry per session
+(start, end, wall time, cells/s and the environment it ran in: versions, git sha, CPU);
+``lock`` the pid of the sweep writing the folder, which holds an exclusive ``flock`` on it.
 """
 
 from __future__ import annotations
 
 import csv
+import fcntl
+import hashlib
 import json
 import os
 import platform
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from rotclone_sim.constants import DATA_DIR, VERSION
+from rotclone_sim.errors import ConfigError
 from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow
+
+CONFIG_KEY = "config"
+"""The field of a ``rows.jsonl`` line holding its ``config_hash``."""
+
+
+@contextmanager
+def folder_lock(out_dir: Path) -> Iterator[None]:
+    """Hold an exclusive, non-blocking ``flock`` on ``out_dir/lock`` (which records the
+    holder's pid) while the block runs; ConfigError when another process holds it."""
+    path = Path(out_dir) / "lock"
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            pid = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+            raise ConfigError(
+                f"{out_dir}: another sweep (pid {pid}) is writing here; wait for it or use "
+                "another --out"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def config_hash(identity: dict) -> str:
+    """Short hash of a config identity (``SweepConfig.identity``), stored in every row."""
+    return hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def read_manifest(path: Path) -> dict | None:
+    """``manifest.json`` (None when absent), checked for its shape: ``config`` an object
+    with an integer ``rotations``, ``sessions`` a list of objects."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    try:
+        doc = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        problem = "empty" if not path.read_bytes().strip() else f"not JSON ({exc})"
+    else:
+        problem = _manifest_problem(doc)
+    if problem:
+        raise ConfigError(
+            f"{path}: {problem}; delete it (the rows stay, checked by their config hash) "
+            "or use another --out"
+        )
+    return doc
+
+
+def _manifest_problem(doc: object) -> str:
+    if not isinstance(doc, dict):
+        return "not a JSON object"
+    config, sessions = doc.get("config"), doc.get("sessions")
+    if not isinstance(config, dict):
+        return "no 'config' object"
+    rotations = config.get("rotations")
+    if not isinstance(rotations, int) or isinstance(rotations, bool) or rotations < 1:
+        return f"config.rotations: {rotations!r} is not an integer >= 1"
+    if not isinstance(sessions, list) or not all(isinstance(x, dict) for x in sessions):
+        return "no 'sessions' list of objects"
+    return ""
 
 
 def environment() -> dict:
@@ -60,18 +130,20 @@ def environment() -> dict:
     }
 
 
-def load_rows(out_dir: Path, rotations: int) -> list[SweepRow]:
-    """Rows of complete cells in ``rows.jsonl``; a torn last line and rows of cells that
-    lack some rotation are dropped (the file is rewritten without them)."""
+def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
+    """Rows of complete cells in ``rows.jsonl``, all of config hash ``config``.
+
+    A torn last line and rows of cells that lack some rotation are dropped (the file is
+    rewritten without them); any other line that is not a row of this config raises
+    ConfigError naming the file and line.
+    """
     path = Path(out_dir) / "rows.jsonl"
     if not path.exists():
         return []
-    rows = []
-    for line in path.read_text().splitlines():
-        try:
-            rows.append(SweepRow(**json.loads(line)))
-        except json.JSONDecodeError:
-            continue  # a line torn by a kill
+    lines = path.read_text().splitlines()
+    rows = [_parse_row(path, n, line, config, n == len(lines)) for n, line in enumerate(lines, 1)]
+    torn = None in rows
+    rows = [r for r in rows if r is not None]
     per_cell: dict[tuple[int, int], set[int]] = {}
     for r in rows:
         per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
@@ -82,14 +154,42 @@ def load_rows(out_dir: Path, rotations: int) -> list[SweepRow]:
         if (r.ix, r.iy) in complete and key not in seen:
             seen.add(key)
             unique.append(r)
-    if len(unique) != len(rows):
-        path.write_text("".join(json.dumps(r.to_json()) + "\n" for r in unique))
+    if torn or len(unique) != len(rows):
+        with path.open("w") as f:
+            append_rows(f, unique, config)
     return unique
 
 
-def append_rows(f, rows: list[SweepRow]) -> None:
-    """Append rows to an open ``rows.jsonl`` and flush them to disk."""
-    f.write("".join(json.dumps(r.to_json()) + "\n" for r in rows))
+def _parse_row(path: Path, n: int, line: str, config: str, last: bool) -> SweepRow | None:
+    """The row of line ``n``, or None for a torn last line."""
+    try:
+        doc = json.loads(line)
+    except json.JSONDecodeError:
+        if last:
+            return None  # a line torn by a kill
+        problem = "not JSON"
+    else:
+        row_config = doc.pop(CONFIG_KEY, None) if isinstance(doc, dict) else None
+        if row_config != config:
+            found = f"config hash {row_config!r}" if row_config else "no config hash"
+            raise ConfigError(
+                f"{path}:{n}: a row of another config ({found}, this sweep's is {config!r}); "
+                "use another --out folder or delete this one"
+            )
+        try:
+            return SweepRow.from_json(doc)
+        except ValueError as exc:
+            problem = str(exc)
+    raise ConfigError(
+        f"{path}:{n}: not a sweep row ({problem}); delete this line (its cell is recomputed) "
+        "or the folder"
+    )
+
+
+def append_rows(f, rows: list[SweepRow], config: str) -> None:
+    """Append rows, each tagged with config hash ``config``, to an open ``rows.jsonl`` and
+    flush them to disk."""
+    f.write("".join(json.dumps({**r.to_json(), CONFIG_KEY: config}) + "\n" for r in rows))
     f.flush()
 
 
