@@ -195,8 +195,7 @@ def test_cli_refuses_out_of_range_in_one_line(argv, capsys):
 
 
 def test_caps_are_in_the_help(capsys):
-    with pytest.raises(SystemExit):
-        main(["sweep", "--help"])
+    assert main(["sweep", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "at most 3600" in text and "1 up to this machine's cores" in text
     assert "Ctrl-C" in text and "locked" in text
