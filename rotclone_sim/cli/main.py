@@ -264,17 +264,32 @@ def _write_comparison(out: Path, doc: dict) -> None:
     print(f"wrote {out / 'compare.csv'}")
 
 
+def _rotation_progress(progress):
+    """The ``on_outcome`` of compare_rotations that reports each rotation's pickup."""
+
+    def report(outcome, total: int) -> None:
+        verdict = "success" if outcome.result.success else "failed"
+        progress.advance(
+            f"rotation {np.degrees(outcome.rotation_rad):.1f} deg: {verdict}", total=total
+        )
+
+    return report
+
+
 def _cmd_compare(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.rotation_comparison import compare_rotations
+    from rotclone_sim.show.progress import Progress
 
-    outcomes = compare_rotations(
-        _planner_from_args(args),
-        (args.x, args.y),
-        args.tomato,
-        seed=args.seed,
-        slice_error_m=args.slice_error,
-        workers=args.workers,
-    )
+    with Progress("compare", unit="run") as progress:
+        outcomes = compare_rotations(
+            _planner_from_args(args),
+            (args.x, args.y),
+            args.tomato,
+            seed=args.seed,
+            slice_error_m=args.slice_error,
+            workers=args.workers,
+            on_outcome=_rotation_progress(progress),
+        )
     print(format_comparison(outcomes))
     if args.out:
         _write_comparison(Path(args.out), comparison_doc((args.x, args.y), args.tomato, outcomes))
@@ -287,6 +302,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.pickup import pickup
     from rotclone_sim.physics.rotation_comparison import compare_rotations
     from rotclone_sim.show.plots import plot_plan, save
+    from rotclone_sim.show.progress import Progress
 
     t0 = time.perf_counter()
     out = Path(args.out)
@@ -298,7 +314,14 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     print(f"wrote {save(fig, out / 'plan.png')}")
     if plan.best is None:
         return
-    outcomes = compare_rotations(planner, plan.target_xy, args.tomato, workers=args.workers)
+    with Progress("compare", unit="run") as progress:
+        outcomes = compare_rotations(
+            planner,
+            plan.target_xy,
+            args.tomato,
+            workers=args.workers,
+            on_outcome=_rotation_progress(progress),
+        )
     print(format_comparison(outcomes))
     _write_comparison(out, comparison_doc((args.x, args.y), args.tomato, outcomes))
     film = _film(args)
@@ -316,11 +339,18 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
 def _cmd_regress(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import regression as regress
+    from rotclone_sim.show.progress import Progress
 
     indices = (
         regress.subset_indices(args.subset) if args.subset else list(range(len(regress.LOCATIONS)))
     )
-    rows = regress.run_set(indices, workers=args.workers)
+
+    def report(row, total: int) -> None:
+        verdict = "success" if row.success else "failed"
+        progress.advance(f"location {row.index} ({row.tomato}): {verdict}", total=total)
+
+    with Progress("regress", unit="run") as progress:
+        rows = regress.run_set(indices, workers=args.workers, on_row=report)
     if args.update_baseline:
         print(f"wrote {regress.write_baseline(rows)}")
     rates = regress.rates(rows, regress.load_baseline())

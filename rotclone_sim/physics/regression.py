@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -92,17 +93,24 @@ def run_case(args: tuple[int, str]) -> RegressionRow:
     )
 
 
-def run_set(indices: list[int], workers: int = 2) -> list[RegressionRow]:
-    """Every (location, preset) of ``indices``, on a process pool; sorted."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+def run_set(
+    indices: list[int],
+    workers: int = 2,
+    on_row: Callable[[RegressionRow, int], None] | None = None,
+) -> list[RegressionRow]:
+    """Every (location, preset) of ``indices``, on a process pool; sorted.
+
+    ``on_row`` is called with each row, in task order, as soon as it and the ones before it
+    are done, and the number of tasks (for progress).
+    """
+    from rotclone_sim.physics.pool import ordered_map
 
     tasks = [(i, t) for i in indices for t in PRESETS]
-    if workers <= 1:
-        rows = [run_case(task) for task in tasks]
-    else:
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
-            rows = list(ex.map(run_case, tasks))
+    rows = []
+    for row in ordered_map(run_case, tasks, workers):
+        rows.append(row)
+        if on_row is not None:
+            on_row(row, len(tasks))
     return sorted(rows, key=lambda r: (r.tomato, r.index))
 
 

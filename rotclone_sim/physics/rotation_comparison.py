@@ -5,11 +5,11 @@ The point of the benchmark: rotations change the cost, not the outcome of the pi
 
 from __future__ import annotations
 
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
+from rotclone_sim.physics.pool import ordered_map
 
 
 @dataclass(frozen=True)
@@ -35,6 +35,7 @@ def compare_rotations(
     seed: int | None = None,
     slice_error_m: float = 0.0,
     workers: int = 2,
+    on_outcome: Callable[[RotationOutcome, int], None] | None = None,
 ) -> list[RotationOutcome]:
     """Plan at ``target_xy``; run each feasible rotation's cheapest candidate in physics.
 
@@ -44,6 +45,8 @@ def compare_rotations(
         tomato: preset name.
         seed, slice_error_m: the slice's position error (``pickup.perturbed_slice_xy``).
         workers: processes for the physics runs (1: in this process).
+        on_outcome: called with each outcome, in rotation order, as soon as it and the
+            ones before it are done, and the number of runs (for progress).
     """
     plan = planner.plan(target_xy)
     by_key = {(v.rotation_index, v.start_index): v for v in plan.candidates}
@@ -55,12 +58,10 @@ def compare_rotations(
     for v in verdicts:
         t, q = planner.dense_path(plan.target_xy, v)
         tasks.append((q, t, slice_xy, tomato))
-    if workers > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
-            results = list(ex.map(_run, tasks))
-    else:
-        results = [_run(task) for task in tasks]
-    return [
-        RotationOutcome(v.rotation_index, v.rotation_rad, v.start_index, v.cost, r)
-        for v, r in zip(verdicts, results, strict=True)
-    ]
+    outcomes = []
+    for v, r in zip(verdicts, ordered_map(_run, tasks, workers), strict=True):
+        outcome = RotationOutcome(v.rotation_index, v.rotation_rad, v.start_index, v.cost, r)
+        outcomes.append(outcome)
+        if on_outcome is not None:
+            on_outcome(outcome, len(tasks))
+    return outcomes

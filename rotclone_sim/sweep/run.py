@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -49,7 +48,8 @@ def run_sweep(
         workers: processes (default: all cores).
         backend: a name of ``BACKENDS``: 'process', 'ray' or 'inline' (no subprocesses).
         cells_per_task: cells planned per task (the unit of work and of resuming).
-        progress: show a progress bar on stderr.
+        progress: report progress on stderr (``show.progress``): a bar on a terminal, else
+            one line per finished task.
     """
     if backend not in BACKENDS:
         raise ConfigError(f"backend: {backend!r}; use one of {sorted(BACKENDS)}")
@@ -88,22 +88,17 @@ def run_sweep(
     t0 = time.perf_counter()
     bar = None
     if progress:
-        from tqdm import tqdm
+        from rotclone_sim.show.progress import Progress
 
-        bar = tqdm(
-            total=len(config.cells()),
-            initial=len(config.cells()) - len(todo),
-            unit="cell",
-            desc=out_dir.name,
-            file=sys.stderr,
-            smoothing=0.1,
-        )
+        n_cells = len(config.cells())
+        bar = Progress(out_dir.name, n_cells, unit="cell", initial=n_cells - len(todo))
     with (out_dir / "rows.jsonl").open("a") as f:
         for task_rows in BACKENDS[backend](config, tasks, workers):
             append_rows(f, task_rows)
             rows.extend(task_rows)
             if bar is not None:
-                bar.update(len(task_rows) // config.rotations)
+                n = len(task_rows) // config.rotations
+                bar.advance(f"sweep {out_dir.name}: {n} cells planned", n)
     if bar is not None:
         bar.close()
     wall = time.perf_counter() - t0
