@@ -369,6 +369,18 @@ def _cmd_regress(args: argparse.Namespace) -> None:
         raise SystemExit(1)
 
 
+def _cmd_report(args: argparse.Namespace) -> None:
+    from rotclone_sim.show.report import build_report
+
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        raise RotcloneError(f"{folder}: not a folder")
+    out = Path(args.out) if args.out else folder / "report.html"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(build_report(folder))
+    print(f"wrote {out}")
+
+
 def _add_physics_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
     p.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
@@ -406,6 +418,7 @@ def build_parser() -> argparse.ArgumentParser:
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
+        "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
         p = sub.add_parser(name, help=help_text)
@@ -440,6 +453,9 @@ def build_parser() -> argparse.ArgumentParser:
                 help="write this run's rates as the new baseline first",
             )
             p.add_argument("--out", default=None, help="folder for regress.json")
+        elif name == "report":
+            p.add_argument("dir", help="a sweep, regress, compare or demo output folder")
+            p.add_argument("--out", default=None, help="the HTML file (default DIR/report.html)")
     return parser
 
 
