@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import time
 
-import mujoco
-
 from rotclone_sim.physics import regression as regress
 from rotclone_sim.physics.pickup import build_pickup_model, pickup
 from rotclone_sim.sweep import SweepConfig, sweep_planner
 
 
 def main() -> None:
+    import mujoco  # after rotclone_sim, whose import picks the GL backend mujoco binds
+
     planner = sweep_planner(SweepConfig(rotations=16))
     plan = planner.plan((0.45, 0.10))
     for tomato in ("firm", "ripe"):

@@ -76,3 +76,49 @@ def test_frames_captions_and_video(tmp_path):
 
     reader = imageio.get_reader(path)
     assert reader.count_frames() == 3 and reader.get_data(0).shape == (48, 64, 3)
+
+
+_OSMESA_FRAME = """
+import mujoco, numpy as np
+from rotclone_sim.show.render import FrameRenderer
+xml = ("<mujoco><worldbody><light pos='0 0 2'/>"
+       "<geom type='box' size='0.2 0.2 0.2' rgba='1 0 0 1'/></worldbody></mujoco>")
+model = mujoco.MjModel.from_xml_string(xml)
+data = mujoco.MjData(model)
+mujoco.mj_forward(model, data)
+with FrameRenderer(model, 64, 48, shadows=False) as renderer:
+    frame = renderer.render(data)
+assert frame.shape == (48, 64, 3) and frame.std() > 0, frame.std()
+print("frame", frame.shape)
+"""
+
+
+def _has_osmesa() -> bool:
+    import ctypes.util
+
+    return ctypes.util.find_library("OSMesa") is not None
+
+
+@pytest.mark.skipif(
+    not _has_osmesa(), reason="libOSMesa is not installed (apt-get install -y libosmesa6)"
+)
+def test_osmesa_fallback_renders_a_frame():
+    """The software fallback: a fresh process with MUJOCO_GL=osmesa renders a real frame."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    env = dict(os.environ, MUJOCO_GL="osmesa", PYTHONPATH=str(root))
+    env.pop("PYOPENGL_PLATFORM", None)
+    done = subprocess.run(
+        [sys.executable, "-c", _OSMESA_FRAME],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "frame (48, 64, 3)" in done.stdout
