@@ -5,7 +5,7 @@ ROTCLONE := $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
 .PHONY: demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	stills bench sysdeps clean
+	stills bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -13,7 +13,8 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-# Mesa's EGL (offscreen rendering without a GPU or display); installed when missing, as root.
+# Mesa EGL and OSMesa (offscreen rendering without a GPU or display) and chromium (checks the
+# report pages); installed when missing, as root.
 sysdeps:
 	@bash scripts/install_sysdeps.sh
 
@@ -27,8 +28,8 @@ test-all: $(STAMP) sysdeps
 	MUJOCO_GL=egl $(PY) -m pytest -q -m ""
 
 check: $(STAMP)
-	$(PY) -m ruff check rotclone_sim tests benchmarks
-	$(PY) -m ruff format --check rotclone_sim tests benchmarks
+	$(PY) -m ruff check rotclone_sim tests benchmarks examples
+	$(PY) -m ruff format --check rotclone_sim tests benchmarks examples
 	$(PY) -m mypy rotclone_sim
 
 assets: $(STAMP)
@@ -63,6 +64,15 @@ regress: $(STAMP) sysdeps
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images
+
+# One self-contained HTML page of an output folder: make report DIR=results/fig4
+report: $(STAMP)
+	$(ROTCLONE) report $(DIR)
+
+examples: $(STAMP) sysdeps
+	$(PY) examples/plan_one_slice.py
+	$(PY) examples/pickup_video.py results/examples/pickup.mp4
+	$(PY) examples/small_sweep.py
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_plan.py
