@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from rotclone_sim.physics import regression
-from rotclone_sim.show.progress import Progress
+from rotclone_sim.progress import Progress
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -278,7 +278,7 @@ def _rotation_progress(progress):
 
 def _cmd_compare(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.rotation_comparison import compare_rotations
-    from rotclone_sim.show.progress import Progress
+    from rotclone_sim.progress import Progress
 
     with Progress("compare", unit="run") as progress:
         outcomes = compare_rotations(
@@ -301,8 +301,8 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
     from rotclone_sim.physics.pickup import pickup
     from rotclone_sim.physics.rotation_comparison import compare_rotations
+    from rotclone_sim.progress import Progress
     from rotclone_sim.show.plots import plot_plan, save
-    from rotclone_sim.show.progress import Progress
 
     t0 = time.perf_counter()
     out = Path(args.out)
@@ -339,7 +339,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
 def _cmd_regress(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import regression as regress
-    from rotclone_sim.show.progress import Progress
+    from rotclone_sim.progress import Progress
 
     indices = (
         regress.subset_indices(args.subset) if args.subset else list(range(len(regress.LOCATIONS)))

@@ -48,7 +48,7 @@ def run_sweep(
         workers: processes (default: all cores).
         backend: a name of ``BACKENDS``: 'process', 'ray' or 'inline' (no subprocesses).
         cells_per_task: cells planned per task (the unit of work and of resuming).
-        progress: report progress on stderr (``show.progress``): a bar on a terminal, else
+        progress: report progress on stderr (``rotclone_sim.progress``): a bar on a terminal, else
             one line per finished task.
     """
     if backend not in BACKENDS:
@@ -88,7 +88,7 @@ def run_sweep(
     t0 = time.perf_counter()
     bar = None
     if progress:
-        from rotclone_sim.show.progress import Progress
+        from rotclone_sim.progress import Progress
 
         n_cells = len(config.cells())
         bar = Progress(out_dir.name, n_cells, unit="cell", initial=n_cells - len(todo))
