@@ -124,14 +124,21 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     else:
         print(f"{len(cells)} cells, {n_feasible} feasible; all were done already (resumed)")
     planner = sweep_planner(config)
-    label = "unrotated clone" if config.rotations == 1 else f"best of {config.rotations} rotations"
+
+    def sweep_label(rotations: int) -> str:
+        return "unrotated clone" if rotations == 1 else f"best of {rotations} rotations"
+
+    def cost_map(sweep_cells, rotations: int, limits):
+        title = f"min joint path length, {sweep_label(rotations)}"
+        return plots.plot_cost_map(sweep_cells, title, planner.waypoints.T_slice_tip, *limits)
+
+    label = sweep_label(config.rotations)
+
+    # With a baseline both cost maps share the percentiles of their union (re-drawn there).
+    base = read_cells_csv(Path(args.baseline) / "cells.csv") if args.baseline else []
+    limits = plots.robust_limits(cells, base)
     figures = [
-        (
-            plots.plot_cost_map(
-                cells, f"min joint path length, {label}", planner.waypoints.T_slice_tip
-            ),
-            "cost_map.png",
-        ),
+        (cost_map(cells, config.rotations, limits), "cost_map.png"),
         (plots.plot_reason_map(cells, f"why infeasible, {label}"), "reasons.png"),
     ]
     if config.rotations > 1:
@@ -140,7 +147,9 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     if args.baseline:
         from rotclone_sim.sweep.summary import summarize
 
-        base = read_cells_csv(Path(args.baseline) / "cells.csv")
+        base_config = json.loads((Path(args.baseline) / "manifest.json").read_text())["config"]
+        base_map = cost_map(base, base_config["rotations"], limits)
+        print(f"wrote {plots.save(base_map, Path(args.baseline) / 'cost_map.png')}")
         summary = summarize(base, cells, config.step)
         lines += summary.lines()
         figures.append((plots.plot_difference_map(base, cells), "difference_map.png"))

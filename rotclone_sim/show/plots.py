@@ -170,6 +170,24 @@ def _tip_path_inset(ax, T_slice_tip: np.ndarray, tine_length: float = TINE_LENGT
     inset.grid(alpha=0.3)
 
 
+COST_PERCENTILES = (2.0, 98.0)
+"""Percentiles of the finite costs that set a cost map's colour limits."""
+
+
+def robust_limits(*cell_lists: list[Cell]) -> tuple[float | None, float | None]:
+    """Colour limits of cost maps: the ``COST_PERCENTILES`` of the finite best costs over
+    all the given sweeps, so that a few extreme cells do not wash the map out and maps drawn
+    on the same limits compare by eye; (None, None) without a finite cost."""
+    costs = np.array(
+        [c.best_cost for cells in cell_lists for c in cells if c.best_cost is not None], float
+    )
+    costs = costs[np.isfinite(costs)]
+    if costs.size == 0:
+        return None, None
+    low, high = np.percentile(costs, COST_PERCENTILES)
+    return float(low), float(high)
+
+
 def plot_cost_map(
     cells: list[Cell],
     title: str,
@@ -177,10 +195,19 @@ def plot_cost_map(
     vmin: float | None = None,
     vmax: float | None = None,
 ):
-    """Heatmap of the minimal joint path length [rad]; infeasible cells uncoloured."""
+    """Heatmap of the minimal joint path length [rad]; infeasible cells uncoloured.
+
+    The colour limits default to ``robust_limits(cells)``; costs beyond them take the end
+    colours (the colour bar's pointed ends).
+    """
+    if vmin is None or vmax is None:
+        low, high = robust_limits(cells)
+        vmin = low if vmin is None else vmin
+        vmax = high if vmax is None else vmax
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(cells, lambda c: c.best_cost)
-    _map_axes(ax, xs, ys, Z, "viridis", "min joint path length [rad]", vmin, vmax, fig)
+    image = _map_axes(ax, xs, ys, Z, "viridis", None, vmin, vmax)
+    fig.colorbar(image, ax=ax, label="min joint path length [rad]", shrink=0.85, extend="both")
     ax.set_title(title)
     if T_slice_tip is not None:
         _tip_path_inset(ax, T_slice_tip)
