@@ -186,14 +186,21 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     else:
         print(f"{len(cells)} cells, {n_feasible} feasible; all were done already (resumed)")
     planner = sweep_planner(config)
-    label = "unrotated clone" if config.rotations == 1 else f"best of {config.rotations} rotations"
+
+    def sweep_label(rotations: int) -> str:
+        return "unrotated clone" if rotations == 1 else f"best of {rotations} rotations"
+
+    def cost_map(sweep_cells, rotations: int, limits):
+        title = f"min joint path length, {sweep_label(rotations)}"
+        return plots.plot_cost_map(sweep_cells, title, planner.waypoints.T_slice_tip, *limits)
+
+    label = sweep_label(config.rotations)
+
+    # With a baseline both cost maps share the percentiles of their union (re-drawn there).
+    base = read_cells_csv(Path(args.baseline) / "cells.csv") if args.baseline else []
+    limits = plots.robust_limits(cells, base)
     figures = [
-        (
-            plots.plot_cost_map(
-                cells, f"min joint path length, {label}", planner.waypoints.T_slice_tip
-            ),
-            "cost_map.png",
-        ),
+        (cost_map(cells, config.rotations, limits), "cost_map.png"),
         (plots.plot_reason_map(cells, f"why infeasible, {label}"), "reasons.png"),
     ]
     if config.rotations > 1:
@@ -202,7 +209,9 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     if args.baseline:
         from rotclone_sim.sweep.summary import summarize
 
-        base = read_cells_csv(Path(args.baseline) / "cells.csv")
+        base_config = json.loads((Path(args.baseline) / "manifest.json").read_text())["config"]
+        base_map = cost_map(base, base_config["rotations"], limits)
+        print(f"wrote {plots.save(base_map, Path(args.baseline) / 'cost_map.png')}")
         summary = summarize(base, cells, config.step)
         lines += summary.lines()
         figures.append((plots.plot_difference_map(base, cells), "difference_map.png"))
@@ -366,17 +375,32 @@ def _write_comparison(out: Path, doc: dict) -> None:
     print(f"wrote {write_text(out / 'compare.csv', table.getvalue())}")
 
 
+def _rotation_progress(progress):
+    """The ``on_outcome`` of compare_rotations that reports each rotation's pickup."""
+
+    def report(outcome, total: int) -> None:
+        verdict = "success" if outcome.result.success else "failed"
+        progress.advance(
+            f"rotation {np.degrees(outcome.rotation_rad):.1f} deg: {verdict}", total=total
+        )
+
+    return report
+
+
 def _cmd_compare(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.rotation_comparison import compare_rotations
+    from rotclone_sim.progress import Progress
 
-    outcomes = compare_rotations(
-        _planner_from_args(args),
-        (args.x, args.y),
-        args.tomato,
-        seed=args.seed,
-        slice_error_m=args.slice_error,
-        workers=args.workers,
-    )
+    with Progress("compare", unit="run") as progress:
+        outcomes = compare_rotations(
+            _planner_from_args(args),
+            (args.x, args.y),
+            args.tomato,
+            seed=args.seed,
+            slice_error_m=args.slice_error,
+            workers=args.workers,
+            on_outcome=_rotation_progress(progress),
+        )
     print(format_comparison(outcomes))
     if args.out:
         _write_comparison(Path(args.out), _comparison_doc(args, outcomes))
@@ -395,6 +419,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
     from rotclone_sim.physics.pickup import pickup
     from rotclone_sim.physics.rotation_comparison import compare_rotations
+    from rotclone_sim.progress import Progress
     from rotclone_sim.show.plots import plot_plan
 
     t0 = time.perf_counter()
@@ -407,14 +432,16 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     _save_figure(fig, out / "plan.png")
     if plan.best is None:
         return
-    outcomes = compare_rotations(
-        planner,
-        plan.target_xy,
-        args.tomato,
-        seed=args.seed,
-        slice_error_m=args.slice_error,
-        workers=args.workers,
-    )
+    with Progress("compare", unit="run") as progress:
+        outcomes = compare_rotations(
+            planner,
+            plan.target_xy,
+            args.tomato,
+            seed=args.seed,
+            slice_error_m=args.slice_error,
+            workers=args.workers,
+            on_outcome=_rotation_progress(progress),
+        )
     print(format_comparison(outcomes))
     _write_comparison(out, _comparison_doc(args, outcomes))
     film = _film(args)
@@ -434,13 +461,20 @@ def _cmd_demo(args: argparse.Namespace) -> None:
 
 def _cmd_regress(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import regression as regress
+    from rotclone_sim.progress import Progress
 
     indices = (
         list(range(len(regress.LOCATIONS)))
         if args.subset is None
         else regress.subset_indices(args.subset)
     )
-    rows = regress.run_set(indices, workers=args.workers)
+
+    def report(row, total: int) -> None:
+        verdict = "success" if row.success else "failed"
+        progress.advance(f"location {row.index} ({row.tomato}): {verdict}", total=total)
+
+    with Progress("regress", unit="run") as progress:
+        rows = regress.run_set(indices, workers=args.workers, on_row=report)
     if args.update_baseline:
         print(f"wrote {regress.write_baseline(rows)}")
     rates = regress.rates(rows, regress.load_baseline())
@@ -457,6 +491,18 @@ def _cmd_regress(args: argparse.Namespace) -> None:
     if any(r.regressed for r in rates):
         print("regression: a success rate dropped below its baseline", file=sys.stderr)
         raise SystemExit(1)
+
+
+def _cmd_report(args: argparse.Namespace) -> None:
+    from rotclone_sim.show.report import build_report
+
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        raise RotcloneError(f"{folder}: not a folder")
+    out = Path(args.out) if args.out else folder / "report.html"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(build_report(folder))
+    print(f"wrote {out}")
 
 
 def _add_physics_flags(p: argparse.ArgumentParser) -> None:
@@ -498,6 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
+        "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
         p = sub.add_parser(name, help=help_text)
@@ -534,6 +581,13 @@ def build_parser() -> argparse.ArgumentParser:
                 help="write this run's rates as the new baseline first",
             )
             p.add_argument("--out", type=_path, default=None, help="folder for regress.json")
+        elif name == "report":
+            p.add_argument(
+                "dir", type=_path, help="a sweep, regress, compare or demo output folder"
+            )
+            p.add_argument(
+                "--out", type=_path, default=None, help="the HTML file (default DIR/report.html)"
+            )
     return parser
 
 

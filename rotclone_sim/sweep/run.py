@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 import time
 from contextlib import closing
 from dataclasses import dataclass
@@ -103,7 +102,8 @@ def run_sweep(
         workers: processes, 1 up to the cores of this machine (default: all cores).
         backend: a name of ``BACKENDS``: 'process', 'ray' or 'inline' (no subprocesses).
         cells_per_task: cells planned per task (the unit of work and of resuming).
-        progress: show a progress bar on stderr.
+        progress: report progress on stderr (``rotclone_sim.progress``): a bar on a
+            terminal, else one line per finished task.
 
     Raises:
         SweepInterrupted: on Ctrl-C, once the workers are stopped; the rows of every
@@ -152,16 +152,9 @@ def _run_locked(
     t0 = time.perf_counter()
     bar = None
     if progress:
-        from tqdm import tqdm
+        from rotclone_sim.progress import Progress
 
-        bar = tqdm(
-            total=total,
-            initial=total - len(todo),
-            unit="cell",
-            desc=out_dir.name,
-            file=sys.stderr,
-            smoothing=0.1,
-        )
+        bar = Progress(out_dir.name, total, unit="cell", initial=total - len(todo))
     try:
         with (
             (out_dir / "rows.jsonl").open("a") as f,
@@ -171,7 +164,8 @@ def _run_locked(
                 append_rows(f, task_rows, key)
                 rows.extend(task_rows)
                 if bar is not None:
-                    bar.update(len(task_rows) // config.rotations)
+                    n = len(task_rows) // config.rotations
+                    bar.advance(f"sweep {out_dir.name}: {n} cells planned", n)
     except KeyboardInterrupt:
         stored = len(rows) // config.rotations
         session.update(
