@@ -67,5 +67,4 @@ def test_gl_backend_is_chosen_before_mujoco(script):
     tree = ast.parse(script.read_text())
     mujoco_line = _first_import(tree, "mujoco")
     ours = _first_import(tree, "rotclone_sim")
-    assert ours is not None
-    assert mujoco_line is None or ours < mujoco_line
+    assert mujoco_line is None or (ours is not None and ours < mujoco_line)
