@@ -3,9 +3,11 @@
 For a slice at ``target_xy`` the task trajectory is turned by theta_k = 2 pi k / N about the
 vertical axis through the slice centre. Each rotation's first pose gives up to 8
 closed-form start configurations (IK branches); each start is tracked through every
-waypoint and checked in this order: reach (every waypoint, no jump), joint limits, joint
-speed under the demo timing, contacts. The cost of a path is ``config.cost`` (default:
-joint path length [rad]); the plan is the cheapest feasible candidate.
+waypoint and checked in this order: reach (an IK solution at every waypoint of the
+rotation), joint limits, joint speed under the demo timing (a waypoint the tracker loses on
+the way counts here), contacts along the executed path. The cost of a path is
+``config.cost`` (default: joint path length [rad]); the plan is the cheapest feasible
+candidate.
 
 2 pi variants: on +-2 pi joints each branch has 2 pi-equivalent starts. They give the same
 path shifted by 2 pi k per joint, with the same cost and contacts, so each branch is
@@ -166,10 +168,11 @@ class Planner:
             raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
         self.checker.set_slice_xy(xy)
         W = self.world_tip_poses(xy)  # (N, T, 4, 4)
-        starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
-        reachable = ~np.isnan(starts).all(-1).all(-1)
-        q, failed_at, failure = self._track(W, starts, reachable)
-        self._classify_lost_waypoints(W, failed_at, failure)
+        solutions, valid = ur5_ik(W @ self.T_tip_flange)  # (N, T, 8, 6), (N, T, 8)
+        no_ik = ~valid.any(axis=-1)  # (N, T): waypoints with no IK solution at all
+        reachable = ~no_ik.any(axis=-1)
+        q, failed_at, failure = self._track(W, solutions, valid, reachable)
+        failed_at[~reachable] = np.argmax(no_ik[~reachable], axis=-1)[:, None]
         pre = self._pre_contact_verdicts(q, failed_at, failure, reachable)
         verdicts = []
         for k in range(len(self.thetas)):
@@ -184,29 +187,31 @@ class Planner:
         verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
         return verdicts
 
-    def _track(self, W, starts, reachable):
-        """Track only rotations with a start; others stay unreached at waypoint 0."""
+    def _track(self, W, solutions, valid, reachable):
+        """Track the rotations whose every waypoint has an IK solution, from each valid
+        branch at waypoint 0 (solutions (N, T, 8, 6), valid (N, T, 8)).
+
+        Returns q (N, 8, T, 6) [rad], failed_at (N, 8) and failure (N, 8): 'unreachable' for
+        the rotations not tracked and for branches with no start; a waypoint the tracker
+        lost on a fully reachable rotation was lost to a branch switch or a singularity on
+        the way, so it is a 'jump' whichever tracker ran.
+        """
         N, T = W.shape[:2]
         q = np.full((N, N_BRANCHES, T, 6), np.nan)
         failed_at = np.zeros((N, N_BRANCHES), dtype=int)
         failure = np.full((N, N_BRANCHES), "unreachable", dtype="<U11")
         if reachable.any():
-            result = self.tracker.track(W[reachable], starts[reachable])
+            starts = solutions[reachable, 0]  # (R, 8, 6), NaN rows: no start
+            if isinstance(self.tracker, ClosedFormTracker):
+                result = self.tracker.track_solutions(
+                    solutions[reachable], valid[reachable], starts
+                )
+            else:
+                result = self.tracker.track(W[reachable], starts)
+            lost = result.failed_at > 0
             q[reachable], failed_at[reachable] = result.q, result.failed_at
-            failure[reachable] = result.failure
+            failure[reachable] = np.where(lost, "jump", result.failure)
         return q, failed_at, failure
-
-    def _classify_lost_waypoints(self, W, failed_at, failure) -> None:
-        """A waypoint a tracker lost although the arm can reach it was lost to a branch
-        switch or singularity on the way: mark it 'jump'. 'unreachable' stays for poses
-        with no IK solution at all, whichever tracker ran."""
-        lost = np.argwhere((failure == "unreachable") & (failed_at > 0))
-        if len(lost):
-            poses = W[lost[:, 0], failed_at[lost[:, 0], lost[:, 1]]] @ self.T_tip_flange
-            _, valid = ur5_ik(poses)
-            for (k, b), reachable_pose in zip(lost, np.any(valid, axis=-1), strict=True):
-                if reachable_pose:
-                    failure[k, b] = "jump"
 
     def _pre_contact_verdicts(self, q, failed_at, failure, reachable) -> list[list[Verdict]]:
         """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
@@ -243,10 +248,10 @@ class Planner:
                             f"{self.tracker.max_joint_step} rad or a singularity on the way",
                         )
                     )
+                elif i >= 0 and reachable[k]:
+                    row.append(failed("unreachable", 0, f"branch {b} has no IK solution at the start"))
                 elif i >= 0:
-                    where = "the start pose" if i == 0 else f"waypoint {i}"
-                    text = "has no IK solution" if i == 0 or not reachable[k] else "not reached"
-                    row.append(failed("unreachable", i, f"{where} {text}"))
+                    row.append(failed("unreachable", i, f"waypoint {i} has no IK solution"))
                 elif not fits_l[k][b]:
                     out_of = (q[k, b] < spec.lower) | (q[k, b] > spec.upper)
                     wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
