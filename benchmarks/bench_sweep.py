@@ -3,7 +3,8 @@
 Straightforward: mink tracker, every candidate of every rotation fully checked (contacts at
 every waypoint, one query per Python call), one process. Fast: closed-form tracker, the
 cheapest candidate first with an early stop, each path stopped at its first contact.
-Also: cells/s against grid size and worker count.
+Also: the cost of the executed-path contact check (between waypoints) on the same cells,
+and cells/s against grid size and worker count.
 
 Run: .venv/bin/python benchmarks/bench_sweep.py   (or `make bench`)
 """
@@ -64,6 +65,26 @@ def compare_on_sample() -> None:
     print(f"  ratio: {t_slow / t_fast:.0f}x; every verdict and cost agrees: {agree}")
 
 
+def executed_path_cost() -> None:
+    """The sample's cells with the contact check between waypoints and without it (the
+    checker's ``first_collision_between`` replaced by one that finds nothing)."""
+    with_check = sweep_planner(SweepConfig(rotations=16))
+    without = sweep_planner(SweepConfig(rotations=16))
+    without.checker.first_collision_between = lambda *_: None
+    times = {}
+    for name, planner in (("with", with_check), ("without", without)):
+        planner.best_per_rotation(SAMPLE[0])
+        t0 = time.perf_counter()
+        for xy in SAMPLE:
+            planner.best_per_rotation(xy)
+        times[name] = time.perf_counter() - t0
+    print(f"executed-path check, {len(SAMPLE)} cells x 16 rotations (one process):")
+    print(
+        f"  without: {times['without']:6.2f} s; with: {times['with']:6.2f} s; "
+        f"ratio {times['with'] / times['without']:.2f}"
+    )
+
+
 def scaling() -> None:
     print("fast sweep wall time (N = 16, process pool):")
     for step, workers in ((0.2, 2), (0.1, 2), (0.05, 2), (0.05, 1)):
@@ -79,4 +100,5 @@ def scaling() -> None:
 
 if __name__ == "__main__":
     compare_on_sample()
+    executed_path_cost()
     scaling()

@@ -8,7 +8,17 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "rotclone_sim"
-FLOW = ("models", "kinematics", "motion", "planning", "physics", "sweep", "show", "authoring", "cli")
+FLOW = (
+    "models",
+    "kinematics",
+    "motion",
+    "planning",
+    "physics",
+    "sweep",
+    "show",
+    "authoring",
+    "cli",
+)
 """Subpackages in flow order; a subpackage may import only those before it."""
 LIGHT = {"errors", "transforms", "constants", "glbackend"}
 """Root modules that every subpackage may import (no MuJoCo)."""

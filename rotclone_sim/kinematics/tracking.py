@@ -64,6 +64,39 @@ class ClosedFormTracker:
         solutions, valid = ur5_ik(T_world_tip @ self.T_tip_flange)  # (R, T, 8, 6)
         return self.track_solutions(solutions, valid, starts)
 
+    def track_path(self, T_world_tip: np.ndarray, start: np.ndarray) -> TrackResult:
+        """``track`` of one trajectory (T, 4, 4) from one start (6,) [rad]; the same result,
+        computed without the per-waypoint loop while the path keeps one IK branch."""
+        solutions, valid = ur5_ik(T_world_tip @ self.T_tip_flange)  # (T, 8, 6)
+        q = self._one_branch(solutions, valid, start)
+        if q is None:
+            return self.track_solutions(solutions[None], valid[None], start[None, None])
+        return TrackResult(q[None, None], np.full((1, 1), -1), np.full((1, 1), "", "<U11"))
+
+    def _one_branch(self, solutions, valid, start) -> np.ndarray | None:
+        """The tracked path (T, 6) if, at every waypoint, the nearest solution is on the
+        branch picked at waypoint 1 and no step jumps; else None (the loop decides)."""
+        two_pi = 2 * np.pi
+
+        def nearest_to(prev, cand):  # cand (..., 8, 6) unwrapped next to prev (..., 6)
+            return cand + two_pi * np.round((prev[..., None, :] - cand) / two_pi)
+
+        if len(solutions) < 2 or np.isnan(start).any():
+            return None
+        d2 = np.where(valid[1], np.square(nearest_to(start, solutions[1]) - start).sum(-1), np.inf)
+        b = int(np.argmin(d2))
+        if not valid[1:, b].all():
+            return None
+        sol = solutions[1:, b]  # (T-1, 6)
+        turns = np.round((start - sol[0]) / two_pi) + np.concatenate(
+            [np.zeros((1, 6)), np.cumsum(np.round((sol[:-1] - sol[1:]) / two_pi), axis=0)]
+        )
+        q = np.concatenate([start[None], sol + two_pi * turns])
+        d2 = np.square(nearest_to(q[:-1], solutions[1:]) - q[:-1, None]).sum(-1)
+        picked = np.argmin(np.where(valid[1:], d2, np.inf), axis=-1)
+        steady = np.abs(np.diff(q, axis=0)).max() <= self.max_joint_step
+        return q if steady and (picked == b).all() else None
+
     def track_solutions(
         self, solutions: np.ndarray, valid: np.ndarray, starts: np.ndarray
     ) -> TrackResult:

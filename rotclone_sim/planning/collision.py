@@ -7,10 +7,19 @@ other contact is a collision: arm links among themselves (MuJoCo skips parent-ch
 arm or fork against the table or board, and the fork handle or arm against the slice. The
 rule is built into collision bitmasks, so any contact MuJoCo reports is a collision: bit 4
 marks the slice, which only arm links and the fork handle accept.
+
+Between waypoints (``first_collision_between``): a segment is proven free when, for every
+pair of geoms that can touch, the distances at its two ends add up to more than how far the
+two geoms can move along it. A point of a geom moves at most sum_j V_j r_j, with V_j the
+total variation of joint j over the executed samples of the segment [rad] and r_j a
+configuration-independent bound on the point's distance from joint j's axis [m] (the chain
+of offsets from the joint anchor to the geom, plus the geom's bounding radius). Only the
+other segments are checked sample by sample.
 """
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import mujoco
@@ -30,6 +39,8 @@ FORK_HEAD_GEOMS = (
     "fork/neck",
 )
 ENVIRONMENT_GEOMS = ("table", "board")
+CLEARANCE_MARGIN = 0.05
+"""Distances up to this [m] are measured at the waypoints; farther pairs count as this far."""
 
 
 @dataclass(frozen=True)
@@ -77,10 +88,18 @@ class CollisionChecker:
         self._board = self.model.body("board").id
         self.slice_xy = tuple(self.model.body_pos[self._board, :2])
         self._geom_names = [self.model.geom(g).name for g in range(self.model.ngeom)]
+        self._distance_model = copy.deepcopy(self.model)
+        self._distance_model.geom_margin[:] = CLEARANCE_MARGIN
+        self._distance_data = mujoco.MjData(self._distance_model)
+        self.pairs = collidable_pairs(self.model)
+        self._pair_index = {(int(a), int(b)): k for k, (a, b) in enumerate(self.pairs)}
+        joints = [self.model.joint(n).id for n in spec.joint_names]
+        self.reach = reach_bounds(self.model, joints)
 
     def set_slice_xy(self, slice_xy: tuple[float, float]) -> None:
         """Move the board and slice (x, y) [m]; the model is edited in place."""
-        self.model.body_pos[self._board] = (slice_xy[0], slice_xy[1], BOARD_TOP_Z / 2)
+        for model in (self.model, self._distance_model):
+            model.body_pos[self._board] = (slice_xy[0], slice_xy[1], BOARD_TOP_Z / 2)
         self.slice_xy = (float(slice_xy[0]), float(slice_xy[1]))
 
     def contacts(self, q: np.ndarray) -> list[tuple[str, str]]:
@@ -101,6 +120,53 @@ class CollisionChecker:
                 return Collision(k, collision_kind(pair), pair)
         return None
 
+    def clearances(self, path: np.ndarray) -> np.ndarray:
+        """(T, P) distance [m] of each pair of ``pairs`` at each configuration of a path
+        (T, 6) [rad], capped at ``CLEARANCE_MARGIN`` (negative: penetration)."""
+        model, data = self._distance_model, self._distance_data
+        out = np.full((len(path), len(self.pairs)), CLEARANCE_MARGIN)
+        for k, q in enumerate(path):
+            data.qpos[self._qadr] = q
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_collision(model, data)
+            for g1, g2, dist in zip(
+                data.contact.geom1[: data.ncon],
+                data.contact.geom2[: data.ncon],
+                data.contact.dist[: data.ncon],
+                strict=True,
+            ):
+                i = self._pair_index[(min(g1, g2), max(g1, g2))]
+                out[k, i] = min(out[k, i], dist)
+        return out
+
+    def first_collision_between(
+        self, waypoints: np.ndarray, dense: np.ndarray, samples: np.ndarray
+    ) -> Collision | None:
+        """The first contact strictly between consecutive waypoints of an executed path.
+
+        Args:
+            waypoints: (T, 6) configurations at the planning waypoints [rad].
+            dense: (S, 6) the executed path [rad]; ``dense[samples[i]]`` is waypoint i.
+            samples: (T,) increasing sample index of each waypoint.
+        Returns:
+            the first colliding sample's contact, with ``waypoint`` the index of the
+            waypoint before it; None if every sample between the waypoints is free.
+        """
+        if len(waypoints) < 2:
+            return None
+        steps = np.abs(np.diff(dense[: samples[-1] + 1], axis=0))  # (samples[-1], 6)
+        variation = np.add.reduceat(steps, samples[:-1], axis=0)  # (T-1, 6) [rad]
+        moves = variation @ self.reach  # (T-1, ngeom) [m]
+        bound = moves[:, self.pairs[:, 0]] + moves[:, self.pairs[:, 1]]  # (T-1, P)
+        d = self.clearances(waypoints)
+        unsafe = np.flatnonzero((d[:-1] + d[1:] <= bound).any(axis=1))
+        for i in unsafe:
+            for s in range(samples[i] + 1, samples[i + 1]):
+                if self._collide(dense[s]):
+                    pair = self.contacts(dense[s])[0]
+                    return Collision(int(i), collision_kind(pair), pair)
+        return None
+
     def _collide(self, q: np.ndarray) -> int:
         self.data.qpos[self._qadr] = q
         mujoco.mj_kinematics(self.model, self.data)
@@ -115,3 +181,55 @@ def collision_kind(pair: tuple[str, str]) -> str:
     if "slice_proxy" in pair:
         return "slice_collision"
     return "self_collision"
+
+
+def collidable_pairs(model: mujoco.MjModel) -> np.ndarray:
+    """(P, 2) geom ids (g1 < g2) that ``mj_collision`` may report and that can move
+    relative to each other: compatible bitmasks, different weld bodies not both fixed to
+    the world, no parent-child pair (MuJoCo's filter), no excluded body pair."""
+    weld, parent = model.body_weldid, model.body_parentid
+    excluded = {int(sig) for sig in model.exclude_signature}
+    filter_parent = not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT
+    active = np.flatnonzero(model.geom_contype | model.geom_conaffinity)
+    out = []
+    for i, g1 in enumerate(active):
+        for g2 in active[i + 1 :]:
+            b1, b2 = model.geom_bodyid[g1], model.geom_bodyid[g2]
+            w1, w2 = weld[b1], weld[b2]
+            compatible = (model.geom_contype[g1] & model.geom_conaffinity[g2]) or (
+                model.geom_contype[g2] & model.geom_conaffinity[g1]
+            )
+            related = w1 and w2 and (w1 == weld[parent[w2]] or w2 == weld[parent[w1]])
+            signature = (min(b1, b2) << 16) + max(b1, b2)
+            if (
+                compatible
+                and w1 != w2
+                and (w1 or w2)
+                and not (filter_parent and related)
+                and signature not in excluded
+            ):
+                out.append((g1, g2))
+    return np.array(out, dtype=int).reshape(-1, 2)
+
+
+def reach_bounds(model: mujoco.MjModel, joints: list[int]) -> np.ndarray:
+    """(J, ngeom) bound [m] on the distance of any point of each geom from each joint's
+    axis, valid in every configuration: |joint anchor| + the body offsets from the joint's
+    body down to the geom's body + |geom position| + the geom's bounding radius; 0 for
+    geoms the joint does not move."""
+    out = np.zeros((len(joints), model.ngeom))
+    for r, j in enumerate(joints):
+        top = model.jnt_bodyid[j]
+        for g in range(model.ngeom):
+            b, chain = model.geom_bodyid[g], 0.0
+            while b != top and b != 0:
+                chain += float(np.linalg.norm(model.body_pos[b]))
+                b = model.body_parentid[b]
+            if b == top:
+                out[r, g] = (
+                    np.linalg.norm(model.jnt_pos[j])
+                    + chain
+                    + np.linalg.norm(model.geom_pos[g])
+                    + model.geom_rbound[g]
+                )
+    return out

@@ -92,6 +92,8 @@ class Planner:
             if config.tracker == "closed-form"
             else MinkTracker(model, self.spec)
         )
+        self._dense_tracker = ClosedFormTracker(self.spec)
+        self._waypoint_samples = np.searchsorted(trajectory.t, self.waypoints.t)
         self.T_tip_flange = invert(self.spec.T_flange_tip)
         self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
 
@@ -136,7 +138,7 @@ class Planner:
             raise ConfigError(f"plan: candidate {verdict} has no tracked path to execute")
         center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
         W = self.trajectory.placed(center, verdict.rotation_rad)[None]
-        result = ClosedFormTracker(self.spec).track(W, verdict.q[0][None, None])
+        result = self._dense_tracker.track_path(W[0], verdict.q[0])
         if result.failed_at[0, 0] >= 0:
             raise ConfigError(
                 f"plan: the path of rotation {verdict.rotation_rad:.4f} rad is "
@@ -180,7 +182,7 @@ class Planner:
             verdicts += [v for v in pre[k] if v.reason != "pending"]
             pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
             for v in pending:
-                final = self._contact_verdict(v)
+                final = self._contact_verdict(xy, v)
                 verdicts.append(final)
                 if final.feasible and not exhaustive:
                     break
@@ -249,7 +251,9 @@ class Planner:
                         )
                     )
                 elif i >= 0 and reachable[k]:
-                    row.append(failed("unreachable", 0, f"branch {b} has no IK solution at the start"))
+                    row.append(
+                        failed("unreachable", 0, f"branch {b} has no IK solution at the start")
+                    )
                 elif i >= 0:
                     row.append(failed("unreachable", i, f"waypoint {i} has no IK solution"))
                 elif not fits_l[k][b]:
@@ -281,9 +285,22 @@ class Planner:
             out.append(row)
         return out
 
-    def _contact_verdict(self, v: Verdict) -> Verdict:
+    def _contact_verdict(self, xy: tuple[float, float], v: Verdict) -> Verdict:
+        """Contacts along the executed path: at the waypoints, then between them (README
+        "Checks, in order", 4). A path the dense tracker loses between waypoints is a
+        'speed' failure: the arm cannot execute it continuously."""
         assert v.q is not None  # pending candidates carry their path
         hit = self.checker.first_collision(v.q)
+        upto = len(v.q) - 1 if hit is None else hit.waypoint
+        if upto > 0:
+            try:
+                _, dense = self.dense_path(xy, v)
+            except ConfigError as error:
+                return replace(v, reason="speed", waypoint=upto, detail=str(error))
+            between = self.checker.first_collision_between(
+                v.q[: upto + 1], dense, self._waypoint_samples[: upto + 1]
+            )
+            hit = between or hit
         if hit is None:
             return replace(v, feasible=True, reason="")
         return replace(
