@@ -40,15 +40,16 @@
     <material name="ur_dark" class="/" rgba="0.20000000000000001 0.20000000000000001 0.22 1"/>
     <mesh name="base" class="/" file="../meshes/ur5/base.stl"/>
     <mesh name="shoulder" class="/" file="../meshes/ur5/shoulder.stl"/>
+    <mesh name="shoulder_caps" class="/" file="../meshes/ur5/shoulder_caps.stl"/>
     <mesh name="upper_arm" class="/" file="../meshes/ur5/upper_arm.stl"/>
     <mesh name="upper_arm_caps" class="/" file="../meshes/ur5/upper_arm_caps.stl"/>
     <mesh name="forearm" class="/" file="../meshes/ur5/forearm.stl"/>
     <mesh name="forearm_caps" class="/" file="../meshes/ur5/forearm_caps.stl"/>
     <mesh name="wrist_1" class="/" file="../meshes/ur5/wrist_1.stl"/>
+    <mesh name="wrist_1_caps" class="/" file="../meshes/ur5/wrist_1_caps.stl"/>
     <mesh name="wrist_2" class="/" file="../meshes/ur5/wrist_2.stl"/>
+    <mesh name="wrist_2_caps" class="/" file="../meshes/ur5/wrist_2_caps.stl"/>
     <mesh name="wrist_3" class="/" file="../meshes/ur5/wrist_3.stl"/>
-    <mesh name="shoulder_caps" class="/" file="../meshes/ur5/shoulder_caps.stl"/>
-    <mesh name="wrist_caps" class="/" file="../meshes/ur5/wrist_caps.stl"/>
     <texture name="grid" class="/" type="2d" builtin="checker" rgb1="0.25 0.27000000000000002 0.29999999999999999" rgb2="0.20000000000000001 0.22 0.25" width="512" height="512"/>
     <material name="floor" class="/" texture="grid" texrepeat="8 8" reflectance="0.10000000000000001"/>
     <material name="table" class="/" rgba="0.55000000000000004 0.45000000000000001 0.34999999999999998 1"/>
@@ -59,43 +60,49 @@
     <body name="base" childclass="ur5" quat="0 0 0 1">
       <inertial pos="0 0 0.029999999999999999" mass="4" diaginertia="0.0044299999999999999 0.0044299999999999999 0.0071999999999999998"/>
       <geom name="//unnamed_geom_0" class="visual" material="ur_dark" mesh="base"/>
-      <geom name="base_collision" class="collision" type="cylinder" size="0.070000000000000007 0.035000000000000003" pos="0 0 0.035000000000000003"/>
+      <geom name="base_collision" class="collision" type="cylinder" size="0.074999999999999997 0.012999999999999999" pos="0 0 0.0089999999999999993"/>
+      <geom name="base_connector_collision" class="collision" size="0.0074999999999999997 0.0155" pos="0 -0.089499999999999996 0.0054999999999999997" quat="0.70710678118654757 0.70710678118654757 0 0"/>
       <body name="shoulder_link" pos="0 0 0.089159000000000002" gravcomp="1">
         <inertial pos="0 0 0" mass="3.7000000000000002" diaginertia="0.01027 0.01027 0.0066600000000000001"/>
         <joint name="shoulder_pan_joint" axis="0 0 1"/>
-        <geom name="//unnamed_geom_2" class="visual" material="ur_grey" mesh="shoulder"/>
-        <geom name="//unnamed_geom_3" class="visual" material="ur_blue" mesh="shoulder_caps"/>
-        <geom name="shoulder_collision" class="collision" type="cylinder" size="0.059999999999999998 0.050000000000000003"/>
+        <geom name="//unnamed_geom_3" class="visual" material="ur_grey" mesh="shoulder"/>
+        <geom name="//unnamed_geom_4" class="visual" material="ur_blue" mesh="shoulder_caps"/>
+        <geom name="shoulder_collision" class="collision" type="cylinder" size="0.059999999999999998 0.069000000000000006" pos="0 0 0.002"/>
+        <geom name="shoulder_side_collision" class="collision" type="box" size="0.059999999999999998 0.036999999999999998 0.069000000000000006" pos="0 0.035999999999999997 0.002"/>
         <body name="upper_arm_link" pos="0 0.13585 0" quat="0.70710678118654757 0 0.70710678118654757 0" gravcomp="1">
           <inertial pos="0 0 0.21249999999999999" mass="8.3930000000000007" diaginertia="0.13389999999999999 0.13389999999999999 0.015100000000000001"/>
           <joint name="shoulder_lift_joint"/>
-          <geom name="//unnamed_geom_5" class="visual" material="ur_grey" mesh="upper_arm"/>
-          <geom name="//unnamed_geom_6" class="visual" material="ur_blue" mesh="upper_arm_caps"/>
-          <geom name="upper_arm_joint_collision" class="collision" size="0.059999999999999998 0.059999999999999998" quat="0.70710678118654757 0.70710678118654757 0 0"/>
-          <geom name="upper_arm_link_collision" class="collision" size="0.050000000000000003 0.16" pos="0 -0.059999999999999998 0.21249999999999999"/>
+          <geom name="//unnamed_geom_7" class="visual" material="ur_grey" mesh="upper_arm"/>
+          <geom name="//unnamed_geom_8" class="visual" material="ur_blue" mesh="upper_arm_caps"/>
+          <geom name="upper_arm_joint_collision" class="collision" type="cylinder" size="0.059999999999999998 0.069000000000000006" pos="0 0.002 0" quat="0.70710678118654757 0.70710678118654757 0 0"/>
+          <geom name="upper_arm_link_collision" class="collision" type="cylinder" size="0.058999999999999997 0.21249999999999999" pos="0 0 0.21249999999999999"/>
+          <geom name="upper_arm_elbow_collision" class="collision" type="cylinder" size="0.059999999999999998 0.069000000000000006" pos="0 0.002 0.42499999999999999" quat="0.70710678118654757 0.70710678118654757 0 0"/>
           <body name="forearm_link" pos="0 -0.1197 0.42499999999999999" gravcomp="1">
             <inertial pos="0 0 0.19612499999999999" mass="2.2749999999999999" diaginertia="0.031199999999999999 0.031199999999999999 0.0041000000000000003"/>
             <joint name="elbow_joint" range="-3.1415926535897931 3.1415926535897931"/>
-            <geom name="//unnamed_geom_9" class="visual" material="ur_grey" mesh="forearm"/>
-            <geom name="//unnamed_geom_10" class="visual" material="ur_blue" mesh="forearm_caps"/>
-            <geom name="forearm_joint_collision" class="collision" size="0.055 0.050000000000000003" pos="0 0.01 0" quat="0.70710678118654757 0.70710678118654757 0 0"/>
-            <geom name="forearm_link_collision" class="collision" size="0.037999999999999999 0.14999999999999999" pos="0 0 0.20000000000000001"/>
+            <geom name="//unnamed_geom_12" class="visual" material="ur_grey" mesh="forearm"/>
+            <geom name="//unnamed_geom_13" class="visual" material="ur_blue" mesh="forearm_caps"/>
+            <geom name="forearm_joint_collision" class="collision" type="cylinder" size="0.058999999999999997 0.049000000000000002" pos="0 0.0074999999999999997 0" quat="0.70710678118654757 0.70710678118654757 0 0"/>
+            <geom name="forearm_link_collision" class="collision" type="cylinder" size="0.040000000000000001 0.19600000000000001" pos="0 0 0.19600000000000001"/>
+            <geom name="forearm_wrist_collision" class="collision" type="cylinder" size="0.040000000000000001 0.052999999999999999" pos="0 -0.0050000000000000001 0.39224999999999999" quat="0.70710678118654757 0.70710678118654757 0 0"/>
             <body name="wrist_1_link" pos="0 0 0.39224999999999999" quat="0.70710678118654757 0 0.70710678118654757 0" gravcomp="1">
               <inertial pos="0 0.092999999999999999 0" mass="1.2190000000000001" diaginertia="0.0019499999999999999 0.0019499999999999999 0.00097499999999999996"/>
               <joint name="wrist_1_joint" class="size_wrist"/>
-              <geom name="//unnamed_geom_13" class="visual" material="ur_grey" mesh="wrist_1"/>
-              <geom name="//unnamed_geom_14" class="visual" material="ur_blue" mesh="wrist_caps"/>
-              <geom name="wrist_1_collision" class="collision" size="0.040000000000000001 0.044999999999999998" pos="0 0.044999999999999998 0" quat="0.70710678118654757 0.70710678118654757 0 0"/>
+              <geom name="//unnamed_geom_17" class="visual" material="ur_grey" mesh="wrist_1"/>
+              <geom name="//unnamed_geom_18" class="visual" material="ur_blue" mesh="wrist_1_caps"/>
+              <geom name="wrist_1_collision" class="collision" type="cylinder" size="0.042500000000000003 0.052999999999999999" pos="0 0.092999999999999999 -0.0050000000000000001"/>
+              <geom name="wrist_1_face_collision" class="collision" type="cylinder" size="0.039 0.0044999999999999997" pos="0 0.051499999999999997 0" quat="0.70710678118654757 0.70710678118654757 0 0"/>
               <body name="wrist_2_link" pos="0 0.092999999999999999 0" gravcomp="1">
                 <inertial pos="0 0 0.094649999999999998" mass="1.2190000000000001" diaginertia="0.0019499999999999999 0.0019499999999999999 0.00097499999999999996"/>
                 <joint name="wrist_2_joint" class="size_wrist" axis="0 0 1"/>
-                <geom name="//unnamed_geom_16" class="visual" material="ur_grey" mesh="wrist_2"/>
-                <geom name="//unnamed_geom_17" class="visual" material="ur_blue" pos="0 0 0.094649999999999998" quat="0.70710678118654757 -0.70710678118654757 0 0" mesh="wrist_caps"/>
-                <geom name="wrist_2_collision" class="collision" size="0.040000000000000001 0.035000000000000003" pos="0 0 0.044999999999999998"/>
+                <geom name="//unnamed_geom_21" class="visual" material="ur_grey" mesh="wrist_2"/>
+                <geom name="//unnamed_geom_22" class="visual" material="ur_blue" mesh="wrist_2_caps"/>
+                <geom name="wrist_2_collision" class="collision" type="cylinder" size="0.042500000000000003 0.052999999999999999" pos="0 -0.0050000000000000001 0.094649999999999998" quat="0.70710678118654757 0.70710678118654757 0 0"/>
+                <geom name="wrist_2_face_collision" class="collision" type="cylinder" size="0.039 0.0044999999999999997" pos="0 0 0.051499999999999997"/>
                 <body name="wrist_3_link" pos="0 0 0.094649999999999998" gravcomp="1">
                   <inertial pos="0 0.065000000000000002 0" mass="0.18790000000000001" diaginertia="0.000102 0.00014999999999999999 0.000102"/>
                   <joint name="wrist_3_joint" class="size_wrist"/>
-                  <geom name="//unnamed_geom_19" class="visual" material="ur_dark" mesh="wrist_3"/>
+                  <geom name="//unnamed_geom_25" class="visual" material="ur_dark" mesh="wrist_3"/>
                   <geom name="wrist_3_collision" class="collision" type="cylinder" size="0.040000000000000001 0.02" pos="0 0.062300000000000001 0" quat="0.70710678118654757 -0.70710678118654757 0 0"/>
                   <site name="flange" group="4" pos="0 0.082299999999999998 0" quat="0.70710678118654757 -0.70710678118654757 0 0" size="0.0050000000000000001" rgba="1 0.5 0 1"/>
                   <site name="fork_mount" group="5" pos="0 0.082299999999999998 0" quat="0.70710678118654757 -0.70710678118654768 0 0"/>
