@@ -4,7 +4,9 @@ PY := $(VENV)/bin/python
 ROTCLONE := $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
+UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
+
+.PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	stills bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
@@ -18,7 +20,17 @@ $(STAMP): pyproject.toml
 sysdeps:
 	@bash scripts/install_sysdeps.sh
 
-demo: $(STAMP) sysdeps
+# The real UR5 look: pip downloads the rtb-data sdist (ROS-Industrial ur_description, BSD-3)
+# into ~/.cache/rotclone_sim and converts the UR5 visual meshes into the git-ignored
+# rotclone_sim/data/ur5_meshes/. Nothing downloads at run time; without it the UR5 wears its
+# procedural shells.
+meshes: $(STAMP)
+	$(ROTCLONE) meshes
+
+$(UR5_MESHES):
+	$(MAKE) meshes
+
+demo: $(STAMP) sysdeps $(UR5_MESHES)
 	$(ROTCLONE) demo --out results/demo
 
 test: $(STAMP) sysdeps

@@ -20,6 +20,10 @@ SCENES_DIR = DATA_DIR / "scenes"
 MESH_DIR = DATA_DIR / "meshes"
 DEMOS_DIR = DATA_DIR / "demos"
 BASELINES_DIR = DATA_DIR / "baselines"
+UR5_MESH_CACHE = DATA_DIR / "ur5_meshes"
+"""The real UR5 visual meshes (ROS-Industrial ur_description, BSD-3), converted by
+``make meshes`` (``rotclone meshes``); git-ignored and never shipped. The UR5 model uses
+them when ``meshes.json`` is there and its procedural shells otherwise."""
 
 SHIPPED_DEMOS = {
     "tilt": DEMOS_DIR / "niryo_tomato_pickup.csv",

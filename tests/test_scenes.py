@@ -49,7 +49,7 @@ def test_scene_steps_one_second_with_noisy_controls(path: Path):
 def test_exported_scene_is_up_to_date(robot):
     """The committed scenes/<robot>_tomato.xml is what `make scenes` writes now."""
     committed = (SCENES_DIR / f"{robot}_tomato.xml").read_text()
-    assert scene_xml(build_scene(robot)) == committed
+    assert scene_xml(build_scene(robot, visuals="procedural")) == committed
 
 
 @pytest.mark.parametrize("spec", [UR5, NIRYO_ONE], ids=["ur5", "niryo_one"])

@@ -84,13 +84,22 @@ def _cmd_assets(args: argparse.Namespace) -> None:
     print(f"wrote {len(paths)} meshes to {MESH_DIR}")
 
 
+def _cmd_meshes(args: argparse.Namespace) -> None:
+    from rotclone_sim.authoring.ur5_description import build_cache, render_overlay
+
+    print(build_cache(Path(args.download_dir).expanduser()))
+    if args.overlay is not None:
+        for path in render_overlay(Path(args.overlay)):
+            print(path)
+
+
 def _cmd_scenes(args: argparse.Namespace) -> None:
     from rotclone_sim.models.fork import build_fork_mjcf
     from rotclone_sim.models.scenes import build_scene, export_scene
 
     print(export_scene(build_fork_mjcf(str(MESH_DIR))))
     for robot in COMPOSED_ROBOTS:
-        print(export_scene(build_scene(robot)))
+        print(export_scene(build_scene(robot, visuals="procedural")))
 
 
 def _cmd_record_demos(args: argparse.Namespace) -> None:
@@ -535,6 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     commands: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
         "assets": (_cmd_assets, "write the procedural meshes to assets/meshes"),
+        "meshes": (_cmd_meshes, "fetch and convert the real UR5 meshes (ur_description, BSD-3)"),
         "scenes": (_cmd_scenes, "export scenes/fork.xml and scenes/<robot>_tomato.xml"),
         "record-demos": (_cmd_record_demos, "re-record the shipped Niryo One demonstrations"),
         "stills": (_cmd_stills, "render a picture of each composed scene"),
@@ -551,6 +561,16 @@ def build_parser() -> argparse.ArgumentParser:
         p.set_defaults(func=func)
         if name == "stills":
             _add_stills_flags(p)
+        elif name == "meshes":
+            p.add_argument(
+                "--download-dir",
+                type=_path,
+                default="~/.cache/rotclone_sim",
+                help="where pip downloads the rtb-data archive (kept for later runs)",
+            )
+            p.add_argument(
+                "--overlay", type=_path, default=None, help="folder for the overlay pictures"
+            )
         elif name == "plan":
             _add_plan_flags(p)
         elif name == "sweep":
@@ -610,6 +630,7 @@ def _check_paths(args: argparse.Namespace) -> None:
 
 OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "stills": (("--out", "folder", ()),),
+    "meshes": (("--overlay", "folder", ()),),
     "plan": (("--out", "file", ()), ("--plot", "file", PLOT_SUFFIXES)),
     "sweep": (("--out", "folder", ()),),
     "pickup": (("--out", "file", ()), ("--video", "file", VIDEO_SUFFIXES)),
@@ -628,7 +649,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         _check_paths(args)
-        if args.command in ("demo", "stills") or getattr(args, "video", None):
+        if (
+            args.command in ("demo", "stills")
+            or getattr(args, "video", None)
+            or getattr(args, "overlay", None)
+        ):
             ensure_gl_backend()  # fail before any work when nothing can render
         args.func(args)
     except RotcloneError as exc:

@@ -47,10 +47,13 @@ def format_plan_table(plan) -> str:
 
 
 def caption(rotation_rad: float, cost: float, tomato: str, success: bool) -> str:
-    """The video caption of a pickup: rotation, cost, preset, outcome."""
+    """The video caption of a pickup: rotation [rad, shown in deg], cost [rad], preset,
+    outcome, and what the UR5's visual meshes are (``models.ur5_visuals.visual_source``)."""
+    from rotclone_sim.models.ur5_visuals import visual_source
+
     return (
         f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} rad | {tomato} | "
-        f"pickup {'SUCCESS' if success else 'FAILED'}"
+        f"pickup {'SUCCESS' if success else 'FAILED'} | UR5 look: {visual_source('ur5')}"
     )
 
 

@@ -37,6 +37,7 @@ from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.models.robots import RobotSpec, get_robot
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, add_slice, get_preset
+from rotclone_sim.models.ur5_visuals import Visuals, use_real_visuals
 from rotclone_sim.transforms import make_transform, quat_wxyz
 
 SliceKind = Literal["flex", "rigid"] | None
@@ -159,6 +160,7 @@ def build_scene(
     slice_xy: tuple[float, float] | None = None,
     slice_kind: SliceKind = "flex",
     tomato: str = "firm",
+    visuals: Visuals = "auto",
 ) -> mjcf.RootElement:
     """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
 
@@ -167,6 +169,9 @@ def build_scene(
         slice_xy: slice centre on the table; ``DEFAULT_SLICE_XY[robot]`` when None.
         slice_kind: 'flex', 'rigid' or None (see the module docstring).
         tomato: preset name of ``rotclone_sim.models.tomato`` for a 'flex' slice.
+        visuals: the UR5's visual meshes (``rotclone_sim.models.ur5_visuals``): 'auto'
+            (the real ones when ``make meshes`` has run), 'real' or 'procedural'. Collision
+            geoms are the same whichever.
     Returns:
         The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
     """
@@ -179,6 +184,11 @@ def build_scene(
         )
     root = mjcf.from_path(str(spec.mjcf_path))
     root.model = f"{robot}_tomato"
+    if robot == "ur5" and visuals != "procedural":
+        if not use_real_visuals(root) and visuals == "real":
+            raise SceneError("visuals='real': no UR5 mesh cache; run `make meshes`")
+    elif visuals not in ("auto", "real", "procedural"):
+        raise SceneError(f"visuals: {visuals!r}; use 'auto', 'real' or 'procedural'")
     root.visual.headlight.set_attributes(ambient=(0.3,) * 3, diffuse=(0.4,) * 3)
     getattr(root.visual, "global").set_attributes(offwidth=1280, offheight=960)
     _attach_fork(root, spec)

@@ -56,7 +56,7 @@ class TaskTrajectory:
         """
         from rotclone_sim.models.scenes import build_scene, compile_scene
 
-        model = compile_scene(build_scene(demo.robot, slice_kind=None))
+        model = compile_scene(build_scene(demo.robot, slice_kind=None, visuals="procedural"))
         data = mujoco.MjData(model)
         site = model.site("fork/tip").id
         qadr = [model.jnt_qposadr[model.joint(n).id] for n in _joint_names(demo.robot)]

@@ -49,7 +49,7 @@ class Collision:
 
 def planning_model(robot: str = "ur5") -> mujoco.MjModel:
     """The composed scene with a rigid slice and the allowed-contact bitmasks applied."""
-    model = compile_scene(build_scene(robot, slice_kind="rigid"))
+    model = compile_scene(build_scene(robot, slice_kind="rigid", visuals="procedural"))
     slice_geom = model.geom("slice_proxy").id
     model.geom_contype[slice_geom] = SLICE_BIT
     model.geom_conaffinity[slice_geom] = SLICE_BIT

@@ -7,9 +7,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import DEFAULT_DEMO, DEFAULT_SLICE_XY, SCENES_DIR
+from rotclone_sim.constants import DEFAULT_DEMO, DEFAULT_SLICE_XY
 from rotclone_sim.errors import RotcloneError
 from rotclone_sim.models.robots import get_robot
+from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.motion.demonstration import Demonstration
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.planner import Planner
@@ -23,7 +24,10 @@ def mid_tilt_index(T_tip: np.ndarray) -> int:
 
 def write_stills(out: Path, width: int, height: int) -> list[Path]:
     """Render the Niryo One replaying its recording and the UR5 running its plan, both
-    mid-tilt, from the ``overview`` and ``pickup`` cameras; returns the PNGs written."""
+    mid-tilt, from the ``overview`` and ``pickup`` cameras; returns the PNGs written.
+
+    The scenes are composed afresh (``build_scene``), so the UR5 wears the real
+    ur_description meshes when ``make meshes`` has cached them (``visual_source``)."""
     demo = Demonstration.from_csv(DEFAULT_DEMO)
     trajectory = TaskTrajectory.from_demo(demo)
     plan = Planner(trajectory).plan(DEFAULT_SLICE_XY["ur5"])
@@ -33,7 +37,7 @@ def write_stills(out: Path, width: int, height: int) -> list[Path]:
     poses = {"niryo_one": demo.q[mid], "ur5": plan.path_q[mid]}
     written = []
     for robot, q in poses.items():
-        model = mujoco.MjModel.from_xml_path(str(SCENES_DIR / f"{robot}_tomato.xml"))
+        model = compile_scene(build_scene(robot))
         data = mujoco.MjData(model)
         mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
         for name, angle in zip(get_robot(robot).joint_names, q, strict=True):

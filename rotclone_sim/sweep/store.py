@@ -91,10 +91,15 @@ def _manifest_problem(doc: object) -> str:
 
 
 def environment() -> dict:
-    """Versions, git sha (None outside a git checkout, e.g. a wheel install), CPU, host."""
+    """Versions, git sha (None outside a git checkout, e.g. a wheel install), CPU, host, and
+    ``ur5_visuals``: what the UR5's pictures on this machine wear (the real ur_description
+    meshes of ``make meshes`` or the procedural shells); collision geometry, and so every
+    planned figure, is the same either way."""
     import mink
     import mujoco
     import numpy
+
+    from rotclone_sim.models.ur5_visuals import visual_source
 
     try:
         sha = (
@@ -127,6 +132,7 @@ def environment() -> dict:
         "cpu": cpu,
         "cpu_count": os.cpu_count(),
         "host": platform.node(),
+        "ur5_visuals": visual_source("ur5"),
     }
 
 
