@@ -1,0 +1,192 @@
+"""The closed-form UR5 IK of ``ur5_ik`` as a compiled (numba) per-pose kernel.
+
+Same formulas, branch order, wrapping, validity rules and edge FK check as the numpy
+reference ``rotclone_sim.kinematics.ur5_ik.ur5_ik``; it differs only in rounding (about
+1e-15 rad). Faster because each pose is solved in registers: no (..., 8, 4, 4)
+temporaries, only the T14 entries the formulas read, and cos/sin of theta6 taken from the
+atan2 arguments instead of recomputed. Rigid transforms are 12-tuples (the top 3 x 4 rows,
+row-major).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from rotclone_sim.kinematics.ur5_dh import ALPHA, A, D
+from rotclone_sim.kinematics.ur5_ik import _EDGE, _SINGULAR_SIN5, N_BRANCHES
+
+_D1, _D4, _D5, _D6 = (float(D[i]) for i in (0, 3, 4, 5))
+_A2, _A3 = float(A[1]), float(A[2])
+_CA = tuple(float(np.cos(a)) for a in ALPHA)
+_SA = tuple(float(np.sin(a)) for a in ALPHA)
+_D = tuple(float(d) for d in D)
+_AA = tuple(float(a) for a in A)
+_TWO_PI = 2 * math.pi
+
+
+def _jit(fn=None, **options):
+    """numba.njit, cached on disk, with numpy's float semantics (x / 0 gives inf or NaN, as
+    in the reference, instead of raising)."""
+    options = {"cache": True, "error_model": "numpy", **options}
+    return numba.njit(**options) if fn is None else numba.njit(fn, **options)
+
+
+@_jit(inline="always")
+def _dh(ct, st, d, a, ca, sa):
+    """DH link transform Rz Tz(d) Tx(a) Rx from cos, sin of theta (see ``dh_transform``)."""
+    return (ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0.0, sa, ca, d)
+
+
+@_jit(inline="always")
+def _mul(P, Q):
+    """Product of two rigid transforms (12-tuples)."""
+    return (
+        P[0] * Q[0] + P[1] * Q[4] + P[2] * Q[8],
+        P[0] * Q[1] + P[1] * Q[5] + P[2] * Q[9],
+        P[0] * Q[2] + P[1] * Q[6] + P[2] * Q[10],
+        P[0] * Q[3] + P[1] * Q[7] + P[2] * Q[11] + P[3],
+        P[4] * Q[0] + P[5] * Q[4] + P[6] * Q[8],
+        P[4] * Q[1] + P[5] * Q[5] + P[6] * Q[9],
+        P[4] * Q[2] + P[5] * Q[6] + P[6] * Q[10],
+        P[4] * Q[3] + P[5] * Q[7] + P[6] * Q[11] + P[7],
+        P[8] * Q[0] + P[9] * Q[4] + P[10] * Q[8],
+        P[8] * Q[1] + P[9] * Q[5] + P[10] * Q[9],
+        P[8] * Q[2] + P[9] * Q[6] + P[10] * Q[10],
+        P[8] * Q[3] + P[9] * Q[7] + P[10] * Q[11] + P[11],
+    )
+
+
+@_jit(inline="always")
+def _inv(P):
+    """Inverse of a rigid transform (12-tuple)."""
+    tx = -(P[0] * P[3] + P[4] * P[7] + P[8] * P[11])
+    ty = -(P[1] * P[3] + P[5] * P[7] + P[9] * P[11])
+    tz = -(P[2] * P[3] + P[6] * P[7] + P[10] * P[11])
+    return (P[0], P[4], P[8], tx, P[1], P[5], P[9], ty, P[2], P[6], P[10], tz)
+
+
+@_jit(inline="always")
+def _wrap(x):
+    """Angle [rad] wrapped to (-pi, pi], as ``wrap_angle`` (the same floating-point
+    result; the modulo, slow, only for angles outside (-pi, pi])."""
+    y = math.pi - x
+    return math.pi - (y if 0.0 <= y < _TWO_PI else y % _TWO_PI)
+
+
+@_jit(inline="always")
+def _sin_of_acos(c):
+    """sin(acos(c)) for c in [-1, 1], without the two transcendental calls."""
+    return math.sqrt((1.0 - c) * (1.0 + c))
+
+
+@_jit
+def _fk_residual(q, T):
+    """Largest |entry| of the top 3 x 4 rows of FK(q) - T, for q (6,), T (4, 4)."""
+    P = _dh(math.cos(q[0]), math.sin(q[0]), _D[0], _AA[0], _CA[0], _SA[0])
+    for i in range(1, 6):
+        P = _mul(P, _dh(math.cos(q[i]), math.sin(q[i]), _D[i], _AA[i], _CA[i], _SA[i]))
+    worst = 0.0
+    for i in range(3):
+        for j in range(4):
+            worst = max(worst, abs(P[4 * i + j] - T[i, j]))
+    return worst
+
+
+@_jit
+def _ik_kernel(T, residual_tol, q, valid):
+    """Fill q (n, 8, 6) and valid (n, 8) for poses T (n, 4, 4); see ``ur5_ik``."""
+    abs_d4 = abs(_D4)
+    for n in range(T.shape[0]):
+        R = T[n]
+        x05 = R[0, 3] - _D6 * R[0, 2]
+        y05 = R[1, 3] - _D6 * R[1, 2]
+        r = math.hypot(x05, y05)
+        ok1 = r >= abs_d4
+        cphi = min(max(_D4 / r, -1.0), 1.0) if r > 0 else 1.0
+        sphi = _sin_of_acos(cphi)
+        phi = math.acos(cphi)
+        psi = math.atan2(y05, x05)
+        cpsi, spsi = (x05 / r, y05 / r) if r > 0 else (1.0, 0.0)
+        near1 = r - abs_d4 < _EDGE
+        Tn = (
+            R[0, 0], R[0, 1], R[0, 2], R[0, 3], R[1, 0], R[1, 1],
+            R[1, 2], R[1, 3], R[2, 0], R[2, 1], R[2, 2], R[2, 3],
+        )  # fmt: skip
+        for i1 in range(2):
+            sign1 = 1.0 if i1 == 0 else -1.0
+            th1 = (psi + sign1 * phi) + math.pi / 2
+            # sin, cos of psi +- phi + pi/2 by the angle-sum identities
+            s1 = cpsi * cphi - sign1 * spsi * sphi
+            c1 = -(spsi * cphi + sign1 * cpsi * sphi)
+            arg5 = (R[0, 3] * s1 - R[1, 3] * c1 - _D4) / _D6
+            ok5 = abs(arg5) <= 1.0
+            near5 = near1 or abs(arg5) > 1 - _EDGE
+            c5 = min(max(arg5, -1.0), 1.0)
+            acos5 = math.acos(c5)
+            # 0T1^-1 T, shared by both theta5 signs.
+            M = _mul(_inv(_dh(c1, s1, _D1, _AA[0], _CA[0], _SA[0])), Tn)
+            s5_pos = _sin_of_acos(c5)
+            for i5 in range(2):
+                th5 = acos5 if i5 == 0 else -acos5
+                s5 = s5_pos if i5 == 0 else -s5_pos
+                y6 = (-R[0, 1] * s1 + R[1, 1] * c1) / s5
+                x6 = (R[0, 0] * s1 - R[1, 0] * c1) / s5
+                th6 = math.atan2(y6, x6)
+                h6 = math.sqrt(x6 * x6 + y6 * y6)
+                ok56 = ok1 and ok5 and abs(s5) > _SINGULAR_SIN5
+                near56 = near5 or abs(s5) < _EDGE
+                T46 = _mul(
+                    _dh(c5, s5, _D5, _AA[4], _CA[4], _SA[4]),
+                    _dh(x6 / h6, y6 / h6, _D6, _AA[5], _CA[5], _SA[5]),
+                )
+                T14 = _mul(M, _inv(T46))
+                px, py = T14[3], T14[7]
+                L2 = px * px + py * py
+                c3 = (L2 - _A2 * _A2 - _A3 * _A3) / (2 * _A2 * _A3)
+                ok = ok56 and abs(c3) <= 1.0
+                near3 = near56 or abs(c3) > 1 - _EDGE
+                c3 = min(max(c3, -1.0), 1.0)  # clipped for acos once checked
+                acos3 = math.acos(c3)
+                L = math.sqrt(L2)
+                base2 = math.atan2(-py, -px)
+                base4 = math.atan2(T14[4], T14[0])
+                # asin is odd: one call serves both theta3 signs
+                arg2_pos = -_A3 * _sin_of_acos(c3) / L
+                asin2_pos = math.asin(min(max(arg2_pos, -1.0), 1.0))
+                near2 = near3 or abs(arg2_pos) > 1 - _EDGE
+                for i3 in range(2):
+                    b = 4 * i1 + 2 * i5 + i3
+                    th3 = acos3 if i3 == 0 else -acos3
+                    th2 = base2 - (asin2_pos if i3 == 0 else -asin2_pos)
+                    th4 = base4 - th2 - th3
+                    qb = q[n, b]
+                    qb[0], qb[1], qb[2] = _wrap(th1), _wrap(th2), _wrap(th3)
+                    qb[3], qb[4], qb[5] = _wrap(th4), _wrap(th5), _wrap(th6)
+                    good = ok and (not near2 or _fk_residual(qb, R) < residual_tol)
+                    valid[n, b] = good
+                    if not good:
+                        qb[:] = np.nan
+
+
+def ur5_ik_numba(
+    T_base_flange: np.ndarray, residual_tol: float = 1e-8
+) -> tuple[np.ndarray, np.ndarray]:
+    """All 8 closed-form solutions for flange poses (the compiled ``ur5_ik``).
+
+    Args:
+        T_base_flange: (..., 4, 4) flange (tool0) poses in the DH base frame.
+        residual_tol: FK tolerance for solutions near a formula's domain edge (``ur5_ik``).
+    Returns:
+        q: (..., 8, 6) joint angles [rad] wrapped to (-pi, pi], NaN where invalid.
+        valid: (..., 8) bool.
+    """
+    T = np.asarray(T_base_flange, dtype=float)
+    batch = T.shape[:-2]
+    flat = np.ascontiguousarray(T.reshape(-1, 4, 4))
+    q = np.empty((len(flat), N_BRANCHES, 6))
+    valid = np.empty((len(flat), N_BRANCHES), dtype=bool)
+    _ik_kernel(flat, float(residual_tol), q, valid)
+    return q.reshape(*batch, N_BRANCHES, 6), valid.reshape(*batch, N_BRANCHES)

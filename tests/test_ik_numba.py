@@ -1,0 +1,79 @@
+"""The compiled UR5 IK kernel against the numpy reference ``ur5_ik``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotclone_sim.kinematics.ur5_dh import forward
+from rotclone_sim.kinematics.ur5_ik import ur5_ik, wrap_angle
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+
+AGREE_RAD = 1e-9
+"""Kernel and reference differ only in rounding; near a singularity the formulas amplify
+it (about 1e-11 rad seen), well inside the 1e-9 the solutions reproduce their poses to."""
+
+
+def _assert_same(T: np.ndarray, tol: float = AGREE_RAD) -> None:
+    (q_ref, v_ref), (q, v) = ur5_ik(T), ur5_ik_numba(T)
+    assert q.shape == q_ref.shape and v.shape == v_ref.shape
+    np.testing.assert_array_equal(v, v_ref)
+    assert np.isnan(q[~v]).all()
+    assert np.abs(wrap_angle(q[v] - q_ref[v])).max(initial=0.0) < tol
+
+
+def test_same_solutions_and_validity_on_10k_random_poses():
+    rng = np.random.default_rng(11)
+    _assert_same(forward(rng.uniform(-np.pi, np.pi, (10_000, 6))))
+
+
+def _near_singular_poses(joint: int, offset: float, n: int = 2000) -> np.ndarray:
+    """FK of random configurations with ``joint`` at +-offset [rad] from 0 (joint 4,
+    theta5: the wrist singularity; joint 2, theta3: the straight elbow)."""
+    rng = np.random.default_rng(joint)
+    q = rng.uniform(-np.pi, np.pi, (n, 6))
+    q[:, joint] = offset * rng.choice([-1.0, 1.0], n)
+    return forward(q)
+
+
+@pytest.mark.parametrize("joint", [2, 4])
+@pytest.mark.parametrize("offset", [1e-3, 1e-4, 1e-5, 1e-6])
+def test_same_results_near_singularities(joint, offset):
+    """Same validity; the angles agree to 1e-9 rad, or to 1e-6 rad within 1e-4 rad of the
+    singularity, where the formulas amplify rounding (3e-7 rad seen at 1e-6 rad)."""
+    _assert_same(_near_singular_poses(joint, offset), AGREE_RAD if offset >= 1e-3 else 1e-6)
+
+
+def test_exact_wrist_singularity_has_the_same_validity():
+    _assert_same(_near_singular_poses(4, 0.0), 1e-6)
+
+
+@pytest.mark.parametrize(("joint", "offset"), [(4, 1e-7), (4, 1e-8), (2, 1e-8), (2, 0.0)])
+def test_inside_the_rounding_band_every_solution_still_reproduces_its_pose(joint, offset):
+    """Within about 1e-7 rad of a singularity whether a solution passes the 1e-8 FK check
+    is decided by rounding, so kernel and reference may keep different ones; each kept
+    solution must still reproduce its pose, and nearly all are kept by both."""
+    T = _near_singular_poses(joint, offset)
+    (_, v_ref), (q, v) = ur5_ik(T), ur5_ik_numba(T)
+    pose = np.broadcast_to(T[:, None], (*v.shape, 4, 4))[v]
+    assert np.abs(forward(q[v])[:, :3] - pose[:, :3]).max() < 1e-8
+    assert (v != v_ref).mean() < 0.1
+
+
+def test_shoulder_singularity_and_unreachable_poses():
+    """Wrist centre on the base axis (r = 0 < |d4|) and far outside the workspace."""
+    T = np.tile(np.eye(4), (3, 1, 1))
+    T[0, :3, 3] = [0.0, 0.0, 0.5 + 0.0823]  # tool z up: wrist centre on the z axis
+    T[1, :3, 3] = [2.0, 0.0, 0.3]
+    T[2, :3, 3] = [0.10915, 0.0, 0.0823]  # wrist centre at r = |d4| exactly
+    _assert_same(T)
+    assert not ur5_ik_numba(T[:2])[1].any()
+
+
+def test_batch_shapes_follow_the_input():
+    T = forward(np.random.default_rng(2).uniform(-np.pi, np.pi, (3, 5, 6)))
+    q, valid = ur5_ik_numba(T)
+    assert q.shape == (3, 5, 8, 6) and valid.shape == (3, 5, 8)
+    _assert_same(T)
+    q1, v1 = ur5_ik_numba(T[0, 0])
+    assert q1.shape == (8, 6) and v1.shape == (8,)
