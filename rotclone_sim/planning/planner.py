@@ -97,10 +97,14 @@ class Planner:
         self.T_tip_flange = invert(self.spec.T_flange_tip)
         self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
 
-    def world_tip_poses(self, target_xy: tuple[float, float]) -> np.ndarray:
-        """(N, T, 4, 4) tip poses of every rotation for a slice at target_xy."""
+    def world_tip_poses(
+        self, target_xy: tuple[float, float], thetas: np.ndarray | None = None
+    ) -> np.ndarray:
+        """(N, T, 4, 4) tip poses for a slice at target_xy, one per rotation angle of
+        ``thetas`` (N,) [rad] (default: the planner's theta_k = 2 pi k / N)."""
         center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
-        return np.stack([self.waypoints.placed(center, th) for th in self.thetas])
+        thetas = self.thetas if thetas is None else thetas
+        return np.stack([self.waypoints.placed(center, th) for th in thetas])
 
     def plan(self, target_xy: tuple[float, float]) -> Plan:
         """Every candidate fully checked; the cheapest feasible one is the plan."""
@@ -159,7 +163,15 @@ class Planner:
         return out
 
     def evaluate(self, target_xy: tuple[float, float], exhaustive: bool) -> list[Verdict]:
-        """Verdicts of all rotation x branch candidates.
+        """Verdicts of all rotation x branch candidates at theta_k = 2 pi k / N
+        (``evaluate_thetas``)."""
+        return self.evaluate_thetas(target_xy, self.thetas, exhaustive)
+
+    def evaluate_thetas(
+        self, target_xy: tuple[float, float], thetas: np.ndarray, exhaustive: bool
+    ) -> list[Verdict]:
+        """Verdicts of all candidates at the rotation angles ``thetas`` (N,) [rad], any
+        angles; ``rotation_index`` k indexes ``thetas``.
 
         With ``exhaustive=False`` the contact check of a rotation stops at its first
         feasible candidate in cost order; the cheaper ones were all checked and failed, so
@@ -169,14 +181,14 @@ class Planner:
         if not all(math.isfinite(v) for v in xy):
             raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
         self.checker.set_slice_xy(xy)
-        W = self.world_tip_poses(xy)  # (N, T, 4, 4)
+        W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
         starts, _ = ur5_ik(W[:, 0] @ self.T_tip_flange)  # (N, 8, 6)
         reachable = ~np.isnan(starts).all(-1).all(-1)
         q, failed_at, failure = self._track(W, starts, reachable)
         self._classify_lost_waypoints(W, failed_at, failure)
-        pre = self._pre_contact_verdicts(q, failed_at, failure, reachable)
+        pre = self._pre_contact_verdicts(q, failed_at, failure, reachable, thetas)
         verdicts = []
-        for k in range(len(self.thetas)):
+        for k in range(len(thetas)):
             pending = [v for v in pre[k] if v.reason == "pending"]
             verdicts += [v for v in pre[k] if v.reason != "pending"]
             pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
@@ -212,7 +224,9 @@ class Planner:
                 if reachable_pose:
                     failure[k, b] = "jump"
 
-    def _pre_contact_verdicts(self, q, failed_at, failure, reachable) -> list[list[Verdict]]:
+    def _pre_contact_verdicts(
+        self, q, failed_at, failure, reachable, thetas
+    ) -> list[list[Verdict]]:
         """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
 
         Candidates that pass get reason 'pending' (contacts still to check), with the path
@@ -230,8 +244,8 @@ class Planner:
         failed_l, failure_l, fits_l = failed_at.tolist(), failure.tolist(), fits.tolist()
         over_l, cost_l = over.any(axis=(-1, -2)).tolist(), cost.tolist()
         out = []
-        for k in range(len(self.thetas)):
-            theta = float(self.thetas[k])
+        for k in range(len(thetas)):
+            theta = float(thetas[k])
             row = []
             for b in range(N_BRANCHES):
                 failed = partial(

@@ -7,9 +7,11 @@ from pathlib import Path
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.planner import Planner, PlannerConfig
+from rotclone_sim.planning.refined import RefinedPlanner
 
-PLANNERS: dict[str, type[Planner]] = {"grid": Planner}
-"""Planners by name: ``grid`` is the paper's rigid clone at N rotations."""
+PLANNERS: dict[str, type[Planner]] = {"grid": Planner, "refined": RefinedPlanner}
+"""Planners by name: ``grid`` is the paper's rigid clone at N rotations; ``refined`` the
+rigid clone at the best continuous rotation, bracketed by that grid."""
 
 
 def build_planner(
