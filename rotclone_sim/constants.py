@@ -13,11 +13,13 @@ VERSION = "0.1.0"
 """The package version (``rotclone_sim.__version__``), recorded in every manifest."""
 
 DATA_DIR = Path(str(files("rotclone_sim") / "data"))
-"""Package data: ``scenes/`` (MJCF), ``meshes/`` (STL), ``demos/`` (recordings),
-``baselines/`` (regression baseline). Written by ``make scenes``, ``make assets`` and
-``make record-demos``; read through importlib.resources, so a wheel install has them."""
+"""Package data: ``scenes/`` (MJCF), ``meshes/`` (STL), ``textures/`` (PNG), ``demos/``
+(recordings), ``baselines/`` (regression baseline). Written by ``make scenes``, ``make
+assets`` and ``make record-demos``; read through importlib.resources, so a wheel install
+has them."""
 SCENES_DIR = DATA_DIR / "scenes"
 MESH_DIR = DATA_DIR / "meshes"
+TEXTURE_DIR = DATA_DIR / "textures"
 DEMOS_DIR = DATA_DIR / "demos"
 BASELINES_DIR = DATA_DIR / "baselines"
 UR5_MESH_CACHE = DATA_DIR / "ur5_meshes"

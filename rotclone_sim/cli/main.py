@@ -18,7 +18,13 @@ from rotclone_sim.cli.reports import (
     format_comparison,
     format_plan_table,
 )
-from rotclone_sim.constants import DEFAULT_DEMO, DEMOS_DIR, MAX_ROTATIONS, MESH_DIR
+from rotclone_sim.constants import (
+    DEFAULT_DEMO,
+    DEMOS_DIR,
+    MAX_ROTATIONS,
+    MESH_DIR,
+    TEXTURE_DIR,
+)
 from rotclone_sim.errors import ConfigError, RenderError, RotcloneError
 from rotclone_sim.glbackend import ensure_gl_backend
 from rotclone_sim.kinematics import TRACKERS
@@ -79,9 +85,12 @@ def _path(text: str) -> str:
 
 def _cmd_assets(args: argparse.Namespace) -> None:
     from rotclone_sim.authoring.meshes import write_meshes
+    from rotclone_sim.authoring.textures import write_textures
 
     paths = write_meshes(MESH_DIR)
     print(f"wrote {len(paths)} meshes to {MESH_DIR}")
+    for path in write_textures(TEXTURE_DIR):
+        print(f"wrote {path}")
 
 
 def _cmd_meshes(args: argparse.Namespace) -> None:
@@ -543,7 +552,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="rotclone", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     commands: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
-        "assets": (_cmd_assets, "write the procedural meshes to assets/meshes"),
+        "assets": (_cmd_assets, "write the procedural meshes and the slice texture"),
         "meshes": (_cmd_meshes, "fetch and convert the real UR5 meshes (ur_description, BSD-3)"),
         "scenes": (_cmd_scenes, "export scenes/fork.xml and scenes/<robot>_tomato.xml"),
         "record-demos": (_cmd_record_demos, "re-record the shipped Niryo One demonstrations"),

@@ -5,7 +5,8 @@ it at the origin. The board (``BOARD_SIZE``) lies on the table under the slice, 
 centre is at ``(x, y, SLICE_CENTER_Z)``. The fork is attached at the arm's ``flange`` site
 through ``RobotSpec.T_flange_mount``; its names get the prefix ``fork/``.
 
-Slice kinds: ``"flex"`` (the soft flexcomp of ``rotclone_sim.models.tomato``, for physics),
+Slice kinds: ``"flex"`` (the soft flexcomp of ``rotclone_sim.models.tomato``, for physics,
+wearing the tomato texture of ``rotclone_sim.models.slice_look``),
 ``"rigid"`` (a cylinder geom ``slice_proxy`` of the same size on the board body, for fast
 planning contacts),
 ``None`` (no slice).
@@ -32,10 +33,12 @@ from rotclone_sim.constants import (
     SLICE_THICKNESS,
     TABLE_HALF_EXTENT,
     TABLE_THICKNESS,
+    TEXTURE_DIR,
 )
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.models.robots import RobotSpec, get_robot
+from rotclone_sim.models.slice_look import dress_slice
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, add_slice, get_preset
 from rotclone_sim.models.ur5_visuals import Visuals, use_real_visuals
 from rotclone_sim.transforms import make_transform, quat_wxyz
@@ -207,6 +210,7 @@ def build_scene(
     elif slice_kind == "flex":
         root.option.set_attributes(**PHYSICS_OPTIONS)
         add_slice(root, center, get_preset(tomato))
+        dress_slice(root)
     elif slice_kind is not None:
         raise SceneError(f"slice_kind: {slice_kind!r}; use 'flex', 'rigid' or None")
     return root
@@ -218,15 +222,22 @@ def compile_scene(root: mjcf.RootElement) -> mujoco.MjModel:
 
 
 def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
-    """The MJCF text of ``root`` for a file in ``out_dir``, its meshes referenced in place
-    in ``assets/meshes`` (relative paths). Raises SceneError when a mesh of the model is not
-    among the files of ``make assets``."""
+    """The MJCF text of ``root`` for a file in ``out_dir``, its meshes and textures referenced
+    in place in ``data/meshes`` and ``data/textures`` (relative paths). Raises SceneError
+    when an asset file of the model is not among the files of ``make assets``."""
     xml = root.to_xml_string(precision=17)
     for filename, payload in root.get_assets().items():
         stem = filename.split("-")[0]
-        matches = [p for p in MESH_DIR.rglob(f"{stem}.*") if p.read_bytes() == payload]
+        matches = [
+            p
+            for folder in (MESH_DIR, TEXTURE_DIR)
+            for p in folder.rglob(f"{stem}.*")
+            if p.read_bytes() == payload
+        ]
         if not matches:
-            raise SceneError(f"{filename}: mesh not found in {MESH_DIR}; run `make assets`")
+            raise SceneError(
+                f"{filename}: not found in {MESH_DIR} or {TEXTURE_DIR}; run `make assets`"
+            )
         rel = Path(os.path.relpath(matches[0], out_dir)).as_posix()
         xml = xml.replace(f'file="{filename}"', f'file="{rel}"')
     return xml
