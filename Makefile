@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	stills bench sysdeps report examples clean
+	stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -76,6 +76,10 @@ regress: $(STAMP) sysdeps
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images
+
+# The README's frame strip: six moments of the default ripe pickup, close view above side view.
+strip: $(STAMP) sysdeps
+	$(ROTCLONE) strip --x 0.45 --y 0.10 --tomato ripe --out docs/images/pickup_strip.png
 
 # One self-contained HTML page of an output folder: make report DIR=results/fig4
 report: $(STAMP)

@@ -359,6 +359,26 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
         )
 
 
+def _cmd_strip(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics.pickup import pickup
+    from rotclone_sim.show.render import write_image
+    from rotclone_sim.show.strip import PickupRecorder, render_strip
+
+    plan = _planner_from_args(args).plan((args.x, args.y))
+    recorder = PickupRecorder()
+    result = pickup(
+        plan, tomato=args.tomato, seed=args.seed, slice_error_m=args.slice_error, on_frame=recorder
+    )
+    print(
+        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; "
+        f"{len(recorder.states)} frames recorded"
+    )
+    strip = render_strip(recorder, args.frames, args.width, args.height)
+    with atomic_path(args.out) as tmp:
+        write_image(tmp, strip)
+    print(f"wrote {args.out} ({args.frames} x 2 views of {args.width} x {args.height} px)")
+
+
 def _film(args: argparse.Namespace):
     if not getattr(args, "video", None):
         return None
@@ -563,6 +583,7 @@ def build_parser() -> argparse.ArgumentParser:
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
+        "strip": (_cmd_strip, "a pickup as one picture: N moments, close view above side view"),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
@@ -584,9 +605,15 @@ def build_parser() -> argparse.ArgumentParser:
             _add_plan_flags(p)
         elif name == "sweep":
             _add_sweep_flags(p)
-        elif name in ("pickup", "compare", "demo"):
+        elif name in ("pickup", "compare", "demo", "strip"):
             _add_physics_flags(p)
-            if name == "pickup":
+            if name == "strip":
+                p.add_argument(
+                    "--out", type=_path, default="results/strip/pickup_strip.png", help="PNG"
+                )
+                p.add_argument("--frames", type=POSITIVE_INT, default=6, help="moments (columns)")
+                p.set_defaults(width=320, height=240)
+            elif name == "pickup":
                 p.add_argument("--video", type=_path, default=None, help="write an MP4 here")
                 p.add_argument("--out", type=_path, default=None, help="write the result JSON here")
             elif name == "compare":
@@ -645,6 +672,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "pickup": (("--out", "file", ()), ("--video", "file", VIDEO_SUFFIXES)),
     "compare": (("--out", "folder", ()),),
     "demo": (("--out", "folder", ()),),
+    "strip": (("--out", "file", (".png",)),),
     "regress": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
@@ -659,7 +687,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         _check_paths(args)
         if (
-            args.command in ("demo", "stills")
+            args.command in ("demo", "stills", "strip")
             or getattr(args, "video", None)
             or getattr(args, "overlay", None)
         ):
