@@ -110,6 +110,8 @@ class Plan:
         tip_pos: (T, 3) world fork-tip positions along ``best`` (MuJoCo FK), or None.
         path_t, path_q: ``best`` at every sample of the task trajectory, (S,) [s] and
             (S, 6) [rad] (``Planner.dense_path``): what the arm executes; None if no best.
+        config: the planner's ``PlannerConfig`` fields.
+    The class attribute ``planner_name`` is the planner's name in ``PLANNERS``.
     """
 
     target_xy: tuple[float, float]
@@ -119,6 +121,8 @@ class Plan:
     tip_pos: np.ndarray | None
     path_t: np.ndarray | None = field(default=None, repr=False)
     path_q: np.ndarray | None = field(default=None, repr=False)
+    config: dict = field(default_factory=dict)
+    planner_name = "grid"
 
     def rotation_summaries(self) -> list[RotationSummary]:
         return summarize_rotations(self.candidates)
@@ -126,6 +130,9 @@ class Plan:
     def to_json(self) -> dict:
         """The JSON document of ``rotclone plan --out``."""
         doc: dict = {
+            "planner": self.planner_name,
+            "config": self.config,
+            "settings": {},
             "target_xy": list(self.target_xy),
             "candidates": [
                 {
@@ -153,6 +160,8 @@ class Plan:
                 "q": self.best.q.tolist(),
                 "tip_pos": self.tip_pos.tolist(),
             }
+            assert self.path_t is not None and self.path_q is not None
+            doc["path"] = {"t": self.path_t.tolist(), "q": self.path_q.tolist()}
         return doc
 
 

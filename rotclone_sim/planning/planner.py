@@ -18,7 +18,7 @@ one with the smallest |q0| when several do).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from functools import partial
 
 import mujoco
@@ -120,12 +120,20 @@ class Planner:
             default=None,
         )
         xy = (float(target_xy[0]), float(target_xy[1]))
+        config = asdict(self.config)
         if best is None:
-            return Plan(xy, self.waypoints.t, tuple(verdicts), None, None)
+            return Plan(xy, self.waypoints.t, tuple(verdicts), None, None, config=config)
         path_t, path_q = self.dense_path(xy, best)
         assert best.q is not None
         return Plan(
-            xy, self.waypoints.t, tuple(verdicts), best, self.tip_positions(best.q), path_t, path_q
+            xy,
+            self.waypoints.t,
+            tuple(verdicts),
+            best,
+            self.tip_positions(best.q),
+            path_t,
+            path_q,
+            config,
         )
 
     def best_per_rotation(self, target_xy: tuple[float, float]) -> list[RotationSummary]:

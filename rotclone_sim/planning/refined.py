@@ -63,6 +63,7 @@ class RefinedPlan(Plan):
     settings: RefineSettings = field(default_factory=RefineSettings)
     grid_best_cost: float | None = None
     evaluations: int = 0
+    planner_name = "refined"
 
     @property
     def gain(self) -> float | None:
@@ -74,7 +75,6 @@ class RefinedPlan(Plan):
 
     def to_json(self) -> dict:
         doc = super().to_json()
-        doc["planner"] = "refined"
         doc["settings"] = {
             "edge_tol_deg": self.settings.edge_tol_deg,
             "cost_tol_deg": self.settings.cost_tol_deg,
@@ -145,6 +145,7 @@ class RefinedPlanner(Planner):
             self.tip_positions(best.q),
             path_t,
             path_q,
+            grid.config,
             **common,
         )
 

@@ -1,0 +1,356 @@
+"""The layered (ladder-graph) dynamic programme shared by the ``tube`` and ``freeyaw`` planners.
+
+Layer i is planning waypoint i. Its nodes are (sample s, IK branch b): the closed-form
+solution of branch b at the waypoint's sampled pose s, wrapped to (-pi, pi]. An edge joins
+(s, b) at layer i to (s2, b) at layer i + 1 (the same branch, as the trackers keep it) for
+each allowed sample pair (s, s2) of ``pairs``; it takes every joint by its shortest 2 pi
+step d = wrap(a2 - a) and is infeasible where any |d_j| exceeds ``step_max[i, j]`` (the
+speed limit times the waypoint interval, and the trackers' jump limit). Its cost is the
+joint path length ||d|| [rad]; a path's cost is the sum over its edges.
+
+2 pi variants: a path's joint angles are unwrapped along it, so each joint is determined up
+to one 2 pi k shift for the whole path. The solver first runs the DP without them (one
+state per node, the relaxation) and shifts the winner into the joint limits as the grid
+planner does (``fit_joint_limits``); if it fits, it is optimal among the variant paths too.
+Only when it does not (a joint turning through more than 2 pi) is the DP rerun with every
+variant as a state: node (s, b) and per joint the lift a_j or a_j - 2 pi sign(a_j), kept
+inside [lower, upper].
+
+Contacts are checked lazily (``solve_lazily``): the winning path is checked by a callback;
+the node or edge it names is forbidden and the DP solved again, until the winner is clean.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.planning.plan import Verdict
+from rotclone_sim.planning.planner import Planner, fit_joint_limits
+
+_TWO_PI = 2 * math.pi
+
+
+@dataclass(frozen=True)
+class LadderGraph:
+    """The nodes and allowed sample pairs of a ladder graph.
+
+    Attributes:
+        angles: (L, S, 8, 6) IK solutions [rad], wrapped to (-pi, pi] (NaN where invalid).
+        valid: (L, S, 8) bool, node exists (sample s of layer i has an IK solution on b;
+            padding samples of layers with fewer than S samples are False).
+        pairs: (P, 2) int, the allowed (s, s2) sample pairs between consecutive layers.
+        step_max: (L - 1, 6) largest joint step of each edge [rad].
+    """
+
+    angles: np.ndarray
+    valid: np.ndarray
+    pairs: np.ndarray
+    step_max: np.ndarray
+
+    @property
+    def layers(self) -> int:
+        return self.angles.shape[0]
+
+    @property
+    def nodes(self) -> int:
+        """Nodes (sample, branch) with an IK solution, over all layers."""
+        return int(self.valid.sum())
+
+
+@dataclass(frozen=True)
+class LadderPath:
+    """The cheapest path found.
+
+    Attributes:
+        cost: its joint path length [rad].
+        samples: (L,) the sample index at each layer.
+        branch: its IK branch.
+        q: (L, 6) its joint angles [rad], inside the joint limits.
+    """
+
+    cost: float
+    samples: np.ndarray
+    branch: int
+    q: np.ndarray
+
+
+@dataclass(frozen=True)
+class Obstruction:
+    """What the lazy check found on a path: the node (sample, branch) at ``layer`` (edge:
+    False), or the edge from it to the path's node at ``layer + 1`` (edge: True)."""
+
+    layer: int
+    edge: bool
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _forward(
+    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, cost, back
+):
+    """Forward DP. cost (L, S, 8, V) [rad] and back (L, S, 8, V, 2) (the predecessor's sample
+    and variant) are filled in; V = 2 ** len(vary) variants (vary: the joints whose lifts are
+    states; none: the relaxation, limits unchecked). Returns the number of feasible edges."""
+    L, S = valid.shape[0], valid.shape[1]
+    V = cost.shape[3]
+    n_vary = vary.shape[0]
+    cost[:] = np.inf
+    lift = np.empty(6)
+    for s in range(S):
+        for b in range(N_BRANCHES):
+            if not valid[0, s, b] or forbid_node[0, s, b]:
+                continue
+            for v in range(V):
+                if _lift(angles[0, s, b], v, vary, n_vary, lift, lower, upper):
+                    cost[0, s, b, v] = 0.0
+    d = np.empty(6)
+    edges = 0
+    for i in range(L - 1):
+        for p in range(pairs.shape[0]):
+            s, s2 = pairs[p, 0], pairs[p, 1]
+            for b in range(N_BRANCHES):
+                if not (valid[i, s, b] and valid[i + 1, s2, b]) or forbid_edge[i, p, b]:
+                    continue
+                if forbid_node[i + 1, s2, b]:
+                    continue
+                a, a2 = angles[i, s, b], angles[i + 1, s2, b]
+                ok = True
+                step = 0.0
+                for j in range(6):
+                    dj = a2[j] - a[j]
+                    dj -= _TWO_PI * np.floor((dj + math.pi) / _TWO_PI)
+                    if abs(dj) > step_max[i, j]:
+                        ok = False
+                        break
+                    d[j] = dj
+                    step += dj * dj
+                if not ok:
+                    continue
+                edges += 1
+                step = math.sqrt(step)
+                for v in range(V):
+                    c = cost[i, s, b, v]
+                    if c == np.inf:
+                        continue
+                    v2 = _next_variant(a, a2, d, v, vary, n_vary, lower, upper)
+                    if v2 >= 0 and c + step < cost[i + 1, s2, b, v2]:
+                        cost[i + 1, s2, b, v2] = c + step
+                        back[i + 1, s2, b, v2, 0] = s
+                        back[i + 1, s2, b, v2, 1] = v
+    return edges
+
+
+@numba.njit(cache=True, inline="always")
+def _lifted(a, bit):
+    """Lift 0 of a wrapped angle is itself, lift 1 the 2 pi-equivalent of the other sign."""
+    if bit == 0:
+        return a
+    return a - _TWO_PI if a >= 0 else a + _TWO_PI
+
+
+@numba.njit(cache=True)
+def _lift(a, v, vary, n_vary, out, lower, upper):
+    """Joint angles of variant v of wrapped angles a (6,) into out; False if outside the
+    limits (the relaxation, n_vary = 0, checks no limits)."""
+    out[:] = a
+    for k in range(n_vary):
+        out[vary[k]] = _lifted(a[vary[k]], (v >> k) & 1)
+    if n_vary == 0:
+        return True
+    for j in range(6):
+        if out[j] < lower[j] or out[j] > upper[j]:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _next_variant(a, a2, d, v, vary, n_vary, lower, upper):
+    """The variant at the next layer reached from variant v by the step d, or -1 if the
+    step leaves the limits or reaches no enumerated lift."""
+    if n_vary == 0:
+        return 0
+    v2 = 0
+    for j in range(6):
+        bit = -1
+        for k in range(n_vary):
+            if vary[k] == j:
+                bit = k
+        x = (_lifted(a[j], (v >> bit) & 1) if bit >= 0 else a[j]) + d[j]
+        if x < lower[j] or x > upper[j]:
+            return -1
+        if bit < 0:
+            continue
+        if abs(x - a2[j]) < 1e-6:
+            continue
+        if abs(x - _lifted(a2[j], 1)) < 1e-6:
+            v2 |= 1 << bit
+        else:
+            return -1
+    return v2
+
+
+class LadderSolver:
+    """Solves one ladder graph, with forbidden nodes and edges added as contacts are found.
+
+    Args:
+        graph: the graph.
+        lower, upper: (6,) joint limits [rad].
+    """
+
+    def __init__(self, graph: LadderGraph, lower: np.ndarray, upper: np.ndarray):
+        self.graph = graph
+        self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        L, S = graph.valid.shape[:2]
+        self.forbid_node = np.zeros((L, S, N_BRANCHES), dtype=bool)
+        self.forbid_edge = np.zeros((L - 1, len(graph.pairs), N_BRANCHES), dtype=bool)
+        self._pair_index = {(int(s), int(s2)): p for p, (s, s2) in enumerate(graph.pairs)}
+        self.edges = 0
+        """Feasible edges of the first solve (speed and jump limits, same branch)."""
+        self.solves = 0
+
+    def solve(self) -> LadderPath | None:
+        """The cheapest path inside the joint limits avoiding the forbidden nodes and
+        edges, None if there is none (ties: the lowest flattened index at the last layer,
+        then the first predecessor met)."""
+        path = self._solve(np.zeros(0, dtype=np.int64))
+        if path is None:
+            return None
+        shifted, fits = fit_joint_limits(path.q, self.lower, self.upper)
+        if fits:
+            return LadderPath(path.cost, path.samples, path.branch, shifted)
+        wide = np.flatnonzero(self.upper - self.lower > _TWO_PI).astype(np.int64)
+        return self._solve(wide)
+
+    def _solve(self, vary: np.ndarray) -> LadderPath | None:
+        g = self.graph
+        L, S = g.valid.shape[:2]
+        V = 1 << len(vary)
+        cost = np.empty((L, S, N_BRANCHES, V))
+        back = np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64)
+        edges = _forward(
+            g.angles, g.valid, g.pairs, g.step_max, self.forbid_node, self.forbid_edge,
+            self.lower, self.upper, vary, cost, back,
+        )  # fmt: skip
+        if self.solves == 0:
+            self.edges = edges
+        self.solves += 1
+        flat = int(np.argmin(cost[-1]))
+        if not np.isfinite(cost[-1].flat[flat]):
+            return None
+        s, b, v = np.unravel_index(flat, cost.shape[1:])
+        samples, variants = np.empty(L, dtype=int), np.empty(L, dtype=int)
+        for i in range(L - 1, -1, -1):
+            samples[i], variants[i] = s, v
+            s, v = back[i, s, b, v]
+        a = g.angles[np.arange(L), samples, b]  # (L, 6)
+        q = np.empty((L, 6))
+        q[0] = a[0]
+        for k, j in enumerate(vary):
+            q[0, j] = a[0, j] - _TWO_PI * np.sign(a[0, j] or 1.0) * ((variants[0] >> k) & 1)
+        steps = np.diff(a, axis=0)
+        steps -= _TWO_PI * np.floor((steps + math.pi) / _TWO_PI)
+        q[1:] = q[0] + np.cumsum(steps, axis=0)
+        return LadderPath(float(cost[-1].flat[flat]), samples, int(b), q)
+
+    def forbid(self, path: LadderPath, obstruction: Obstruction) -> None:
+        """Forbid the node or edge of ``path`` that ``obstruction`` names."""
+        i, b = obstruction.layer, path.branch
+        if obstruction.edge:
+            p = self._pair_index[(int(path.samples[i]), int(path.samples[i + 1]))]
+            self.forbid_edge[i, p, b] = True
+        else:
+            self.forbid_node[i, path.samples[i], b] = True
+
+    def solve_lazily(
+        self,
+        check: Callable[[LadderPath], Obstruction | None],
+        max_solves: int,
+        node_collides: Callable[[np.ndarray], bool] | None = None,
+    ) -> tuple[LadderPath | None, str]:
+        """Solve, check the winner, forbid what the check names, until a winner is clean.
+
+        ``node_collides(q)`` (q (6,) [rad]), when given, is run on every node of the same
+        layer and branch as a colliding node, forbidding all that collide at once.
+        Returns the clean cheapest path (None if there is none) and why not: '' or
+        'exhausted' (no path left) or 'max_solves' (``max_solves`` DP solves spent).
+        """
+        while self.solves < max_solves:
+            path = self.solve()
+            if path is None:
+                return None, "exhausted"
+            obstruction = check(path)
+            if obstruction is None:
+                return path, ""
+            self.forbid(path, obstruction)
+            if node_collides is not None and not obstruction.edge:
+                i, b = obstruction.layer, path.branch
+                for s in np.flatnonzero(self.graph.valid[i, :, b] & ~self.forbid_node[i, :, b]):
+                    if node_collides(self.graph.angles[i, s, b]):
+                        self.forbid_node[i, s, b] = True
+        return None, "max_solves"
+
+
+def ladder_graph(
+    planner: Planner, W: np.ndarray, pairs: np.ndarray, sample_ok: np.ndarray | None = None
+) -> LadderGraph:
+    """The graph of world tip poses W (L, S, 4, 4) for ``planner``'s arm and waypoint times.
+
+    Args:
+        planner: gives the tip-to-flange transform, speed limits and waypoint times.
+        W: sampled tip poses per waypoint.
+        pairs: (P, 2) allowed sample pairs.
+        sample_ok: (L, S) bool, samples that exist (default: all).
+    """
+    angles, valid = ur5_ik_numba(W @ planner.T_tip_flange)  # (L, S, 8, 6), (L, S, 8)
+    if sample_ok is not None:
+        valid &= sample_ok[..., None]
+    dt = np.diff(planner.waypoints.t)[:, None]
+    step_max = np.minimum(planner.spec.max_velocity * dt, planner.tracker.max_joint_step)
+    return LadderGraph(angles, valid, np.asarray(pairs, dtype=np.int64), step_max)
+
+
+def executed_obstruction(
+    planner: Planner, path: LadderPath, W_dense: np.ndarray
+) -> tuple[Obstruction | None, np.ndarray | None]:
+    """The grid's contact checks (README "Checks, in order", 4) of a ladder path whose
+    executed tip poses are W_dense (S, 4, 4): contacts at the waypoints, then the dense
+    closed-form tracking from ``path.q[0]`` (it must pass through every node of the path),
+    then contacts between waypoints. Returns the first obstruction (None: clean) and the
+    executed joint path (S, 6) [rad] (None if it could not be tracked)."""
+    checker, samples = planner.checker, planner._waypoint_samples
+    hit = checker.first_collision(path.q)
+    if hit is not None:
+        return Obstruction(hit.waypoint, edge=False), None
+    result = planner._dense_tracker.track_path(W_dense, path.q[0])
+    dense = result.q[0, 0]
+    lost = int(result.failed_at[0, 0])
+    off = np.abs(dense[samples] - path.q).max(axis=1) > 1e-6  # left the path's branch
+    if lost >= 0 or off.any():
+        first = int(np.searchsorted(samples, lost, side="left")) if lost >= 0 else len(samples)
+        layer = min(first, int(np.argmax(off)) if off.any() else len(samples)) - 1
+        return Obstruction(max(layer, 0), edge=True), None
+    hit = checker.first_collision_between(path.q, dense, samples)
+    if hit is not None:
+        return Obstruction(hit.waypoint, edge=True), None
+    return None, dense
+
+
+def ladder_verdict(path: LadderPath, rotation_index: int, rotation_rad: float) -> Verdict:
+    """A clean ladder path as a feasible candidate."""
+    return Verdict(
+        rotation_index=rotation_index,
+        rotation_rad=rotation_rad,
+        start_index=path.branch,
+        feasible=True,
+        reason="",
+        waypoint=None,
+        detail="",
+        cost=path.cost,
+        q=path.q,
+    )

@@ -1,0 +1,393 @@
+"""The ``tube`` planner: the clone may leave the demonstrated poses inside a tube.
+
+Each waypoint's tip may move by at most eps [m] from the demonstrated position and tilt its
+fork axis (the tip's z axis) by at most delta [deg]; the roll about the fork axis stays the
+demo's, and the yaw about the vertical through the slice stays the clone's rotation.
+
+Rotation: the ``refined`` planner's (the grid bracket and Brent search) best rotation; the
+tube DP runs there. Where ``refined`` finds no feasible rotation, the DP runs at every grid
+rotation and the cheapest clean path wins.
+
+Offsets (dx, dy, dz [m] in the slice frame, a1, a2 [rad]: the tilt as a rotation vector
+a1 e1 + a2 e2 with e1 = normalise(z_world x fork axis), e2 = fork axis x e1) are sampled
+from one fixed lattice (``LATTICE_M``, ``LATTICE_DEG``): the lattice points on its five
+axes (one coordinate non-zero) inside the waypoint's tube. A narrower tube's samples are a
+subset of a wider one's, so a wider tube never costs more at the DP nor loses a cell. The
+DP (``planning.ladder``) minimises the joint path length over them, contacts checked
+lazily on the executed path. Then SLSQP (``scipy.optimize.minimize``) polishes all five
+offsets of every waypoint jointly, inside the tube, on the DP path's branch; its result
+replaces the DP's only if it passes every check and is cheaper.
+
+Phases (a rule on the trajectory): a waypoint whose tip is at or below the slice top
+(slice-frame z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets
+min(eps, ``pierce_eps_m``) and no tilt, every later waypoint (the lift, the slice on the
+tines) no tilt. Offsets are interpolated linearly in time along the executed path, and
+the executed path is what is checked.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.spatial.transform import Rotation
+
+from rotclone_sim.constants import SLICE_CENTER_Z, SLICE_THICKNESS
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.motion.trajectory import TaskTrajectory
+from rotclone_sim.planning.ladder import (
+    LadderPath,
+    LadderSolver,
+    executed_obstruction,
+    ladder_graph,
+    ladder_verdict,
+)
+from rotclone_sim.planning.plan import Verdict, cost_key
+from rotclone_sim.planning.planner import PlannerConfig, fit_joint_limits
+from rotclone_sim.planning.refined import RefinedPlan, RefinedPlanner, RefineSettings
+
+LATTICE_M = 0.002
+"""Lattice spacing of the position offsets [m]."""
+LATTICE_DEG = 2.5
+"""Lattice spacing of the tilt offsets [deg]."""
+_PENALTY = 1e3
+"""Cost [rad] of a polish step whose pose leaves the branch's reach."""
+
+
+@dataclass(frozen=True)
+class TubeSettings:
+    """Settings of the tube.
+
+    Attributes:
+        eps_m: largest tip position offset [m].
+        delta_deg: largest tilt of the fork axis [deg].
+        pierce_eps_m: position offset cap at the waypoints at or below the slice top [m].
+        polish: run the SLSQP polish.
+        max_solves: DP solves per rotation before the lazy contact loop gives up.
+    """
+
+    eps_m: float = 0.01
+    delta_deg: float = 10.0
+    pierce_eps_m: float = 0.002
+    polish: bool = True
+    max_solves: int = 200
+
+    def __post_init__(self) -> None:
+        for name in ("eps_m", "delta_deg", "pierce_eps_m"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                raise ConfigError(f"{name}: {value!r}; give a number >= 0")
+        if self.delta_deg > 90:
+            raise ConfigError(f"delta_deg: {self.delta_deg!r}; give a tilt of at most 90 deg")
+
+
+@dataclass(frozen=True)
+class TubePlan(RefinedPlan):
+    """A ``RefinedPlan`` whose ``best`` may leave the demonstrated poses inside the tube.
+
+    Attributes:
+        tube: the tube settings.
+        offsets: (T, 5) the best path's offsets at the waypoints (dx, dy, dz [m], a1, a2
+            [rad]), None without a plan.
+        refined_best_cost: the rigid clone's best cost [rad] (``refined``), None if none.
+        dp_cost: the tube DP's best clean cost [rad] before the polish, None if none.
+        graph: the DP graph sizes: layers, samples per layer, nodes, edges, solves.
+    """
+
+    tube: TubeSettings = field(default_factory=TubeSettings)
+    offsets: np.ndarray | None = field(default=None, repr=False)
+    refined_best_cost: float | None = None
+    dp_cost: float | None = None
+    graph: dict = field(default_factory=dict)
+    planner_name = "tube"
+
+    def to_json(self) -> dict:
+        doc = super().to_json()
+        doc["settings"]["tube"] = {
+            "eps_m": self.tube.eps_m,
+            "delta_deg": self.tube.delta_deg,
+            "pierce_eps_m": self.tube.pierce_eps_m,
+            "polish": self.tube.polish,
+            "max_solves": self.tube.max_solves,
+            "lattice_m": LATTICE_M,
+            "lattice_deg": LATTICE_DEG,
+        }
+        doc["refined_best_cost"] = self.refined_best_cost
+        doc["dp_cost"] = self.dp_cost
+        doc["graph"] = self.graph
+        if self.best is not None and self.offsets is not None:
+            doc["best"]["offsets"] = self.offsets.tolist()
+        return doc
+
+
+def tilt_axes(T_slice_tip: np.ndarray) -> np.ndarray:
+    """(..., 2, 3) the tilt axes e1, e2 of tip poses (..., 4, 4) (module docstring)."""
+    f = T_slice_tip[..., :3, 2]
+    e1 = np.cross(np.array([0.0, 0.0, 1.0]), f)
+    norm = np.linalg.norm(e1, axis=-1, keepdims=True)
+    e1 = np.where(norm > 1e-9, e1 / np.maximum(norm, 1e-12), np.array([1.0, 0.0, 0.0]))
+    return np.stack([e1, np.cross(f, e1)], axis=-2)
+
+
+def offset_poses(T_slice_tip: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """Tip poses (..., 4, 4) moved by offsets (..., 5) (module docstring), slice frame."""
+    axes = tilt_axes(T_slice_tip)  # (..., 2, 3)
+    rotvec = np.einsum("...k,...kj->...j", offsets[..., 3:], axes)
+    R = Rotation.from_rotvec(rotvec.reshape(-1, 3)).as_matrix().reshape(*rotvec.shape, 3)
+    out = np.broadcast_to(T_slice_tip, (*offsets.shape[:-1], 4, 4)).copy()
+    out[..., :3, :3] = R @ T_slice_tip[..., :3, :3]
+    out[..., :3, 3] += offsets[..., :3]
+    return out
+
+
+def star_lattice(eps_m: float, delta_deg: float) -> np.ndarray:
+    """(S, 5) the lattice points with at most one non-zero coordinate inside the tube
+    (eps_m [m], delta_deg [deg]): zero first, then per axis +-k spacings, k = 1, 2, ..."""
+    rows = [np.zeros(5)]
+    steps = (LATTICE_M,) * 3 + (math.radians(LATTICE_DEG),) * 2
+    counts = (math.floor(eps_m / LATTICE_M + 1e-9),) * 3 + (
+        math.floor(delta_deg / LATTICE_DEG + 1e-9),
+    ) * 2
+    for k in range(1, max(counts) + 1):
+        for axis in range(5):
+            if k <= counts[axis]:
+                for sign in (1, -1):
+                    row = np.zeros(5)
+                    row[axis] = sign * k * steps[axis]
+                    rows.append(row)
+    return np.array(rows)
+
+
+class TubePlanner(RefinedPlanner):
+    """``refined``'s rotation, then the tube DP and polish there (module docstring).
+
+    Args:
+        trajectory, config, refine: as ``RefinedPlanner``.
+        tube: the tube settings.
+    """
+
+    def __init__(
+        self,
+        trajectory: TaskTrajectory,
+        config: PlannerConfig | None = None,
+        refine: RefineSettings = RefineSettings(),
+        tube: TubeSettings = TubeSettings(),
+    ):
+        super().__init__(trajectory, config, refine)
+        self.tube = tube
+        self.samples = star_lattice(tube.eps_m, tube.delta_deg)  # (S, 5)
+        eps_i, delta_i = self.tube_radii()
+        pos = np.linalg.norm(self.samples[:, :3], axis=1)
+        tilt = np.linalg.norm(self.samples[:, 3:], axis=1)
+        self.sample_ok = (pos <= eps_i[:, None] + 1e-12) & (tilt <= delta_i[:, None] + 1e-12)
+        S = len(self.samples)
+        self.pairs = np.stack(np.meshgrid(np.arange(S), np.arange(S), indexing="ij"), -1)
+        self.pairs = self.pairs.reshape(-1, 2)
+
+    def tube_radii(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per waypoint, the position [m] and tilt [rad] radii of its tube (phases: module
+        docstring); (T,), (T,)."""
+        z = self.waypoints.T_slice_tip[:, 2, 3]
+        pierce = z <= SLICE_THICKNESS / 2
+        after = np.arange(len(z)) > (np.argmax(pierce) if pierce.any() else len(z))
+        eps = np.where(pierce, min(self.tube.eps_m, self.tube.pierce_eps_m), self.tube.eps_m)
+        delta = np.where(pierce | after, 0.0, math.radians(self.tube.delta_deg))
+        return eps, delta
+
+    def plan(self, target_xy: tuple[float, float]) -> TubePlan:
+        base = super().plan(target_xy)
+        xy = base.target_xy
+        if base.best is not None:
+            rotations = [(base.best.rotation_index, base.best.rotation_rad)]
+        else:
+            rotations = list(enumerate(self.thetas.tolist()))
+        best: tuple[Verdict, np.ndarray, np.ndarray] | None = None
+        graph: dict = {"layers": len(self.waypoints.t), "samples": len(self.samples)}
+        for k, theta in rotations:
+            found = self._ladder(xy, k, theta, graph)
+            if found is not None and (best is None or found[0].cost < best[0].cost):
+                best = found
+        dp_cost = None if best is None else best[0].cost
+        if best is not None and self.tube.polish:
+            best = self._polish(xy, *best)
+        common = dict(
+            tube=self.tube,
+            refined_best_cost=None if base.best is None else base.best.cost,
+            dp_cost=dp_cost,
+            graph=graph,
+        )
+        rigid = base.best
+        if best is None or (rigid is not None and cost_key(rigid.cost) <= cost_key(best[0].cost)):
+            offsets = None if rigid is None else np.zeros((len(self.waypoints.t), 5))
+            return TubePlan(**{**base.__dict__, **common, "offsets": offsets})
+        verdict, offsets, dense = best
+        return TubePlan(
+            **{
+                **base.__dict__,
+                **common,
+                "best": verdict,
+                "tip_pos": self.tip_positions(verdict.q),
+                "path_t": self.trajectory.t,
+                "path_q": dense,
+                "offsets": offsets,
+            }
+        )
+
+    def dense_offsets(self, offsets: np.ndarray) -> np.ndarray:
+        """Waypoint offsets (T, 5) interpolated linearly in time to every sample (S, 5)."""
+        t, tw = self.trajectory.t, self.waypoints.t
+        return np.stack([np.interp(t, tw, offsets[:, c]) for c in range(5)], axis=1)
+
+    def _world(self, xy: tuple[float, float], theta: float, T_slice: np.ndarray) -> np.ndarray:
+        """Slice-frame tip poses (..., 4, 4) placed at the slice xy, turned by theta."""
+        c, s = math.cos(theta), math.sin(theta)
+        M = np.array(
+            [[c, -s, 0, xy[0]], [s, c, 0, xy[1]], [0, 0, 1, SLICE_CENTER_Z], [0, 0, 0, 1.0]]
+        )
+        return M @ T_slice
+
+    def _executed_poses(self, xy, theta, offsets) -> np.ndarray:
+        """(S, 4, 4) world tip poses of the executed path with waypoint offsets (T, 5)."""
+        return self._world(
+            xy, theta, offset_poses(self.trajectory.T_slice_tip, self.dense_offsets(offsets))
+        )
+
+    def _ladder(self, xy, k, theta, graph):
+        """The tube DP at one rotation: (verdict, offsets (T, 5), dense (S, 6)) or None."""
+        self.checker.set_slice_xy(xy)
+        Tw = self.waypoints.T_slice_tip[:, None]  # (T, 1, 4, 4)
+        shape = (len(Tw), *self.samples.shape)
+        W = self._world(xy, theta, offset_poses(Tw, np.broadcast_to(self.samples, shape)))
+        g = ladder_graph(self, W, self.pairs, self.sample_ok)
+        solver = LadderSolver(g, self.spec.lower, self.spec.upper)
+        dense_of: dict[int, np.ndarray] = {}
+
+        def check(path: LadderPath):
+            obstruction, dense = executed_obstruction(
+                self, path, self._executed_poses(xy, theta, self.samples[path.samples])
+            )
+            dense_of[id(path)] = dense
+            return obstruction
+
+        path, _ = solver.solve_lazily(check, self.tube.max_solves, self.checker._collide)
+        graph.setdefault("nodes", g.nodes)
+        graph.setdefault("edges", solver.edges)
+        graph["solves"] = graph.get("solves", 0) + solver.solves
+        if path is None:
+            return None
+        return (
+            ladder_verdict(path, k, theta % (2 * math.pi)),
+            self.samples[path.samples],
+            dense_of[id(path)],
+        )
+
+    def _polish(self, xy, verdict: Verdict, offsets: np.ndarray, dense: np.ndarray):
+        """SLSQP over all waypoint offsets inside the tube on the verdict's branch; the
+        result replaces the input only if it passes every check and is cheaper."""
+        theta, b = verdict.rotation_rad, verdict.start_index
+        eps_i, delta_i = self.tube_radii()
+        free = np.concatenate(
+            [np.repeat(eps_i[:, None] > 0, 3, 1), np.repeat(delta_i[:, None] > 0, 2, 1)], 1
+        )
+        if not free.any():
+            return verdict, offsets, dense
+        Tw = self.waypoints.T_slice_tip
+        q0 = verdict.q[0]
+        h = 1e-6
+
+        def joints(x: np.ndarray) -> np.ndarray | None:
+            """(T, 6) unwrapped path of branch b through offsets x (T, 5), None if lost."""
+            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
+            if not ok[:, b].all():
+                return None
+            a = a[:, b]
+            q = np.empty_like(a)
+            q[0] = q0 + (a[0] - q0 - 2 * np.pi * np.round((a[0] - q0) / (2 * np.pi)))
+            steps = np.diff(a, axis=0)
+            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
+            q[1:] = q[0] + np.cumsum(steps, axis=0)
+            return q
+
+        def unpack(z):
+            x = np.zeros_like(offsets)
+            x[free] = z
+            return x
+
+        def fun(z):
+            q = joints(unpack(z))
+            if q is None:
+                return _PENALTY, np.zeros_like(z)
+            step = np.diff(q, axis=0)
+            n = np.linalg.norm(step, axis=1, keepdims=True)
+            u = step / np.maximum(n, 1e-12)
+            dL_dq = np.zeros_like(q)
+            dL_dq[1:] += u
+            dL_dq[:-1] -= u
+            grad = np.zeros_like(offsets)
+            x = unpack(z)
+            for c in range(5):
+                xc = x.copy()
+                xc[:, c] += h
+                qc = joints(xc)
+                if qc is None:
+                    return float(n.sum()), np.zeros_like(z)
+                grad[:, c] = ((qc - q) / h * dL_dq).sum(axis=1)
+            return float(n.sum()), grad[free]
+
+        rows = np.flatnonzero(free.any(axis=1))
+
+        def cons(z):
+            x = unpack(z)
+            return np.concatenate(
+                [
+                    eps_i[rows] ** 2 - (x[rows, :3] ** 2).sum(1),
+                    delta_i[rows] ** 2 - (x[rows, 3:] ** 2).sum(1),
+                ]
+            )
+
+        result = minimize(
+            fun,
+            offsets[free],
+            jac=True,
+            method="SLSQP",
+            constraints=[{"type": "ineq", "fun": cons}],
+            options={"maxiter": 30, "ftol": 1e-6},
+        )
+        x = unpack(result.x)
+        x[:, :3] *= np.minimum(1, eps_i / np.maximum(np.linalg.norm(x[:, :3], axis=1), 1e-15))[
+            :, None
+        ]
+        x[:, 3:] *= np.minimum(1, delta_i / np.maximum(np.linalg.norm(x[:, 3:], axis=1), 1e-15))[
+            :, None
+        ]
+        candidate = self._checked(xy, verdict, x, joints(x))
+        if candidate is None or cost_key(candidate[0].cost) >= cost_key(verdict.cost):
+            return verdict, offsets, dense
+        return candidate
+
+    def _checked(self, xy, verdict: Verdict, offsets, q):
+        """(verdict, offsets, dense) if the path q (T, 6) through offsets passes every
+        check (limits, speed, executed-path contacts), else None."""
+        if q is None:
+            return None
+        q, fits = fit_joint_limits(q, self.spec.lower, self.spec.upper)
+        speed = np.abs(np.diff(q, axis=0)) / np.diff(self.waypoints.t)[:, None]
+        if not fits or (speed > self.spec.max_velocity).any():
+            return None
+        if (np.abs(np.diff(q, axis=0)) > self.tracker.max_joint_step).any():
+            return None
+        path = LadderPath(
+            float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum()),
+            np.zeros(len(q), int),
+            verdict.start_index,
+            q,
+        )
+        obstruction, dense = executed_obstruction(
+            self, path, self._executed_poses(xy, verdict.rotation_rad, offsets)
+        )
+        if obstruction is not None:
+            return None
+        return replace(verdict, cost=path.cost, q=q), offsets, dense
