@@ -143,6 +143,8 @@ def _add_planner_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--demo", type=_path, default=None, help="recording CSV (+ JSON sidecar) or pose CSV"
     )
+    p.add_argument("--eps", type=FLOAT, default=None, help="tube: position offset [m]")
+    p.add_argument("--delta", type=FLOAT, default=None, help="tube: fork-axis tilt [deg]")
 
 
 def _add_plan_flags(p: argparse.ArgumentParser) -> None:
@@ -293,8 +295,15 @@ def _sweep_command(args: argparse.Namespace) -> str:
 
 
 def _planner_from_args(args: argparse.Namespace):
+    from rotclone_sim.planning.tube import TubeSettings
+
     config = PlannerConfig(rotations=args.rotations, tracker=args.tracker, cost=args.cost)
-    return build_planner(args.demo or DEFAULT_DEMO, config, args.planner)
+    tube = {"eps_m": args.eps, "delta_deg": args.delta}
+    given = {k: v for k, v in tube.items() if v is not None}
+    if given and args.planner != "tube":
+        raise ConfigError(f"--eps / --delta: apply to --planner tube, not {args.planner!r}")
+    settings = {"tube": TubeSettings(**given)} if args.planner == "tube" else {}
+    return build_planner(args.demo or DEFAULT_DEMO, config, args.planner, **settings)
 
 
 def _write_json(path: str | Path, doc: dict) -> None:

@@ -173,10 +173,10 @@ class TubePlanner(RefinedPlanner):
         self,
         trajectory: TaskTrajectory,
         config: PlannerConfig | None = None,
-        refine: RefineSettings = RefineSettings(),
+        refine: RefineSettings | None = None,
         tube: TubeSettings = TubeSettings(),
     ):
-        super().__init__(trajectory, config, refine)
+        super().__init__(trajectory, config, refine or RefineSettings())
         self.tube = tube
         self.samples = star_lattice(tube.eps_m, tube.delta_deg)  # (S, 5)
         eps_i, delta_i = self.tube_radii()
