@@ -1,11 +1,15 @@
-"""The grid and refined planners on a few fixed cells: time per cell, ratio, cost gain.
+"""The grid and refined planners on a few fixed cells: time per cell, ratio, cost gain;
+then tube (eps 10 mm, delta 10 deg) and freeyaw with their graph sizes, against the
+published ladder-graph figure of descartes_light (50 waypoints x 100 samples: 0.70 s build
++ 0.05 s search).
 
-Run: python benchmarks/bench_planners.py
+Run: NUMBA_NUM_THREADS=1 python benchmarks/bench_planners.py
 """
 
 from __future__ import annotations
 
 import math
+import statistics
 import time
 
 from rotclone_sim.constants import DEFAULT_DEMO
@@ -41,5 +45,29 @@ def main() -> None:
     )
 
 
+
+def ladders() -> None:
+    """Median time per cell of tube and freeyaw, with graph sizes beside each."""
+    config = PlannerConfig(rotations=16)
+    for name in ("tube", "freeyaw"):
+        planner = build_planner(DEFAULT_DEMO, config, name)
+        planner.plan(CELLS[0])  # warm-up (numba compile)
+        times = []
+        for xy in CELLS:
+            t0 = time.perf_counter()
+            plan = planner.plan(xy)
+            times.append(time.perf_counter() - t0)
+            g = plan.graph
+            cost = "none" if plan.best is None else f"{plan.best.cost:.4f} rad"
+            print(
+                f"{name} ({xy[0]:+.2f}, {xy[1]:+.2f}) m: {cost}, {times[-1]:.2f} s, graph "
+                f"{g.get('layers')} layers x {g.get('samples')} samples "
+                f"({g.get('nodes')} nodes, {g.get('edges')} edges, {g.get('solves')} solves)"
+            )
+        print(f"{name}: median {statistics.median(times):.2f} s per cell")
+    print("descartes_light (published): 50 x 100 ladder, 0.70 s build + 0.05 s search")
+
+
 if __name__ == "__main__":
     main()
+    ladders()
