@@ -45,7 +45,6 @@ def main() -> None:
     )
 
 
-
 def ladders() -> None:
     """Median time per cell of tube and freeyaw, with graph sizes beside each."""
     config = PlannerConfig(rotations=16)
