@@ -659,7 +659,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _check_paths(args: argparse.Namespace) -> None:
     """Refuse bad output paths (and a sweep baseline without cells) before any work."""
     for flag, kind, suffixes in OUTPUTS.get(args.command, ()):
-        value = getattr(args, flag.removeprefix("--"), None)
+        value = getattr(args, flag.removeprefix("--").replace("-", "_"), None)
         if value is None:
             continue
         if kind == "folder":
@@ -675,7 +675,7 @@ def _check_paths(args: argparse.Namespace) -> None:
 
 OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "stills": (("--out", "folder", ()),),
-    "meshes": (("--overlay", "folder", ()),),
+    "meshes": (("--overlay", "folder", ()), ("--download-dir", "folder", ())),
     "plan": (("--out", "file", ()), ("--plot", "file", PLOT_SUFFIXES)),
     "sweep": (("--out", "folder", ()),),
     "pickup": (("--out", "file", ()), ("--video", "file", VIDEO_SUFFIXES)),
