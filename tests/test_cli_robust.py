@@ -285,3 +285,13 @@ def test_slice_position_needs_a_seed_that_is_an_integer_from_0(seed):
 
     with pytest.raises(ConfigError, match="seed"):
         perturbed_slice_xy((0.4, 0.1), seed, 0.01)
+
+
+@pytest.mark.parametrize("command", ["sweep", "compare", "demo"])
+def test_grid_only_commands_refuse_other_planners(command, tmp_path, capsys):
+    """Sweeps and comparisons store one row per grid rotation: another planner is refused
+    in one line before any work, not silently replaced by the grid."""
+    argv = [command, "--planner", "refined", "--out", str(tmp_path / "o")]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "grid planner only" in err[0]

@@ -164,6 +164,16 @@ def _add_plan_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", type=_path, default=None, help="write a PNG of the tip paths here")
 
 
+def _grid_only(args: argparse.Namespace) -> None:
+    """Refuse a planner the command cannot run yet: sweeps and the rotation comparison
+    store one row per grid rotation, so only ``grid`` fits them so far."""
+    if args.planner != "grid":
+        raise ConfigError(
+            f"--planner {args.planner}: `rotclone {args.command}` runs the grid planner only "
+            "so far; use `rotclone plan` or `rotclone pickup` with this planner"
+        )
+
+
 def _cmd_sweep(args: argparse.Namespace) -> None:
     import json
 
@@ -176,6 +186,7 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         sweep_planner,
     )
 
+    _grid_only(args)
     config = SweepConfig(
         xmin=args.xmin,
         xmax=args.xmax,
@@ -438,6 +449,7 @@ def _cmd_compare(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.rotation_comparison import compare_rotations
     from rotclone_sim.progress import Progress
 
+    _grid_only(args)
     with Progress("compare", unit="run") as progress:
         outcomes = compare_rotations(
             _planner_from_args(args),
@@ -469,6 +481,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     from rotclone_sim.progress import Progress
     from rotclone_sim.show.plots import plot_plan
 
+    _grid_only(args)
     t0 = time.perf_counter()
     out = Path(args.out)
     planner = _planner_from_args(args)
