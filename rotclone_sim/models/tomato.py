@@ -68,17 +68,14 @@ class TomatoPreset:
         diameter: slice diameter [m] (medium tomato about 66 mm).
         thickness: slice thickness [m].
         friction: sliding friction of the slice on the board and the fork body.
-        hold_limit: axial friction force [N] that the tines, together, exert on the
-            material they pierce before it slides along them. The slice weighs 0.245 N: a
-            ripe slice must slide off vertical tines (the seed paper's observation, the
-            reason for the tilt), a firm one must not. With the knife friction 0.18 and the
-            tines engaged 5.5 mm deep (4 x pi x 3 mm x 5.5 mm = 2.1 cm^2) this is a grip
-            pressure of about 13 kPa (firm) and 2.6 kPa (ripe), a few percent of E.
-        tear_limit: force [N] across a tine at which one captured node of material tears
-            loose. No source figure; measured per-node loads while carrying on horizontal
-            tines reach 0.37 N (firm) and 0.16-0.23 N (ripe), mostly strain locked in
-            between nodes captured at different moments of the tilt (the weight share is
-            about 0.02 N a node). A ripe limit of 0.1 N tears the slice off during the tilt.
+        tissue_modulus: Young's modulus of the flesh [Pa], the published figure (not the
+            flex's numerical ``young``): it sets the grip of the flesh on the tines
+            (``rotclone_sim.physics.tissue``). Firm 0.5 MPa (0.4-0.6 MPa), ripe 0.15 MPa
+            (0.1-0.2 MPa): facts.md, after J. Hort. Sci. 39:284 (1964).
+        toughness: fracture toughness of the flesh [N/m] (Mu, Xue & Jia 2019: 130 N/m); no
+            published figure separates ripe from firm, so both use it.
+        steel_friction: friction coefficient of the flesh on steel (Mu, Xue & Jia 2019:
+            knife-tomato 0.18).
     """
 
     name: str
@@ -89,8 +86,9 @@ class TomatoPreset:
     diameter: float
     thickness: float
     friction: float
-    hold_limit: float
-    tear_limit: float
+    tissue_modulus: float
+    toughness: float
+    steel_friction: float
 
     @property
     def weight(self) -> float:
@@ -108,8 +106,9 @@ PRESETS: dict[str, TomatoPreset] = {
         diameter=SLICE_DIAMETER,
         thickness=SLICE_THICKNESS,
         friction=0.5,
-        hold_limit=0.5,
-        tear_limit=0.6,
+        tissue_modulus=0.5e6,
+        toughness=130.0,
+        steel_friction=0.18,
     ),
     "ripe": TomatoPreset(
         name="ripe",
@@ -120,8 +119,9 @@ PRESETS: dict[str, TomatoPreset] = {
         diameter=SLICE_DIAMETER,
         thickness=SLICE_THICKNESS,
         friction=0.5,
-        hold_limit=0.1,
-        tear_limit=0.25,
+        tissue_modulus=0.15e6,
+        toughness=130.0,
+        steel_friction=0.18,
     ),
 }
 """The two slices of the benchmark."""
@@ -140,8 +140,10 @@ def get_preset(name: str) -> TomatoPreset:
 def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> None:
     """Add the slice flexcomp to a dm_control ``mjcf.RootElement``, under its worldbody.
 
-    A flexcomp whose parent body has joints no longer compiles in MuJoCo 4, and the node
-    bodies carry their own slide joints, so the slice always sits under the worldbody.
+    The flexcomp sits in a jointless body ``{name}_wrapper`` at the world origin (a
+    flexcomp whose parent body has joints no longer compiles in MuJoCo 4, and the node
+    bodies carry their own slide joints), so that a contact sensor with ``subtree2`` the
+    wrapper sees every contact of the slice.
 
     Args:
         root: the model to extend (its ``<option>`` must follow ``PHYSICS_OPTIONS``).
@@ -155,7 +157,8 @@ def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> No
         raise ConfigError(f"add_slice: center_xyz must be 3 finite numbers [m], got {center_xyz!r}")
     nx, ny, nz = SLICE_VERTEX_COUNT
     spacing = (preset.diameter / (nx - 1), preset.diameter / (ny - 1), preset.thickness / (nz - 1))
-    flex = root.worldbody.add(
+    wrapper = root.worldbody.add("body", name=f"{name}_wrapper")
+    flex = wrapper.add(
         "flexcomp",
         name=name,
         type="cylinder",

@@ -1,12 +1,18 @@
 """Pickup in physics: the arm follows a joint path through its actuators, the fork skewers
-the soft slice (``rotclone_sim.physics.skewer``), and the result says whether the slice came up.
+the soft slice (``rotclone_sim.physics.skewer``), and the forces say whether it came up.
 
 The arm starts at rest at the path's first configuration; the slice settles on the board
 for ``settle_s``; then the position actuators track the path (velocity feedforward,
-``rotclone_sim.physics.servo``) and hold its last configuration for ``hold_s``. Success: after the
-hold the slice's centre of mass is at least ``MIN_HEIGHT`` above the board and within
-``MAX_TIP_DISTANCE`` of the fork tip, it stayed captured through the hold, and MuJoCo
-raised no warning.
+``rotclone_sim.physics.servo``) and hold its last configuration for ``hold_s``.
+
+The outcome is measured: the fork's carried fraction of the slice's weight is the upward
+force of the fork on the slice (a MuJoCo contact sensor between the fork's subtree and the
+slice's wrapper body, ``reduce="netforce"``) plus the skewer's capture forces (the
+``efc_force`` rows of its connects), over the weight, averaged over the last
+``AVERAGE_S`` of the hold. Outcomes (``OUTCOMES``): ``held`` (at least ``HELD_FRACTION``
+carried and the centre of mass over the tines' footprint), ``hanging`` (carried, but off
+the footprint), ``dropped`` (it left the board but the fork does not carry it), ``missed``
+(it never left the board), ``unstable`` (MuJoCo warned or diverged). Success is ``held``.
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import BOARD_TOP_Z
+from rotclone_sim.constants import BOARD_TOP_Z, TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
@@ -26,10 +32,20 @@ from rotclone_sim.models.tomato import get_preset
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer, SkewerEvent, add_skewer_constraints
 
-MIN_HEIGHT = 0.05
-"""Slice centre of mass above the board top after the hold [m]."""
-MAX_TIP_DISTANCE = 0.03
-"""Slice centre of mass to the fork tip after the hold [m]."""
+PHYSICS_MODEL_VERSION = 2
+"""Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
+baseline of another version is refused. 1: capture at any depth, fixed hold and tear
+limits, success by geometry. 2: hold and tear per embedded length, outcome from forces."""
+HELD_FRACTION = 0.9
+"""Carried fraction of the weight that counts as held (the benchmark's definition). A
+slice on the fork measures 0.97-1.03 and one on the board 0.00 (tests/test_pickup.py), so
+the rule separates the two by a wide margin."""
+AVERAGE_S = 0.5
+"""Window at the end of the hold over which the carried fraction is averaged [s]."""
+LEFT_BOARD_M = 0.002
+"""Rise of the slice's lowest vertex above the board that counts as having left it [m]
+(the vertices rest 0.25 mm into the board, measured)."""
+OUTCOMES = ("held", "hanging", "dropped", "missed", "unstable")
 BEND_EVERY = 10
 """Steps between two measurements of the slice's bend (it changes slowly)."""
 
@@ -41,7 +57,12 @@ class PickupResult:
     """What happened to the slice.
 
     Attributes:
-        success: see the module docstring.
+        outcome: one of ``OUTCOMES`` (see the module docstring).
+        success: the outcome is ``held``.
+        carried_fraction: upward force of the fork on the slice over its weight, averaged
+            over the last ``AVERAGE_S`` of the hold.
+        over_footprint: the centre of mass lies over the tines' footprint at the end.
+        max_embedded_m: largest total embedded tine length over the run [m].
         slice_height_m: slice centre of mass above the board top after the hold [m].
         slice_to_tip_m: slice centre of mass to the fork tip after the hold [m].
         captured_at_end: slice nodes held by the tines at the end.
@@ -57,7 +78,11 @@ class PickupResult:
         events: every skewer event.
     """
 
+    outcome: str
     success: bool
+    carried_fraction: float
+    over_footprint: bool
+    max_embedded_m: float
     slice_height_m: float
     slice_to_tip_m: float
     captured_at_end: int
@@ -82,7 +107,11 @@ class PickupResult:
         doc = {
             k: getattr(self, k)
             for k in (
+                "outcome",
                 "success",
+                "carried_fraction",
+                "over_footprint",
+                "max_embedded_m",
                 "slice_height_m",
                 "slice_to_tip_m",
                 "captured_at_end",
@@ -113,11 +142,33 @@ class PickupResult:
         return doc
 
 
+FORK_SENSOR = "fork_on_slice"
+"""Contact sensor: net force of the fork's subtree on the slice's wrapper, world frame."""
+
+
 def build_pickup_model(robot: str, slice_xy: tuple[float, float], tomato: str) -> mujoco.MjModel:
-    """The composed scene with the flex slice at ``slice_xy`` and the skewer added."""
+    """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
+    contact sensor added."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
     add_skewer_constraints(root, get_preset(tomato))
+    root.sensor.add(
+        "contact",
+        name=FORK_SENSOR,
+        subtree1="fork/fork",
+        subtree2="slice_wrapper",
+        data="force",
+        reduce="netforce",
+    )
     return compile_scene(root)
+
+
+def over_footprint(com: np.ndarray, tip: np.ndarray, R_tip: np.ndarray) -> bool:
+    """Whether a point projects onto the tines' rectangle in their plane: across within the
+    outer tines' edges, along between the roots and the tips (tip frame: z along the tines,
+    y the face normal)."""
+    x, _, z = R_tip.T @ (com - tip)
+    half_width = max(abs(o) for o in TINE_OFFSETS) + TINE_RADIUS
+    return bool(abs(x) <= half_width and -TINE_LENGTH <= z <= 0.0)
 
 
 class _SliceProbe:
@@ -200,7 +251,8 @@ def run_pickup(
     mujoco.mj_forward(model, data)
     skewer = Skewer(model, data, preset)
     probe = _SliceProbe(model)
-    tip = model.site("fork/tip").id
+    sensor = model.sensor(FORK_SENSOR)
+    sensor_rows = slice(sensor.adr[0], sensor.adr[0] + 3)
     qdot_ref = np.gradient(q_ref, t_ref, axis=0)
     t_track = settle_s
     t_end = settle_s + t_ref[-1] + hold_s
@@ -208,6 +260,8 @@ def run_pickup(
     n_steps = int(round(t_end / dt))
     hold_start = settle_s + t_ref[-1]
     stayed, left_board, peak_bend, max_force, max_err = True, None, 0.0, 0.0, 0.0
+    max_embedded, carried_sum, carried_n = 0.0, 0.0, 0
+    average_from = t_end - min(AVERAGE_S, hold_s)
     next_frame = 0.0
     wall0 = time.perf_counter()
     for step in range(n_steps):
@@ -224,9 +278,15 @@ def run_pickup(
         data.ctrl[act] = feedforward_ctrl(model, q_now, v_now, act)
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
+        max_embedded = max(max_embedded, float(skewer.embedded.sum()))
         if data.time >= hold_start and skewer.captured_count == 0:
             stayed = False
-        if left_board is None and probe.vertices(data)[:, 2].min() > BOARD_TOP_Z + 0.002:
+        if data.time >= average_from - 1e-9:
+            # sensors and constraint forces of the step just taken (its start state)
+            lift = data.sensordata[sensor_rows][2] + skewer.node_forces(data)[:, 2].sum()
+            carried_sum += lift / preset.weight
+            carried_n += 1
+        if left_board is None and probe.vertices(data)[:, 2].min() > BOARD_TOP_Z + LEFT_BOARD_M:
             left_board = float(data.time)
         if step % BEND_EVERY == 0:
             peak_bend = max(peak_bend, probe.bend(data))
@@ -238,19 +298,25 @@ def run_pickup(
             break
     wall = time.perf_counter() - wall0
     com = probe.com(data)
+    tip, R_tip = skewer.tip_frame(data)
     height = float(com[2] - BOARD_TOP_Z)
-    to_tip = float(np.linalg.norm(com - data.site_xpos[tip]))
+    to_tip = float(np.linalg.norm(com - tip))
     warnings = {mujoco.mjtWarning(i).name: int(n) for i, n in enumerate(data.warning.number) if n}
-    success = (
-        height >= MIN_HEIGHT
-        and to_tip <= MAX_TIP_DISTANCE
-        and stayed
-        and not warnings
-        and np.isfinite(data.qpos).all()
-    )
+    carried = carried_sum / carried_n if carried_n else 0.0
+    footprint = over_footprint(com, tip, R_tip)
+    if warnings or not np.isfinite(data.qpos).all():
+        outcome = "unstable"
+    elif carried >= HELD_FRACTION:
+        outcome = "held" if footprint else "hanging"
+    else:
+        outcome = "dropped" if left_board is not None else "missed"
     events = tuple(skewer.events)
     return PickupResult(
-        success=bool(success),
+        outcome=outcome,
+        success=outcome == "held",
+        carried_fraction=float(carried),
+        over_footprint=footprint,
+        max_embedded_m=max_embedded,
         slice_height_m=height,
         slice_to_tip_m=to_tip,
         captured_at_end=skewer.captured_count,

@@ -1,32 +1,32 @@
 """The skewer: how fork tines pierce, hold and lose the flex tomato slice.
 
-MuJoCo cannot pierce a flex (a thin tine only sinks into it), so piercing is modelled:
+MuJoCo cannot pierce a flex (a thin tine only sinks into it), so piercing is modelled; the
+forces follow the flesh (``rotclone_sim.physics.tissue``, constants in docs/physics.md):
 
+- Every step the slice's own frame is fitted to its nodes, and each tine's embedded length
+  ``L_i`` (its segment inside the slice) is measured in that frame, so nothing depends on
+  how the slice is turned.
 - The tines do not collide with the slice (``TINE_CONTYPE`` / ``TINE_CONAFFINITY``); the
   rest of the fork keeps its contacts with the slice's vertices.
 - A *carrier* body rides on the tines: a child of the fork body at the tip frame with one
-  slide joint along the tines and dry friction ``frictionloss = preset.hold_limit``.
+  slide joint along the tines. Its dry friction (``frictionloss``) is set every step to the
+  hold of the flesh on the tines, ``f_l * sum(L_i)``: MuJoCo's own friction solve decides
+  whether the captured material slides along them. A pierce that barely enters holds
+  almost nothing.
 - Every node body of the slice has a ``connect`` equality to the carrier, declared inactive.
   Each trilinear node stands for the material around it: half a cell across the slice, the
-  whole thickness through it. When a tine point inside the slice (inside its outline,
-  between its faces) lies in a node's material and the tine is not moving across it faster
-  than ``CUT_SPEED``, the node is captured: the connect's anchor is rewritten to the node's
-  current place on the carrier and the connect is switched on (``data.eq_active``), so
-  nothing snaps.
-- Captured material moves with the fork across the tines, and along them only when the
-  total axial load beats the friction: MuJoCo's own friction solve lets the carrier slide.
-  The axial loads of single nodes during a tilt are large opposite couples; the carrier sees
-  only their sum, which is what decides whether a slice slides.
-- A node whose material has slid past the tine tips is released (``slip``): a slice on
-  vertical tines whose weight beats the friction slides off. A node loaded across the tines
-  beyond ``preset.tear_limit`` is released (``tear``).
-- A tine sweeping sideways through the slice (the tilt) cuts it: material dragged along is
-  torn off, and the material the tines come to rest in is captured, so a slice on horizontal
-  tines rests on rows of nodes along them.
+  whole thickness through it (axes of the slice frame). When a point of a tine inside the
+  slice lies in a node's material and the tine is not moving across it faster than
+  ``CUT_SPEED``, the node is captured by that tine: the connect's anchor is rewritten to the
+  node's current place on the carrier and switched on (``data.eq_active``), so nothing snaps.
+- A node whose material has slid past the tine tips, or whose tine has left the flesh, is
+  released (``slip``) and may be captured again. When the force across a tine (summed over the nodes it holds) exceeds
+  what the fracture toughness allows over its embedded length, ``G_c * L_i``, the flesh
+  tears along it: its nodes are released (``tear``) and never captured by that tine again.
 
-Released nodes are free again and are captured anew only where a tine rests in them.
 Nothing is moved by hand and nothing is welded: the slice can be missed, slide off or tear
-loose. ``Skewer`` rewrites ``model.eq_data`` of the capture connects: one Skewer a model.
+loose. ``Skewer`` rewrites ``model.eq_data`` of the capture connects and the carrier's
+``dof_frictionloss``: one Skewer a model.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import T_MOUNT_TIP
 from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, node_grid_shape
+from rotclone_sim.physics.tissue import embedded_lengths, fit_slice_frame, friction_per_length
 from rotclone_sim.transforms import quat_wxyz
 
 CARRIER_NAME = "skewer_carrier"
@@ -121,7 +122,7 @@ def add_skewer_constraints(
 
     Args:
         root: dm_control ``mjcf.RootElement`` holding the fork body and the slice.
-        preset: gives the carrier friction (``hold_limit``).
+        preset: the slice (the carrier friction starts at 0: nothing is embedded).
         fork_body: full name of the fork body (``fork/fork`` when attached as ``fork``).
         slice_name: name of the slice flexcomp.
     """
@@ -159,7 +160,7 @@ def add_skewer_constraints(
         name=f"{CARRIER_NAME}_slide",
         type="slide",
         axis=(0, 0, 1),
-        frictionloss=preset.hold_limit,
+        frictionloss=0.0,
         armature=CARRIER_ARMATURE,
         solreffriction=FRICTION_SOLREF,
         solimpfriction=FRICTION_SOLIMP,
@@ -182,8 +183,9 @@ class Skewer:
 
     Args:
         model: compiled model built with ``add_skewer_constraints``.
-        data: its data; the capture connects must be inactive (a fresh MjData).
-        preset: the slice material (tear limit, outline).
+        data: its data after ``mj_forward``, the slice at rest; the capture connects must be
+            inactive (a fresh MjData).
+        preset: the slice material (size, modulus, friction, toughness).
         fork_body: full name of the fork body.
         slice_name: name of the slice flexcomp.
     """
@@ -197,8 +199,10 @@ class Skewer:
         slice_name: str = "slice",
     ) -> None:
         self.preset = preset
+        self.friction_per_length = friction_per_length(preset.tissue_modulus, preset.steel_friction)
         self._fork = self._id(model, mujoco.mjtObj.mjOBJ_BODY, fork_body)
         self._carrier = self._id(model, mujoco.mjtObj.mjOBJ_BODY, _prefix(fork_body) + CARRIER_NAME)
+        self._carrier_dof = model.body_dofadr[self._carrier]
         names = _node_names(slice_name)
         self._grid = [ijk for ijk, _ in names]
         self._nodes = np.array([self._id(model, mujoco.mjtObj.mjOBJ_BODY, b) for _, b in names])
@@ -208,7 +212,8 @@ class Skewer:
                 for (i, j, k), _ in names
             ]
         )
-        rest = model.body_pos[self._nodes]
+        rest = data.xpos[self._nodes].copy()
+        self._rest = rest - rest.mean(axis=0)
         cell = (rest.max(axis=0) - rest.min(axis=0)) / np.array(SLICE_CELLS)
         # A node's material: half a cell around it across the slice, the whole thickness
         # through it (the slice is one cell thick), so a tine engages both faces together.
@@ -216,21 +221,17 @@ class Skewer:
         n = int(round(TINE_LENGTH / SAMPLE_SPACING)) + 1
         z = np.linspace(-TINE_LENGTH, 0.0, n)
         self._samples_tip = np.array([(x, 0.0, zz) for x in TINE_OFFSETS for zz in z])
-        self._sample_span = float(
-            np.linalg.norm(self._samples_tip - self._samples_tip[0], axis=1).max()
-        )
+        self._tips_tip = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
         self._sample_tine = np.repeat(np.arange(len(TINE_OFFSETS)), n)
         self._node_dofs = model.body_dofadr[self._nodes][:, None] + np.arange(3)
-        if np.any(model.body_dofnum[self._nodes] != 3) or not np.allclose(
-            model.jnt_axis[model.dof_jntid[self._node_dofs]], np.eye(3)
-        ):
+        if np.any(model.body_dofnum[self._nodes] != 3):
             raise SceneError(
-                "Skewer: slice nodes must have x, y, z slide joints in the world "
-                "frame; add the slice with tomato.add_slice (no rotation)"
+                "Skewer: slice nodes must have x, y, z slide joints; add the slice with "
+                "tomato.add_slice"
             )
         self._eq_row = np.full(model.neq, -1)
         self._eq_row[self._eqs] = np.arange(len(self._eqs))
-        self.reset(data)
+        self.reset(model, data)
 
     @staticmethod
     def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -243,12 +244,15 @@ class Skewer:
             )
         return i
 
-    def reset(self, data: mujoco.MjData) -> None:
-        """Forget every capture and switch the capture connects off."""
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Forget every capture and tear, switch the capture connects off, no friction."""
         data.eq_active[self._eqs] = 0
+        model.dof_frictionloss[self._carrier_dof] = 0.0
         self.events: list[SkewerEvent] = []
         self._held = np.zeros(len(self._nodes), dtype=bool)
         self._tine = np.full(len(self._nodes), -1)
+        self._torn = np.zeros((len(TINE_OFFSETS), len(self._nodes)), dtype=bool)
+        self.embedded = np.zeros(len(TINE_OFFSETS))
 
     @property
     def captured_count(self) -> int:
@@ -260,12 +264,17 @@ class Skewer:
         """Grid indices of the nodes held now."""
         return [self._grid[n] for n in np.flatnonzero(self._held)]
 
-    def _tip_frame(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    @property
+    def hold_n(self) -> float:
+        """Axial hold of the flesh on the tines now, ``f_l * sum(L_i)`` [N]."""
+        return float(self.friction_per_length * self.embedded.sum())
+
+    def tip_frame(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """World position (3,) and rotation (3, 3) of the fork tip frame."""
         R_fork = data.xmat[self._fork].reshape(3, 3)
         return data.xpos[self._fork] + R_fork @ T_MOUNT_TIP[:3, 3], R_fork @ T_MOUNT_TIP[:3, :3]
 
-    def _node_forces(self, data: mujoco.MjData) -> np.ndarray:
+    def node_forces(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world force of each active capture connect on its node [N]."""
         forces = np.zeros((len(self._nodes), 3))
         # Equality rows come first (data.ne of them); a connect has three consecutive rows,
@@ -277,40 +286,63 @@ class Skewer:
         return forces
 
     def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
-        """Release overloaded or slid-off nodes, capture newly pierced ones.
+        """Measure the embedded lengths, set the hold, release torn or slid-off nodes and
+        capture newly pierced ones.
 
         Call once after every ``mj_step``. Returns the events of this step (also appended
         to ``events``).
         """
-        new: list[SkewerEvent] = []
-        tip, R_tip = self._tip_frame(data)
-        points = tip + self._samples_tip @ R_tip.T
+        tip, R_tip = self.tip_frame(data)
         nodes = data.xpos[self._nodes]
+        origin, R_slice = fit_slice_frame(self._rest, nodes)
         axis = R_tip[:, 2]
-        held = np.flatnonzero(self._held)
-        if held.size:
-            f = self._node_forces(data)[held]
-            across = np.linalg.norm(f - np.outer(f @ axis, axis), axis=1)
-            # Past the tips by more than its material reaches along the tines: no tine
-            # point lies in the node's material any more.
-            past_tip = (nodes[held] - tip) @ axis > np.abs(axis) @ self._reach
-            tear = across > self.preset.tear_limit
-            for i in np.flatnonzero(tear | past_tip):
-                n = held[i]
-                kind: EventKind = "tear" if tear[i] else "slip"
-                data.eq_active[self._eqs[n]] = 0
-                self._held[n] = False
-                new.append(
-                    SkewerEvent(
-                        data.time, kind, self._grid[n], int(self._tine[n]), float(across[i])
-                    )
-                )
-        new.extend(self._capture(model, data, points, nodes, axis))
+        tips = (tip + self._tips_tip @ R_tip.T - origin) @ R_slice
+        self.embedded = embedded_lengths(
+            tips - TINE_LENGTH * (axis @ R_slice),
+            tips,
+            self.preset.diameter / 2,
+            self.preset.thickness / 2,
+        )
+        model.dof_frictionloss[self._carrier_dof] = self.hold_n
+        new = self._release(data, tip, axis, nodes)
+        if self.embedded.any():
+            points = ((tip + self._samples_tip @ R_tip.T) - origin) @ R_slice
+            new.extend(self._capture(model, data, points, (nodes - origin) @ R_slice, axis))
         self.events.extend(new)
         return new
 
+    def _release(
+        self, data: mujoco.MjData, tip: np.ndarray, axis: np.ndarray, nodes: np.ndarray
+    ) -> list[SkewerEvent]:
+        """Release the nodes slid past the tips, and every node of a tine whose across load
+        beats ``G_c * L``; the latter stay torn from that tine."""
+        held = np.flatnonzero(self._held)
+        if not held.size:
+            return []
+        f = self.node_forces(data)[held]
+        across = f - np.outer(f @ axis, axis)
+        tines = self._tine[held]
+        load = np.zeros((len(TINE_OFFSETS), 3))
+        np.add.at(load, tines, across)
+        tine_load = np.linalg.norm(load, axis=1)
+        withdrawn = self.embedded <= 0.0  # the tine has left the flesh: its nodes slip off
+        torn_tine = ~withdrawn & (tine_load > self.preset.toughness * self.embedded)
+        # Past the tips by more than its material reaches along the tines: no tine point
+        # lies in the node's material any more.
+        past_tip = (nodes[held] - tip) @ axis > np.abs(axis) @ self._reach
+        events = []
+        for i in np.flatnonzero(torn_tine[tines] | withdrawn[tines] | past_tip):
+            n, t = held[i], tines[i]
+            kind: EventKind = "tear" if torn_tine[t] else "slip"
+            data.eq_active[self._eqs[n]] = 0
+            self._held[n] = False
+            if kind == "tear":
+                self._torn[t, n] = True
+            events.append(SkewerEvent(data.time, kind, self._grid[n], int(t), float(tine_load[t])))
+        return events
+
     def _in_cell(self, points: np.ndarray, nodes: np.ndarray) -> np.ndarray:
-        """(n_points, n_nodes) whether each point lies in each node's material."""
+        """(n_points, n_nodes) whether each point lies in each node's material (slice frame)."""
         return np.all(np.abs(points[:, None, :] - nodes[None, :, :]) <= self._reach, axis=2)
 
     def _capture(
@@ -321,32 +353,29 @@ class Skewer:
         nodes: np.ndarray,
         axis: np.ndarray,
     ) -> list[SkewerEvent]:
-        """Capture the free nodes whose material holds a tine point resting in the slice."""
-        centre = nodes.mean(axis=0)
-        # Cheap exit: no tine point (all within _sample_span of the first) can be inside
-        # the slice (within its radius and half thickness of the centre).
-        reach = np.hypot(self.preset.diameter / 2, self.preset.thickness / 2) + self._sample_span
-        if np.linalg.norm(points[0] - centre) > reach:
-            return []
-        rel = points - centre
-        inside = (np.hypot(rel[:, 0], rel[:, 1]) < self.preset.diameter / 2) & (
-            np.abs(rel[:, 2]) < self.preset.thickness / 2
+        """Capture the free nodes whose material holds a point of a tine resting in the
+        slice, never by a tine that tore from them. Points and nodes in the slice frame."""
+        inside = (np.hypot(points[:, 0], points[:, 1]) < self.preset.diameter / 2) & (
+            np.abs(points[:, 2]) < self.preset.thickness / 2
         )
         free = np.flatnonzero(~self._held)
         if not inside.any() or not free.size:
             return []
-        points, tines = points[inside], self._sample_tine[inside]
-        in_cell = self._in_cell(points, nodes[free])
+        tines = self._sample_tine[inside]
+        in_cell = self._in_cell(points[inside], nodes[free]) & ~self._torn[tines][:, free]
         hit = np.flatnonzero(in_cell.any(axis=0))
         if not hit.size:
             return []
         # A tine moving across the tissue cuts through it: keep the nodes it rests in.
         sample = np.argmax(in_cell[:, hit], axis=0)
+        world_points = self._samples_tip[inside][sample]
+        tip, R_tip = self.tip_frame(data)
+        world_points = tip + world_points @ R_tip.T
         v_fork = np.zeros(6)
         mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, self._fork, v_fork, 0)
         v_rel = (
             v_fork[3:]
-            + np.cross(v_fork[:3], points[sample] - data.xpos[self._fork])
+            + np.cross(v_fork[:3], world_points - data.xpos[self._fork])
             - data.qvel[self._node_dofs[free[hit]]]
         )
         v_across = np.linalg.norm(v_rel - np.outer(v_rel @ axis, axis), axis=1)

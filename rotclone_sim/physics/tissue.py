@@ -1,0 +1,125 @@
+"""How the flesh holds a tine: grip friction along it, fracture across it, both per unit of
+embedded length; and the geometry that measures that length.
+
+The laws follow needle-insertion models (Okamura, Simone & O'Leary 2004: friction along the
+shaft grows with the inserted length) and fracture mechanics (a tine pulled sideways out of
+flesh opens a crack along its embedded length ``L``; the energy per unit advance is
+``G_c L``, so the force it takes is ``G_c L``):
+
+- along a tine: ``hold = f_l * L`` with ``f_l = mu * perimeter * p_grip`` [N/m], where the
+  grip pressure ``p_grip = GRIP_STRAIN * E`` of the flesh pressed open by the tine;
+- across a tine: ``tear = G_c * L``.
+
+``GRIP_STRAIN`` is the one fitted constant (docs/physics.md): the seed paper's observation
+that tines held vertical release the slice is taken at its limit, for the nominal flesh
+modulus ``NOMINAL_MODULUS``: four tines through the whole 8 mm of a 25 g slice hold exactly
+its weight. Every other outcome (which depths hold, which slices drop, what survives the
+tilt) is a prediction.
+
+Lengths in metres, forces in newtons.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rotclone_sim.constants import SLICE_THICKNESS, TINE_OFFSETS, TINE_RADIUS
+
+STANDARD_GRAVITY = 9.81
+"""[m/s^2]."""
+NOMINAL_MODULUS = 0.4e6
+"""Flesh Young's modulus of the calibration [Pa]: the model value of Mu, Xue & Jia 2019."""
+CALIBRATION_MASS = 0.025
+"""Slice mass of the calibration [kg] (the benchmark's 25 g slice)."""
+CALIBRATION_FRICTION = 0.18
+"""Steel-flesh friction of the calibration (knife-tomato, Mu, Xue & Jia 2019)."""
+TINE_PERIMETER = 2 * math.pi * TINE_RADIUS
+"""Perimeter of a tine's cross-section [m]: the fork model's tines are 3 mm round."""
+GRIP_STRAIN = (CALIBRATION_MASS * STANDARD_GRAVITY) / (
+    len(TINE_OFFSETS) * SLICE_THICKNESS * CALIBRATION_FRICTION * TINE_PERIMETER * NOMINAL_MODULUS
+)
+"""Grip pressure over flesh modulus (about 0.011), fitted: at ``NOMINAL_MODULUS`` the four
+tines through the whole ``SLICE_THICKNESS`` hold exactly the weight of ``CALIBRATION_MASS``
+(the paper: vertical tines release the slice; any shallower pierce holds less)."""
+
+
+def friction_per_length(modulus: float, friction: float) -> float:
+    """Axial hold of one tine per metre embedded [N/m]: ``mu * perimeter * GRIP_STRAIN * E``.
+
+    Args:
+        modulus: flesh Young's modulus [Pa].
+        friction: steel-flesh friction coefficient.
+    """
+    return friction * TINE_PERIMETER * GRIP_STRAIN * modulus
+
+
+def _linear_interval(x0: np.ndarray, dx: np.ndarray, bound: float):
+    """Parameter interval (lo, hi) of s in [0, 1] where |x0 + s dx| <= bound, each (n,)."""
+    moving = np.abs(dx) > 1e-15
+    safe = np.where(moving, dx, 1.0)
+    s1, s2 = (-bound - x0) / safe, (bound - x0) / safe
+    inside = np.abs(x0) <= bound
+    lo = np.where(moving, np.minimum(s1, s2), np.where(inside, 0.0, np.inf))
+    hi = np.where(moving, np.maximum(s1, s2), np.where(inside, 1.0, -np.inf))
+    return lo, hi
+
+
+def _disc_interval(p0: np.ndarray, dp: np.ndarray, radius: float):
+    """Parameter interval (lo, hi) where |p0 + s dp| <= radius in the xy-plane, each (n,)."""
+    a = np.einsum("ij,ij->i", dp, dp)
+    b = 2 * np.einsum("ij,ij->i", p0, dp)
+    c = np.einsum("ij,ij->i", p0, p0) - radius**2
+    moving = a > 1e-30
+    disc = b * b - 4 * a * c
+    root = np.sqrt(np.maximum(disc, 0.0))
+    safe = np.where(moving, 2 * a, 1.0)
+    hit = moving & (disc >= 0)
+    inside = c <= 0
+    lo = np.where(hit, (-b - root) / safe, np.where(~moving & inside, 0.0, np.inf))
+    hi = np.where(hit, (-b + root) / safe, np.where(~moving & inside, 1.0, -np.inf))
+    return lo, hi
+
+
+def embedded_lengths(
+    roots: np.ndarray, tips: np.ndarray, radius: float, half_thickness: float
+) -> np.ndarray:
+    """Length of each tine segment inside a cylindrical slab, in the slab's own frame.
+
+    The slab is ``x^2 + y^2 <= radius^2, |z| <= half_thickness`` (origin at the slice
+    centre, z along its axis).
+
+    Args:
+        roots, tips: (n, 3) segment ends (tine roots and tips) in the slab frame [m].
+        radius, half_thickness: slab size [m].
+
+    Returns:
+        (n,) lengths inside [m].
+    """
+    roots, tips = np.atleast_2d(roots), np.atleast_2d(tips)
+    d = tips - roots
+    z_lo, z_hi = _linear_interval(roots[:, 2], d[:, 2], half_thickness)
+    r_lo, r_hi = _disc_interval(roots[:, :2], d[:, :2], radius)
+    lo = np.maximum.reduce([np.zeros(len(d)), z_lo, r_lo])
+    hi = np.minimum.reduce([np.ones(len(d)), z_hi, r_hi])
+    return np.clip(hi - lo, 0.0, None) * np.linalg.norm(d, axis=1)
+
+
+def fit_slice_frame(rest: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rigid frame that best carries the slice's rest node positions onto the current
+    ones (least squares, Kabsch): its origin and rotation.
+
+    Args:
+        rest: (n, 3) node positions in the slice's rest frame, centred on the slice [m].
+        now: (n, 3) current world node positions [m].
+
+    Returns:
+        origin (3,) [m] and R (3, 3) with ``now ~ origin + rest @ R.T``.
+    """
+    origin = now.mean(axis=0)
+    H = rest.T @ (now - origin)
+    U, _, Vt = np.linalg.svd(H)
+    sign = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
+    R = Vt.T @ np.diag([1.0, 1.0, sign]) @ U.T
+    return origin, R
