@@ -12,7 +12,7 @@ ensure_gl_backend()  # before any test module imports mujoco
 BOARD_TOP = 0.012
 
 
-def board_and_slice_root(preset, model: str = "board_and_slice"):
+def board_and_slice_root(preset, model: str = "board_and_slice", slice_yaw: float = 0.0):
     """An mjcf root with the physics options, a 0.20 x 0.20 x 0.012 m board (accepting the
     tines' collision bit, as in the composed scenes) and the slice resting centred on it."""
     from dm_control import mjcf
@@ -31,7 +31,7 @@ def board_and_slice_root(preset, model: str = "board_and_slice"):
         friction=(0.5, 0.005, 0.0001),
         conaffinity=3,
     )
-    tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset)
+    tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset, yaw=slice_yaw)
     return root
 
 

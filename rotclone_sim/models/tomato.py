@@ -137,7 +137,9 @@ def get_preset(name: str) -> TomatoPreset:
         ) from None
 
 
-def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> None:
+def add_slice(
+    root, center_xyz, preset: TomatoPreset, name: str = "slice", yaw: float = 0.0
+) -> None:
     """Add the slice flexcomp to a dm_control ``mjcf.RootElement``, under its worldbody.
 
     The flexcomp sits in a jointless body ``{name}_wrapper`` at the world origin (a
@@ -151,13 +153,17 @@ def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> No
             z = 0.012 this is z = 0.012 + thickness / 2).
         preset: the material.
         name: flexcomp name; the node bodies are ``{name}_{i}_{j}_{k}``.
+        yaw: turn of the slice's node grid about the vertical through its centre [rad]
+            (the wrapper is turned; the grid stays centred on ``center_xyz``).
     """
     center = np.asarray(center_xyz, dtype=float)
     if center.shape != (3,) or not np.all(np.isfinite(center)):
         raise ConfigError(f"add_slice: center_xyz must be 3 finite numbers [m], got {center_xyz!r}")
     nx, ny, nz = SLICE_VERTEX_COUNT
     spacing = (preset.diameter / (nx - 1), preset.diameter / (ny - 1), preset.thickness / (nz - 1))
-    wrapper = root.worldbody.add("body", name=f"{name}_wrapper")
+    c, s = np.cos(yaw), np.sin(yaw)
+    local = np.array([c * center[0] + s * center[1], -s * center[0] + c * center[1], center[2]])
+    wrapper = root.worldbody.add("body", name=f"{name}_wrapper", euler=(0.0, 0.0, yaw))
     flex = wrapper.add(
         "flexcomp",
         name=name,
@@ -167,7 +173,7 @@ def add_slice(root, center_xyz, preset: TomatoPreset, name: str = "slice") -> No
         count=SLICE_VERTEX_COUNT,
         spacing=spacing,
         cellcount=SLICE_CELLS,
-        pos=center,
+        pos=local,
         mass=preset.mass,
         radius=FLEX_RADIUS,
         rgba=(0.86, 0.16, 0.12, 1.0),

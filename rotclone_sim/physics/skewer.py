@@ -20,8 +20,8 @@ forces follow the flesh (``rotclone_sim.physics.tissue``, constants in docs/phys
   ``CUT_SPEED``, the node is captured by that tine: the connect's anchor is rewritten to the
   node's current place on the carrier and switched on (``data.eq_active``), so nothing snaps.
 - A node whose material has slid past the tine tips, or whose tine has left the flesh, is
-  released (``slip``) and may be captured again. When the force across a tine (summed over the nodes it holds) exceeds
-  what the fracture toughness allows over its embedded length, ``G_c * L_i``, the flesh
+  released (``slip``) and may be captured again. When the force across a tine (summed
+  over the nodes it holds) exceeds what the fracture toughness allows over its embedded length, ``G_c * L_i``, the flesh
   tears along it: its nodes are released (``tear``) and never captured by that tine again.
 
 Nothing is moved by hand and nothing is welded: the slice can be missed, slide off or tear
@@ -41,7 +41,13 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import T_MOUNT_TIP
 from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, node_grid_shape
-from rotclone_sim.physics.tissue import embedded_lengths, fit_slice_frame, friction_per_length
+from rotclone_sim.physics.tissue import (
+    embedded_lengths,
+    fit_rigid,
+    friction_per_length,
+    segment_box_intervals,
+    union_length,
+)
 from rotclone_sim.transforms import quat_wxyz
 
 CARRIER_NAME = "skewer_carrier"
@@ -212,7 +218,10 @@ class Skewer:
                 for (i, j, k), _ in names
             ]
         )
-        rest = data.xpos[self._nodes].copy()
+        # Rest node positions in the slice's own frame (its wrapper body's), centred.
+        wrapper = model.body_parentid[self._nodes[0]]
+        R_wrapper = data.xmat[wrapper].reshape(3, 3)
+        rest = (data.xpos[self._nodes] - data.xpos[wrapper]) @ R_wrapper
         self._rest = rest - rest.mean(axis=0)
         cell = (rest.max(axis=0) - rest.min(axis=0)) / np.array(SLICE_CELLS)
         # A node's material: half a cell around it across the slice, the whole thickness
@@ -222,6 +231,10 @@ class Skewer:
         z = np.linspace(-TINE_LENGTH, 0.0, n)
         self._samples_tip = np.array([(x, 0.0, zz) for x in TINE_OFFSETS for zz in z])
         self._tips_tip = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
+        flat = {ijk: n for n, ijk in enumerate(self._grid)}
+        top = node_grid_shape()[2] - 1
+        self._partner = np.array([flat[(i, j, top - k)] for i, j, k in self._grid])
+        """The node at the other face of each node's column (the slice is one cell thick)."""
         self._sample_tine = np.repeat(np.arange(len(TINE_OFFSETS)), n)
         self._node_dofs = model.body_dofadr[self._nodes][:, None] + np.arange(3)
         if np.any(model.body_dofnum[self._nodes] != 3):
@@ -294,14 +307,11 @@ class Skewer:
         """
         tip, R_tip = self.tip_frame(data)
         nodes = data.xpos[self._nodes]
-        origin, R_slice = fit_slice_frame(self._rest, nodes)
+        R_slice, origin = fit_rigid(self._rest, nodes)
         axis = R_tip[:, 2]
-        tips = (tip + self._tips_tip @ R_tip.T - origin) @ R_slice
-        self.embedded = embedded_lengths(
-            tips - TINE_LENGTH * (axis @ R_slice),
-            tips,
-            self.preset.diameter / 2,
-            self.preset.thickness / 2,
+        tips = tip + self._tips_tip @ R_tip.T
+        self.embedded = self._embedded_lengths(
+            tips, tips - TINE_LENGTH * axis, nodes, R_slice, origin
         )
         model.dof_frictionloss[self._carrier_dof] = self.hold_n
         new = self._release(data, tip, axis, nodes)
@@ -310,6 +320,52 @@ class Skewer:
             new.extend(self._capture(model, data, points, (nodes - origin) @ R_slice, axis))
         self.events.extend(new)
         return new
+
+    def _embedded_lengths(
+        self,
+        tips: np.ndarray,
+        roots: np.ndarray,
+        nodes: np.ndarray,
+        R_slice: np.ndarray,
+        origin: np.ndarray,
+    ) -> np.ndarray:
+        """(n_tines,) length of each tine inside the flesh it has pierced [m].
+
+        A tine holding nodes is inside their material: each held node stands for the
+        flesh half a cell around it across the slice and from its face to the mid-plane
+        through it, a box at the node's current place, so the length is that of the tine
+        inside the union of its nodes' boxes and follows the material however the slice
+        bends. The boxes lie in the slice frame, their normal along the node's column
+        (top node minus bottom node) where the tine holds both. A tine holding nothing is
+        cut with the slice's rest shape placed by the whole-slice fit (``R_slice``,
+        ``origin``).
+        """
+        radius, half = self.preset.diameter / 2, self.preset.thickness / 2
+        lengths = embedded_lengths(
+            (roots - origin) @ R_slice, (tips - origin) @ R_slice, radius, half
+        )
+        box_half = np.array([self._reach[0], self._reach[1], half / 2])
+        for i in np.unique(self._tine[self._held]):
+            mine = np.flatnonzero(self._held & (self._tine == i))
+            normal = np.repeat(R_slice[:, 2][None], len(mine), axis=0)
+            partner = self._partner[mine]
+            both = self._held[partner] & (self._tine[partner] == i)
+            column = nodes[mine] - nodes[partner]
+            column *= np.sign(self._rest[mine, 2])[:, None]  # bottom to top
+            normal[both] = column[both] / np.linalg.norm(column[both], axis=1)[:, None]
+            x = R_slice[:, 0] - (normal @ R_slice[:, 0])[:, None] * normal
+            x /= np.linalg.norm(x, axis=1)[:, None]
+            axes = np.stack([x, np.cross(normal, x), normal], axis=-1)  # (n, 3, 3) columns
+            inward = -np.sign(self._rest[mine, 2])[:, None] * normal * half / 2
+            lo, hi = segment_box_intervals(
+                np.repeat(roots[i][None], len(mine), axis=0),
+                np.repeat(tips[i][None], len(mine), axis=0),
+                nodes[mine] + inward,
+                axes,
+                box_half,
+            )
+            lengths[i] = union_length(lo, hi) * TINE_LENGTH
+        return lengths
 
     def _release(
         self, data: mujoco.MjData, tip: np.ndarray, axis: np.ndarray, nodes: np.ndarray

@@ -106,20 +106,56 @@ def embedded_lengths(
     return np.clip(hi - lo, 0.0, None) * np.linalg.norm(d, axis=1)
 
 
-def fit_slice_frame(rest: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The rigid frame that best carries the slice's rest node positions onto the current
-    ones (least squares, Kabsch): its origin and rotation.
+def fit_rigid(rest: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rigid motion that best carries points at rest onto their current positions
+    (least squares, Kabsch).
 
     Args:
-        rest: (n, 3) node positions in the slice's rest frame, centred on the slice [m].
-        now: (n, 3) current world node positions [m].
+        rest: (..., n, 3) rest positions [m].
+        now: (..., n, 3) current positions [m].
 
     Returns:
-        origin (3,) [m] and R (3, 3) with ``now ~ origin + rest @ R.T``.
+        R (..., 3, 3) and t (..., 3) with ``now ~ rest @ R.T + t``.
     """
-    origin = now.mean(axis=0)
-    H = rest.T @ (now - origin)
+    rest_mean, now_mean = rest.mean(axis=-2), now.mean(axis=-2)
+    H = np.swapaxes(rest - rest_mean[..., None, :], -1, -2) @ (now - now_mean[..., None, :])
     U, _, Vt = np.linalg.svd(H)
-    sign = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
-    R = Vt.T @ np.diag([1.0, 1.0, sign]) @ U.T
-    return origin, R
+    V, Ut = np.swapaxes(Vt, -1, -2), np.swapaxes(U, -1, -2)
+    flip = np.sign(np.linalg.det(V @ Ut))
+    D = np.broadcast_to(np.eye(3), H.shape).copy()
+    D[..., 2, 2] = np.where(flip == 0, 1.0, flip)
+    R = V @ D @ Ut
+    return R, now_mean - np.einsum("...ij,...j->...i", R, rest_mean)
+
+
+def segment_box_intervals(
+    roots: np.ndarray, tips: np.ndarray, centres: np.ndarray, R: np.ndarray, half: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Parameter interval of each segment inside an oriented box (slab method).
+
+    Args:
+        roots, tips: (n, 3) segment ends [m] (parameter 0 at the root, 1 at the tip).
+        centres: (n, 3) box centres [m]; R: (n, 3, 3) box axes (columns).
+        half: (3,) half extents along the box axes [m].
+
+    Returns:
+        lo, hi: (n,) parameters; the segment is inside where lo < s < hi (empty: lo >= hi).
+    """
+    lo, hi = np.zeros(len(roots)), np.ones(len(roots))
+    start = np.einsum("nij,ni->nj", R, roots - centres)
+    d = np.einsum("nij,ni->nj", R, tips - roots)
+    for k in range(3):
+        a, b = _linear_interval(start[:, k], d[:, k], half[k])
+        lo, hi = np.maximum(lo, a), np.minimum(hi, b)
+    return lo, hi
+
+
+def union_length(lo: np.ndarray, hi: np.ndarray) -> float:
+    """Total length of the union of parameter intervals (lo[i], hi[i]); empty ones skipped."""
+    keep = hi > lo
+    total, end = 0.0, -np.inf
+    for a, b in sorted(zip(lo[keep], hi[keep], strict=True)):
+        if b > end:
+            total += b - max(a, end)
+            end = b
+    return total
