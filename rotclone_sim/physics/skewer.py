@@ -21,8 +21,9 @@ forces follow the flesh (``rotclone_sim.physics.tissue``, constants in docs/phys
   node's current place on the carrier and switched on (``data.eq_active``), so nothing snaps.
 - A node whose material has slid past the tine tips, or whose tine has left the flesh, is
   released (``slip``) and may be captured again. When the force across a tine (summed
-  over the nodes it holds) exceeds what the fracture toughness allows over its embedded length, ``G_c * L_i``, the flesh
-  tears along it: its nodes are released (``tear``) and never captured by that tine again.
+  over the nodes it holds) exceeds what the fracture toughness allows over its embedded
+  length, ``G_c * L_i``, the flesh tears along it: its nodes are released (``tear``) and
+  are never captured by that tine again.
 
 Nothing is moved by hand and nothing is welded: the slice can be missed, slide off or tear
 loose. ``Skewer`` rewrites ``model.eq_data`` of the capture connects and the carrier's
