@@ -28,8 +28,10 @@ def main() -> None:
     finally:
         film.close()
     path = write_video(Path(args.out), film.frames, fps=30)
-    verdict = "SUCCESS" if result.success else "FAILED"
-    print(f"pickup: {verdict}; wrote {path} ({len(film.frames)} frames)")
+    print(
+        f"pickup: {result.outcome}, {100 * result.carried_fraction:.0f} % of the weight "
+        f"carried; wrote {path} ({len(film.frames)} frames)"
+    )
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ def test_plan_one_slice():
 def test_pickup_video(tmp_path):
     video = tmp_path / "pickup.mp4"
     out = _run("pickup_video.py", str(video), "--width", "96", "--height", "72")
-    assert "pickup: SUCCESS" in out and video.stat().st_size > 1000
+    assert "pickup: held" in out and video.stat().st_size > 1000
 
 
 def test_small_sweep(tmp_path):

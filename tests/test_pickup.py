@@ -35,32 +35,50 @@ def spread_plans(planner16):
 def test_tilt_demo_picks_up_at_ten_locations(spread_plans, tomato):
     results = [pickup(plan, tomato=tomato) for plan in spread_plans]
     failed = [
-        (p.target_xy, r.slice_height_m, r.slice_to_tip_m)
+        (p.target_xy, r.outcome, r.carried_fraction)
         for p, r in zip(spread_plans, results, strict=True)
-        if not r.success
+        if r.outcome != "held"
     ]
     assert not failed
     for r in results:
-        assert r.slice_height_m > 0.05 and r.slice_to_tip_m < 0.03 and r.stayed_captured
+        # force balance: the fork carries the slice's whole weight, within 3 %
+        assert 0.97 <= r.carried_fraction <= 1.03 and r.over_footprint and r.success
+        assert r.slice_height_m > 0.05 and r.stayed_captured
         assert r.warnings == {} and r.max_tracking_error_rad < 0.02
         assert r.left_board_s is not None and r.peak_bend_m > 0.001
 
 
-@pytest.fixture(scope="module")
-def vertical_plan():
-    from rotclone_sim.motion.demonstration import Demonstration
+def _plan_raised(demo, dz: float):
+    """The plan at ``SPREAD[0]`` of a recording with its whole tip path raised by dz [m]."""
     from rotclone_sim.motion.trajectory import TaskTrajectory
     from rotclone_sim.planning.planner import Planner
 
-    planner = Planner(TaskTrajectory.from_demo(Demonstration.from_csv(VERTICAL_DEMO)))
-    return planner.plan(SPREAD[0])
+    trajectory = TaskTrajectory.from_file(demo)
+    T = trajectory.T_slice_tip.copy()
+    T[:, 2, 3] += dz
+    plan = Planner(TaskTrajectory(trajectory.t, T)).plan(SPREAD[0])
+    assert plan.best is not None
+    return plan
 
 
-def test_vertical_lift_loses_a_ripe_slice_and_keeps_a_firm_one(vertical_plan):
-    ripe = pickup(vertical_plan, tomato="ripe")
-    firm = pickup(vertical_plan, tomato="firm")
-    assert not ripe.success and ripe.slips > 0 and ripe.slice_height_m < 0.01
-    assert firm.success
+@pytest.mark.parametrize("tomato", ["firm", "ripe"])
+def test_vertical_lift_releases_the_slice(tomato):
+    """The calibration point (docs/physics.md): tines held vertical release the slice."""
+    r = pickup(_plan_raised(VERTICAL_DEMO, 0.0), tomato=tomato)
+    assert r.outcome == "missed" and r.slips > 0 and r.slice_height_m < 0.01
+    assert abs(r.carried_fraction) < 0.02  # the board carries it
+
+
+def test_a_prick_then_a_vertical_lift_is_missed():
+    """Negative control: the vertical take 5 mm higher, tips 0.5 mm into the slice."""
+    r = pickup(_plan_raised(VERTICAL_DEMO, 0.005), tomato="firm")
+    assert r.outcome == "missed" and r.max_embedded_m < 4 * 0.0012
+
+
+def test_hovering_2_cm_above_is_missed():
+    """Negative control: the tilt take with the tips 2 cm above the slice's top."""
+    r = pickup(_plan_raised(PICKUP_DEMO, 0.0055 + 0.02), tomato="firm")
+    assert r.outcome == "missed" and r.captures == 0 and r.max_embedded_m == 0.0
 
 
 def test_a_target_beside_the_slice_is_a_miss(planner16):
@@ -70,7 +88,7 @@ def test_a_target_beside_the_slice_is_a_miss(planner16):
     across = np.array([-np.sin(theta), np.cos(theta)])  # Rz(theta) applied to +y
     slice_xy = tuple(np.array(plan.target_xy) + 0.05 * across)
     result = run_pickup(plan.path_q, plan.path_t, "ur5", slice_xy, "firm")
-    assert not result.success
+    assert result.outcome == "missed"
     assert result.captures == 0 and result.slice_height_m < 0.01
 
 
@@ -89,15 +107,15 @@ def test_outcome_does_not_depend_on_the_rotation(planner16):
     outcomes = []
     for v in chosen:
         t, q = planner16.dense_path(xy, v)
-        outcomes.append(run_pickup(q, t, "ur5", xy, "ripe").success)
-    assert all(outcomes)
+        outcomes.append(run_pickup(q, t, "ur5", xy, "ripe").outcome)
+    assert outcomes == ["held"] * len(outcomes)
 
 
 def test_niryo_replays_its_own_recording():
     from rotclone_sim.motion.demonstration import Demonstration
 
     result = replay_demo(Demonstration.from_csv(PICKUP_DEMO), tomato="ripe")
-    assert result.success and result.warnings == {}
+    assert result.outcome == "held" and result.warnings == {}
 
 
 def test_rendering_does_not_change_the_physics(spread_plans):

@@ -37,10 +37,14 @@ def test_preset_figures(name):
     assert p.weight == pytest.approx(p.mass * 9.81)
 
 
-def test_ripe_slides_where_firm_holds():
+def test_tissue_figures_are_the_published_ones():
+    """facts.md: flesh modulus ripe 0.1-0.2 MPa, firm 0.4-0.6 MPa; toughness 130 N/m;
+    steel-flesh (knife) friction 0.18."""
     firm, ripe = tomato.get_preset("firm"), tomato.get_preset("ripe")
-    assert ripe.hold_limit < ripe.weight < firm.hold_limit
-    assert ripe.young < firm.young and ripe.tear_limit < firm.tear_limit
+    assert 0.4e6 <= firm.tissue_modulus <= 0.6e6 and 0.1e6 <= ripe.tissue_modulus <= 0.2e6
+    for p in (firm, ripe):
+        assert p.toughness == 130.0 and p.steel_friction == 0.18
+    assert ripe.young < firm.young  # the flex's numerical stand-ins keep the order
 
 
 def test_add_slice_rejects_a_bad_centre():

@@ -327,8 +327,8 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
     best = plan.best
     print(f"plan: rotation {np.degrees(best.rotation_rad):.1f} deg, cost {best.cost:.4f} rad")
     print(
-        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; slice "
-        f"{100 * result.slice_height_m:.1f} cm above the board, "
+        f"pickup ({args.tomato}): {result.outcome}, {100 * result.carried_fraction:.0f} % "
+        f"of the weight carried; slice {100 * result.slice_height_m:.1f} cm above the board, "
         f"{100 * result.slice_to_tip_m:.1f} cm from the tip; {result.captures} captures, "
         f"{result.slips} slips, {result.tears} tears; real-time factor "
         f"{result.real_time_factor:.2f}"
@@ -345,9 +345,7 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
         )
         _write_json(args.out, doc)
     if film is not None:
-        _write_film(
-            film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result.success)
-        )
+        _write_film(film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result))
 
 
 def _film(args: argparse.Namespace):
@@ -388,7 +386,7 @@ def _rotation_progress(progress):
     """The ``on_outcome`` of compare_rotations that reports each rotation's pickup."""
 
     def report(outcome, total: int) -> None:
-        verdict = "success" if outcome.result.success else "failed"
+        verdict = outcome.result.outcome
         progress.advance(
             f"rotation {np.degrees(outcome.rotation_rad):.1f} deg: {verdict}", total=total
         )
@@ -463,7 +461,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     _write_film(
         film,
         out / "pickup.mp4",
-        caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result.success),
+        caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result),
     )
     print(f"demo done in {time.perf_counter() - t0:.0f} s")
 

@@ -11,7 +11,9 @@ COMPARISON_COLUMNS = (
     "rotation_index",
     "start_index",
     "cost",
+    "outcome",
     "success",
+    "carried_fraction",
     "slice_height_m",
     "slice_to_tip_m",
     "slips",
@@ -46,32 +48,33 @@ def format_plan_table(plan) -> str:
     return "\n".join(lines)
 
 
-def caption(rotation_rad: float, cost: float, tomato: str, success: bool) -> str:
+def caption(rotation_rad: float, cost: float, tomato: str, result) -> str:
     """The video caption of a pickup: rotation [rad, shown in deg], cost [rad], preset,
-    outcome, and what the UR5's visual meshes are (``models.ur5_visuals.visual_source``)."""
+    outcome with the carried fraction of the weight (a ``PickupResult``), and what the
+    UR5's visual meshes are (``models.ur5_visuals.visual_source``)."""
     from rotclone_sim.models.ur5_visuals import visual_source
 
     return (
         f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} rad | {tomato} | "
-        f"pickup {'SUCCESS' if success else 'FAILED'} | UR5 look: {visual_source('ur5')}"
+        f"{result.outcome} ({100 * result.carried_fraction:.0f} % carried) | "
+        f"UR5 look: {visual_source('ur5')}"
     )
 
 
 def format_comparison(outcomes) -> str:
     """One line per rotation run in physics: cost against outcome."""
     lines = [
-        f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'pickup':>8} "
-        f"{'height [cm]':>11} {'to tip [cm]':>11}"
+        f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'outcome':>8} "
+        f"{'carried':>8} {'height [cm]':>11}"
     ]
     for o in outcomes:
         r = o.result
         lines.append(
             f"{np.degrees(o.rotation_rad):9.1f} {o.start_index:>5} {o.cost:10.4f} "
-            f"{'success' if r.success else 'failed':>8} "
-            f"{100 * r.slice_height_m:11.1f} {100 * r.slice_to_tip_m:11.1f}"
+            f"{r.outcome:>8} {100 * r.carried_fraction:7.0f}% {100 * r.slice_height_m:11.1f}"
         )
     ok = sum(o.result.success for o in outcomes)
-    lines.append(f"{ok}/{len(outcomes)} feasible rotations picked the slice up")
+    lines.append(f"{ok}/{len(outcomes)} feasible rotations held the slice")
     return "\n".join(lines)
 
 
@@ -86,7 +89,9 @@ def comparison_doc(target_xy: tuple[float, float], tomato: str, outcomes) -> dic
                 "rotation_index": o.rotation_index,
                 "start_index": o.start_index,
                 "cost": o.cost,
+                "outcome": o.result.outcome,
                 "success": o.result.success,
+                "carried_fraction": o.result.carried_fraction,
                 "slice_height_m": o.result.slice_height_m,
                 "slice_to_tip_m": o.result.slice_to_tip_m,
                 "slice_xy": list(o.result.slice_xy),

@@ -36,7 +36,7 @@ from rotclone_sim.constants import (
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.models.robots import RobotSpec, get_robot
-from rotclone_sim.models.tomato import PHYSICS_OPTIONS, add_slice, get_preset
+from rotclone_sim.models.tomato import PHYSICS_OPTIONS, TomatoPreset, add_slice, resolve_preset
 from rotclone_sim.models.ur5_visuals import Visuals, use_real_visuals
 from rotclone_sim.transforms import make_transform, quat_wxyz
 
@@ -159,7 +159,7 @@ def build_scene(
     robot: str = "ur5",
     slice_xy: tuple[float, float] | None = None,
     slice_kind: SliceKind = "flex",
-    tomato: str = "firm",
+    tomato: str | TomatoPreset = "firm",
     visuals: Visuals = "auto",
 ) -> mjcf.RootElement:
     """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
@@ -168,7 +168,8 @@ def build_scene(
         robot: 'ur5' or 'niryo_one'.
         slice_xy: slice centre on the table; ``DEFAULT_SLICE_XY[robot]`` when None.
         slice_kind: 'flex', 'rigid' or None (see the module docstring).
-        tomato: preset name of ``rotclone_sim.models.tomato`` for a 'flex' slice.
+        tomato: preset (or its name in ``rotclone_sim.models.tomato.PRESETS``) of a 'flex'
+            slice; it rests on the board, its centre at half its thickness above it.
         visuals: the UR5's visual meshes (``rotclone_sim.models.ur5_visuals``): 'auto'
             (the real ones when ``make meshes`` has run), 'real' or 'procedural'. Collision
             geoms are the same whichever.
@@ -194,7 +195,6 @@ def build_scene(
     _attach_fork(root, spec)
     _add_table_and_board(root, xy)
     _add_cameras(root, xy)
-    center = (xy[0], xy[1], SLICE_CENTER_Z)
     if slice_kind == "rigid":
         root.find("body", "board").add(
             "geom",
@@ -206,7 +206,8 @@ def build_scene(
         )
     elif slice_kind == "flex":
         root.option.set_attributes(**PHYSICS_OPTIONS)
-        add_slice(root, center, get_preset(tomato))
+        preset = resolve_preset(tomato)
+        add_slice(root, (xy[0], xy[1], BOARD_TOP_Z + preset.thickness / 2), preset)
     elif slice_kind is not None:
         raise SceneError(f"slice_kind: {slice_kind!r}; use 'flex', 'rigid' or None")
     return root

@@ -137,6 +137,11 @@ def get_preset(name: str) -> TomatoPreset:
         ) from None
 
 
+def resolve_preset(tomato: str | TomatoPreset) -> TomatoPreset:
+    """A preset given by name (``PRESETS``) or as itself (e.g. a drawn variant)."""
+    return tomato if isinstance(tomato, TomatoPreset) else get_preset(tomato)
+
+
 def add_slice(
     root, center_xyz, preset: TomatoPreset, name: str = "slice", yaw: float = 0.0
 ) -> None:

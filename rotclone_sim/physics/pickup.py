@@ -28,7 +28,7 @@ from rotclone_sim.constants import BOARD_TOP_Z, TINE_LENGTH, TINE_OFFSETS, TINE_
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
-from rotclone_sim.models.tomato import get_preset
+from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer, SkewerEvent, add_skewer_constraints
 
@@ -149,11 +149,13 @@ FORK_SENSOR = "fork_on_slice"
 """Contact sensor: net force of the fork's subtree on the slice's wrapper, world frame."""
 
 
-def build_pickup_model(robot: str, slice_xy: tuple[float, float], tomato: str) -> mujoco.MjModel:
+def build_pickup_model(
+    robot: str, slice_xy: tuple[float, float], tomato: str | TomatoPreset
+) -> mujoco.MjModel:
     """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
     contact sensor added."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
-    add_skewer_constraints(root, get_preset(tomato))
+    add_skewer_constraints(root, resolve_preset(tomato))
     root.sensor.add(
         "contact",
         name=FORK_SENSOR,
@@ -215,7 +217,7 @@ def run_pickup(
     t_ref: np.ndarray,
     robot: str = "ur5",
     slice_xy: tuple[float, float] = (0.45, 0.10),
-    tomato: str = "firm",
+    tomato: str | TomatoPreset = "firm",
     hold_s: float = 1.0,
     settle_s: float = 0.3,
     on_frame: FrameCallback | None = None,
@@ -228,7 +230,7 @@ def run_pickup(
         q_ref: (T, 6) joint path [rad] of the arm's joints; t_ref: (T,) its times [s].
         robot: 'ur5' or 'niryo_one'.
         slice_xy: where the slice actually lies (x, y) [m].
-        tomato: preset name ('firm' or 'ripe').
+        tomato: the slice: a preset or its name ('firm' or 'ripe').
         hold_s: hold at the last configuration [s]; settle_s: slice settling first [s].
         on_frame: called with (model, data) every ``frame_dt`` of simulated time, only to
             read (render); it must not change the state.
@@ -243,7 +245,7 @@ def run_pickup(
     if not (np.isfinite(hold_s) and hold_s >= 0 and np.isfinite(settle_s) and settle_s >= 0):
         raise ConfigError(f"hold_s/settle_s: {hold_s}, {settle_s}; give durations >= 0 [s]")
     spec = get_robot(robot)
-    preset = get_preset(tomato)
+    preset = resolve_preset(tomato)
     model = model or build_pickup_model(robot, slice_xy, tomato)
     data = mujoco.MjData(model)
     qadr = np.array([model.jnt_qposadr[model.joint(n).id] for n in spec.joint_names])
@@ -358,7 +360,7 @@ def perturbed_slice_xy(
 
 def pickup(
     plan,
-    tomato: str = "firm",
+    tomato: str | TomatoPreset = "firm",
     seed: int = 0,
     slice_error_m: float = 0.0,
     hold_s: float = 1.0,
@@ -387,7 +389,7 @@ def pickup(
 
 def replay_demo(
     demo,
-    tomato: str = "firm",
+    tomato: str | TomatoPreset = "firm",
     hold_s: float = 1.0,
     on_frame: FrameCallback | None = None,
     frame_dt: float = 1 / 30,

@@ -50,13 +50,16 @@ def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, flo
 
 @dataclass(frozen=True)
 class RegressionRow:
-    """One run of the set."""
+    """One run of the set: where, which preset, the outcome (``pickup.OUTCOMES``) with the
+    carried fraction of the weight, and the plan's rotation [rad] and cost [rad]."""
 
     index: int
     x: float
     y: float
     tomato: str
+    outcome: str
     success: bool
+    carried_fraction: float
     slice_height_m: float
     rotation_rad: float | None
     cost: float | None
@@ -79,17 +82,19 @@ def run_case(args: tuple[int, str]) -> RegressionRow:
     x, y = LOCATIONS[index]
     plan = planner.plan((x, y))
     if plan.best is None:
-        return RegressionRow(index, x, y, tomato, False, 0.0, None, None)
+        return RegressionRow(index, x, y, tomato, "unplanned", False, 0.0, 0.0, None, None)
     result = pickup(plan, tomato=tomato, seed=index, slice_error_m=SLICE_ERROR_M)
     return RegressionRow(
-        index,
-        x,
-        y,
-        tomato,
-        result.success,
-        result.slice_height_m,
-        plan.best.rotation_rad,
-        plan.best.cost,
+        index=index,
+        x=x,
+        y=y,
+        tomato=tomato,
+        outcome=result.outcome,
+        success=result.success,
+        carried_fraction=result.carried_fraction,
+        slice_height_m=result.slice_height_m,
+        rotation_rad=plan.best.rotation_rad,
+        cost=plan.best.cost,
     )
 
 
@@ -143,9 +148,19 @@ class PresetRate:
 
 
 def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
-    """Baseline success rate per preset."""
+    """Baseline success rate per preset; a baseline of another physics model version
+    (``PHYSICS_MODEL_VERSION``) is refused, not compared."""
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+
     try:
         doc = json.loads(Path(path).read_text())
+        version = doc.get("physics_model_version")
+        if version != PHYSICS_MODEL_VERSION:
+            raise ConfigError(
+                f"{path}: field physics_model_version: {version!r}, but this is physics "
+                f"model {PHYSICS_MODEL_VERSION}; regenerate it with `rotclone regress "
+                "--update-baseline` (an old baseline is not comparable)"
+            )
         return {t: float(doc["rates"][t]) for t in PRESETS}
     except FileNotFoundError:
         raise ConfigError(
@@ -173,7 +188,11 @@ def rates(rows: list[RegressionRow], baseline: dict[str, float] | None) -> list[
 
 
 def write_baseline(rows: list[RegressionRow], path: Path = BASELINE_PATH) -> Path:
+    """Write the rates of ``rows`` as the baseline, with the physics model version."""
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+
     doc = {
+        "physics_model_version": PHYSICS_MODEL_VERSION,
         "set": {
             "locations": len({r.index for r in rows}),
             "presets": list(PRESETS),

@@ -308,8 +308,12 @@ class Skewer:
         """
         tip, R_tip = self.tip_frame(data)
         nodes = data.xpos[self._nodes]
-        R_slice, origin = fit_rigid(self._rest, nodes)
         axis = R_tip[:, 2]
+        if not self._held.any() and self._far(tip - 0.5 * TINE_LENGTH * axis, nodes):
+            self.embedded[:] = 0.0  # no tine can reach the slice: nothing to measure
+            model.dof_frictionloss[self._carrier_dof] = 0.0
+            return []
+        R_slice, origin = fit_rigid(self._rest, nodes)
         tips = tip + self._tips_tip @ R_tip.T
         self.embedded = self._embedded_lengths(
             tips, tips - TINE_LENGTH * axis, nodes, R_slice, origin
@@ -321,6 +325,15 @@ class Skewer:
             new.extend(self._capture(model, data, points, (nodes - origin) @ R_slice, axis))
         self.events.extend(new)
         return new
+
+    def _far(self, tine_middle: np.ndarray, nodes: np.ndarray) -> bool:
+        """Whether every tine point lies farther from the slice than it can reach: the
+        middle of the tines is beyond the slice's circumradius plus half a tine (and the
+        widest tine offset) from the nodes' centroid."""
+        reach = np.hypot(self.preset.diameter / 2, self.preset.thickness / 2) + np.hypot(
+            0.5 * TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS)
+        )
+        return bool(np.linalg.norm(tine_middle - nodes.mean(axis=0)) > reach)
 
     def _embedded_lengths(
         self,
