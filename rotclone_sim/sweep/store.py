@@ -17,13 +17,16 @@ import os
 import platform
 import subprocess
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TypeVar
 
 from rotclone_sim.constants import DATA_DIR, VERSION
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow
+
+T = TypeVar("T")
 
 CONFIG_KEY = "config"
 """The field of a ``rows.jsonl`` line holding its ``config_hash``."""
@@ -56,9 +59,10 @@ def config_hash(identity: dict) -> str:
     return hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def read_manifest(path: Path) -> dict | None:
-    """``manifest.json`` (None when absent), checked for its shape: ``config`` an object
-    with an integer ``rotations``, ``sessions`` a list of objects."""
+def read_manifest(path: Path, config_problem=None) -> dict | None:
+    """``manifest.json`` (None when absent), checked for its shape: ``config`` an object,
+    ``sessions`` a list of objects, and ``config_problem(config)`` (a message, or '' when the
+    config is sound; default: the sweep's, an integer ``rotations``)."""
     path = Path(path)
     if not path.exists():
         return None
@@ -67,7 +71,7 @@ def read_manifest(path: Path) -> dict | None:
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         problem = "empty" if not path.read_bytes().strip() else f"not JSON ({exc})"
     else:
-        problem = _manifest_problem(doc)
+        problem = _manifest_problem(doc, config_problem or _sweep_config_problem)
     if problem:
         raise ConfigError(
             f"{path}: {problem}; delete it (the rows stay, checked by their config hash) "
@@ -76,17 +80,21 @@ def read_manifest(path: Path) -> dict | None:
     return doc
 
 
-def _manifest_problem(doc: object) -> str:
+def _manifest_problem(doc: object, config_problem) -> str:
     if not isinstance(doc, dict):
         return "not a JSON object"
     config, sessions = doc.get("config"), doc.get("sessions")
     if not isinstance(config, dict):
         return "no 'config' object"
+    if not isinstance(sessions, list) or not all(isinstance(x, dict) for x in sessions):
+        return "no 'sessions' list of objects"
+    return config_problem(config)
+
+
+def _sweep_config_problem(config: dict) -> str:
     rotations = config.get("rotations")
     if not isinstance(rotations, int) or isinstance(rotations, bool) or rotations < 1:
         return f"config.rotations: {rotations!r} is not an integer >= 1"
-    if not isinstance(sessions, list) or not all(isinstance(x, dict) for x in sessions):
-        return "no 'sessions' list of objects"
     return ""
 
 
@@ -144,12 +152,7 @@ def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
     ConfigError naming the file and line.
     """
     path = Path(out_dir) / "rows.jsonl"
-    if not path.exists():
-        return []
-    lines = path.read_text().splitlines()
-    rows = [_parse_row(path, n, line, config, n == len(lines)) for n, line in enumerate(lines, 1)]
-    torn = None in rows
-    rows = [r for r in rows if r is not None]
+    rows, torn = read_tagged_lines(path, config, SweepRow.from_json, "sweep")
     per_cell: dict[tuple[int, int], set[int]] = {}
     for r in rows:
         per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
@@ -166,7 +169,27 @@ def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
     return unique
 
 
-def _parse_row(path: Path, n: int, line: str, config: str, last: bool) -> SweepRow | None:
+def read_tagged_lines(
+    path: Path, config: str, parse: Callable[[dict], T], what: str
+) -> tuple[list[T], bool]:
+    """The rows of a JSON-lines file whose lines all carry config hash ``config``
+    (``CONFIG_KEY``), each made by ``parse`` of its fields (a ValueError: not a row), and
+    whether a torn last line (a kill mid-write) was skipped. [] for a missing file; any other
+    bad line raises ConfigError naming the file, the line and ``what`` the rows are of."""
+    path = Path(path)
+    if not path.exists():
+        return [], False
+    lines = path.read_text().splitlines()
+    rows = [
+        _parse_line(path, n, line, config, n == len(lines), parse, what)
+        for n, line in enumerate(lines, 1)
+    ]
+    return [r for r in rows if r is not None], None in rows
+
+
+def _parse_line(
+    path: Path, n: int, line: str, config: str, last: bool, parse: Callable[[dict], T], what: str
+) -> T | None:
     """The row of line ``n``, or None for a torn last line."""
     try:
         doc = json.loads(line)
@@ -179,15 +202,15 @@ def _parse_row(path: Path, n: int, line: str, config: str, last: bool) -> SweepR
         if row_config != config:
             found = f"config hash {row_config!r}" if row_config else "no config hash"
             raise ConfigError(
-                f"{path}:{n}: a row of another config ({found}, this sweep's is {config!r}); "
+                f"{path}:{n}: a row of another config ({found}, this {what}'s is {config!r}); "
                 "use another --out folder or delete this one"
             )
         try:
-            return SweepRow.from_json(doc)
+            return parse(doc)
         except ValueError as exc:
             problem = str(exc)
     raise ConfigError(
-        f"{path}:{n}: not a sweep row ({problem}); delete this line (its cell is recomputed) "
+        f"{path}:{n}: not a {what} row ({problem}); delete this line (its run is recomputed) "
         "or the folder"
     )
 
@@ -195,7 +218,13 @@ def _parse_row(path: Path, n: int, line: str, config: str, last: bool) -> SweepR
 def append_rows(f, rows: list[SweepRow], config: str) -> None:
     """Append rows, each tagged with config hash ``config``, to an open ``rows.jsonl`` and
     flush them to disk."""
-    f.write("".join(json.dumps({**r.to_json(), CONFIG_KEY: config}) + "\n" for r in rows))
+    append_tagged(f, [r.to_json() for r in rows], config)
+
+
+def append_tagged(f, docs: list[dict], config: str) -> None:
+    """Append JSON objects, one a line, each tagged with config hash ``config``
+    (``CONFIG_KEY``), to an open file and flush them to disk."""
+    f.write("".join(json.dumps({**d, CONFIG_KEY: config}) + "\n" for d in docs))
     f.flush()
 
 
