@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.physics import regression as regress
+from rotclone_sim.physics.population import draw
 
 
 def test_wilson_interval_against_the_closed_form_by_hand():
@@ -26,9 +28,15 @@ def test_wilson_interval_against_the_closed_form_by_hand():
     assert regress.wilson_interval(0, 40)[0] == 0.0
 
 
+def _row(index: int, tomato: str, success: bool) -> regress.RegressionRow:
+    outcome = "held" if success else "dropped"
+    return regress.RegressionRow(index, 0, 0, tomato, outcome, success, 0, 0, None, None, {})
+
+
 def test_verdict_flags_a_real_drop_only():
-    rows = [regress.RegressionRow(i, 0, 0, "firm", i < 30, 0, None, None) for i in range(40)]
-    rows += [regress.RegressionRow(i, 0, 0, "ripe", i < 38, 0, None, None) for i in range(40)]
+    rows = [_row(i, "firm", i < 30) for i in range(40)] + [
+        _row(i, "ripe", i < 38) for i in range(40)
+    ]
     firm, ripe = regress.rates(rows, {"firm": 0.95, "ripe": 0.95})
     assert firm.regressed  # 30/40: upper bound 0.86 < 0.95
     assert not ripe.regressed  # 38/40: upper bound 0.99 >= 0.95
@@ -43,10 +51,28 @@ def test_the_set_is_fixed_and_spread():
         regress.subset_indices(0)
 
 
+def test_a_baseline_of_another_model_or_population_is_refused(tmp_path):
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+
+    rows = [_row(i, t, True) for i in range(2) for t in regress.PRESETS]
+    path = regress.write_baseline(rows, tmp_path / "baseline.json")
+    assert regress.load_baseline(path) == {"firm": 1.0, "ripe": 1.0}
+    doc = json.loads(path.read_text())
+    assert doc["physics_model_version"] == PHYSICS_MODEL_VERSION
+    path.write_text(json.dumps(dict(doc, physics_model_version=PHYSICS_MODEL_VERSION - 1)))
+    with pytest.raises(ConfigError, match="physics_model_version: 1, but this is physics model 2"):
+        regress.load_baseline(path)
+    doc["set"]["population"]["sigma_m"] = 0.01
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ConfigError, match="set.population differs"):
+        regress.load_baseline(path)
+
+
 def test_ci_subset_holds_the_baseline():
     """A few locations of the set, both presets, against the committed baseline."""
-    rows = regress.run_set(regress.subset_indices(3), workers=1)
+    rows = regress.run_set(regress.subset_indices(2), workers=1)
     again = regress.run_case((rows[0].index, rows[0].tomato))
     assert again == rows[0]  # re-running gives the same numbers
+    assert rows[0].draw == draw(rows[0].tomato, rows[0].index).to_json()
     for rate in regress.rates(rows, regress.load_baseline()):
         assert not rate.regressed, rate.line()

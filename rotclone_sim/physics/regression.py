@@ -1,9 +1,10 @@
 """Regression benchmark of pickup success rates, with Wilson intervals and a baseline.
 
 The fixed set: ``LOCATIONS`` (40 feasible slice locations on five circles about the base) x
-both presets; at each, the slice lies ``SLICE_ERROR_M`` from the planned target in a
-direction drawn from the location's seed. A preset regresses when the upper bound of its
-95 % Wilson interval falls below the baseline rate: a real drop, never noise.
+both presets; at location ``i`` the slice is draw ``i`` of the slice population
+(``rotclone_sim.physics.population``: its mass, size, toughness, flesh modulus and position
+error), the firm and ripe slices of a location paired. A preset regresses when the upper
+bound of its 95 % Wilson interval falls below the baseline rate: a real drop, never noise.
 """
 
 from __future__ import annotations
@@ -32,7 +33,6 @@ LOCATIONS: tuple[tuple[float, float], ...] = tuple(
 )
 """40 slice locations [m]: 8 angles on each circle, each circle turned by 9 deg more."""
 PRESETS = ("firm", "ripe")
-SLICE_ERROR_M = 0.003
 BASELINE_PATH = BASELINES_DIR / "regress_baseline.json"
 Z_95 = 1.959963984540054
 
@@ -51,7 +51,8 @@ def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, flo
 @dataclass(frozen=True)
 class RegressionRow:
     """One run of the set: where, which preset, the outcome (``pickup.OUTCOMES``) with the
-    carried fraction of the weight, and the plan's rotation [rad] and cost [rad]."""
+    carried fraction of the weight, the plan's rotation [rad] and cost [rad], and the
+    population draw (``SliceDraw.to_json``: the slice's figures and position error)."""
 
     index: int
     x: float
@@ -63,6 +64,7 @@ class RegressionRow:
     slice_height_m: float
     rotation_rad: float | None
     cost: float | None
+    draw: dict
 
 
 @functools.cache
@@ -76,14 +78,19 @@ def _planner():
 def run_case(args: tuple[int, str]) -> RegressionRow:
     """Plan location ``index`` and run it on ``tomato`` (a worker task)."""
     index, tomato = args
-    from rotclone_sim.physics.pickup import pickup
+    from rotclone_sim.physics.pickup import run_pickup
+    from rotclone_sim.physics.population import POPULATION, draw
 
     planner = _planner()
     x, y = LOCATIONS[index]
     plan = planner.plan((x, y))
+    sample = draw(tomato, index, POPULATION)
     if plan.best is None:
-        return RegressionRow(index, x, y, tomato, "unplanned", False, 0.0, 0.0, None, None)
-    result = pickup(plan, tomato=tomato, seed=index, slice_error_m=SLICE_ERROR_M)
+        return RegressionRow(
+            index, x, y, tomato, "unplanned", False, 0.0, 0.0, None, None, sample.to_json()
+        )
+    dx, dy = sample.offset_m
+    result = run_pickup(plan.path_q, plan.path_t, "ur5", (x + dx, y + dy), sample.preset)
     return RegressionRow(
         index=index,
         x=x,
@@ -95,6 +102,7 @@ def run_case(args: tuple[int, str]) -> RegressionRow:
         slice_height_m=result.slice_height_m,
         rotation_rad=plan.best.rotation_rad,
         cost=plan.best.cost,
+        draw=sample.to_json(),
     )
 
 
@@ -149,8 +157,10 @@ class PresetRate:
 
 def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
     """Baseline success rate per preset; a baseline of another physics model version
-    (``PHYSICS_MODEL_VERSION``) is refused, not compared."""
+    (``PHYSICS_MODEL_VERSION``) or slice population (``POPULATION.identity()``) is refused,
+    not compared."""
     from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+    from rotclone_sim.physics.population import POPULATION
 
     try:
         doc = json.loads(Path(path).read_text())
@@ -160,6 +170,12 @@ def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
                 f"{path}: field physics_model_version: {version!r}, but this is physics "
                 f"model {PHYSICS_MODEL_VERSION}; regenerate it with `rotclone regress "
                 "--update-baseline` (an old baseline is not comparable)"
+            )
+        if doc.get("set", {}).get("population") != POPULATION.identity():
+            raise ConfigError(
+                f"{path}: field set.population differs from this slice population; "
+                "regenerate it with `rotclone regress --update-baseline` (a baseline of "
+                "other slices is not comparable)"
             )
         return {t: float(doc["rates"][t]) for t in PRESETS}
     except FileNotFoundError:
@@ -188,15 +204,17 @@ def rates(rows: list[RegressionRow], baseline: dict[str, float] | None) -> list[
 
 
 def write_baseline(rows: list[RegressionRow], path: Path = BASELINE_PATH) -> Path:
-    """Write the rates of ``rows`` as the baseline, with the physics model version."""
+    """Write the rates of ``rows`` as the baseline, with the physics model version and the
+    population settings."""
     from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+    from rotclone_sim.physics.population import POPULATION
 
     doc = {
         "physics_model_version": PHYSICS_MODEL_VERSION,
         "set": {
             "locations": len({r.index for r in rows}),
             "presets": list(PRESETS),
-            "slice_error_m": SLICE_ERROR_M,
+            "population": POPULATION.identity(),
         },
         "rates": {p.tomato: p.rate for p in rates(rows, None)},
     }
