@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 
 UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
 
-.PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
+.PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress robustness \
 	stills bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
@@ -73,6 +73,10 @@ video: $(STAMP) sysdeps
 
 regress: $(STAMP) sysdeps
 	$(ROTCLONE) regress --out results/regress
+
+# Success rate against one factor at a time (docs/physics.md); about 30 min on 2 cores.
+robustness: $(STAMP) sysdeps
+	$(ROTCLONE) robustness --out results/robustness
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images

@@ -500,6 +500,27 @@ def _cmd_regress(args: argparse.Namespace) -> None:
         raise SystemExit(1)
 
 
+def _cmd_robustness(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics.robustness import RobustnessConfig, run_robustness
+
+    config = RobustnessConfig(per_level=args.per_level, quick=args.quick)
+    try:
+        result = run_robustness(config, Path(args.out), workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"interrupted; finished runs are in {args.out}, rerun to resume", file=sys.stderr)
+        raise SystemExit(130) from None
+    for r in result.rates:
+        unstable = r.outcomes.get("unstable", 0)
+        print(
+            f"{r.factor:14s} {r.level:7g} {r.preset:4s}: {r.successes}/{r.n} held, 95 % Wilson "
+            f"[{r.low:.2f}, {r.high:.2f}]" + (f", {unstable} unstable" if unstable else "")
+        )
+    print(
+        f"computed {result.computed} runs in {result.wall_s:.0f} s; wrote rates.csv, "
+        f"rates.json and the figures to {result.out_dir}"
+    )
+
+
 def _cmd_report(args: argparse.Namespace) -> None:
     from rotclone_sim.show.report import build_report
 
@@ -551,6 +572,7 @@ def build_parser() -> argparse.ArgumentParser:
         "pickup": (_cmd_pickup, "plan one location and run the pickup in physics"),
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
+        "robustness": (_cmd_robustness, "success rate against one factor at a time"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
@@ -599,6 +621,15 @@ def build_parser() -> argparse.ArgumentParser:
                 help="write this run's rates as the new baseline first",
             )
             p.add_argument("--out", type=_path, default=None, help="folder for regress.json")
+        elif name == "robustness":
+            p.add_argument("--out", type=_path, default="results/robustness", help="folder")
+            p.add_argument(
+                "--per-level", type=POSITIVE_INT, default=4, help="runs per level and preset"
+            )
+            p.add_argument(
+                "--quick", action="store_true", help="two levels per factor (the extremes)"
+            )
+            p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes")
         elif name == "report":
             p.add_argument(
                 "dir", type=_path, help="a sweep, regress, compare or demo output folder"
@@ -635,6 +666,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "compare": (("--out", "folder", ()),),
     "demo": (("--out", "folder", ()),),
     "regress": (("--out", "folder", ()),),
+    "robustness": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
 
