@@ -8,7 +8,7 @@ Ranges (reference/facts.md; docs/physics.md tabulates them with their sources):
 - mass: the facts give 20-25 g at 6.4 mm and 27-35 g at 12 mm for a medium (66 mm) tomato;
   the band is interpolated linearly in thickness (22.0-27.9 g at 8 mm, around the nominal
   25 g), a uniform draw inside it, times the face area relative to 66 mm (mass grows with
-  the area of the slice): 16.6-46 g over the whole population;
+  the area of the slice): 16.1-45.2 g over the whole population;
 - flesh modulus (``tissue_modulus``) uniform in the preset's published range
   (``MODULUS_RANGES``: firm 0.4-0.6 MPa, ripe 0.1-0.2 MPa);
 - fracture toughness uniform in 130-400 N/m (Mu, Xue & Jia 2019's two figures);
