@@ -356,8 +356,8 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
     best = plan.best
     print(f"plan: rotation {np.degrees(best.rotation_rad):.1f} deg, cost {best.cost:.4f} rad")
     print(
-        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; slice "
-        f"{100 * result.slice_height_m:.1f} cm above the board, "
+        f"pickup ({args.tomato}): {result.outcome}, {100 * result.carried_fraction:.0f} % "
+        f"of the weight carried; slice {100 * result.slice_height_m:.1f} cm above the board, "
         f"{100 * result.slice_to_tip_m:.1f} cm from the tip; {result.captures} captures, "
         f"{result.slips} slips, {result.tears} tears; real-time factor "
         f"{result.real_time_factor:.2f}"
@@ -374,9 +374,7 @@ def _cmd_pickup(args: argparse.Namespace) -> None:
         )
         _write_json(args.out, doc)
     if film is not None:
-        _write_film(
-            film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result.success)
-        )
+        _write_film(film, args.video, caption(best.rotation_rad, best.cost, args.tomato, result))
 
 
 def _cmd_strip(args: argparse.Namespace) -> None:
@@ -437,7 +435,7 @@ def _rotation_progress(progress):
     """The ``on_outcome`` of compare_rotations that reports each rotation's pickup."""
 
     def report(outcome, total: int) -> None:
-        verdict = "success" if outcome.result.success else "failed"
+        verdict = outcome.result.outcome
         progress.advance(
             f"rotation {np.degrees(outcome.rotation_rad):.1f} deg: {verdict}", total=total
         )
@@ -514,7 +512,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     _write_film(
         film,
         out / "pickup.mp4",
-        caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result.success),
+        caption(plan.best.rotation_rad, plan.best.cost, args.tomato, result),
     )
     print(f"demo done in {time.perf_counter() - t0:.0f} s")
 
@@ -551,6 +549,27 @@ def _cmd_regress(args: argparse.Namespace) -> None:
     if any(r.regressed for r in rates):
         print("regression: a success rate dropped below its baseline", file=sys.stderr)
         raise SystemExit(1)
+
+
+def _cmd_robustness(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics.robustness import RobustnessConfig, run_robustness
+
+    config = RobustnessConfig(per_level=args.per_level, quick=args.quick)
+    try:
+        result = run_robustness(config, Path(args.out), workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"interrupted; finished runs are in {args.out}, rerun to resume", file=sys.stderr)
+        raise SystemExit(130) from None
+    for r in result.rates:
+        unstable = r.outcomes.get("unstable", 0)
+        print(
+            f"{r.factor:14s} {r.level:7g} {r.preset:4s}: {r.successes}/{r.n} held, 95 % Wilson "
+            f"[{r.low:.2f}, {r.high:.2f}]" + (f", {unstable} unstable" if unstable else "")
+        )
+    print(
+        f"computed {result.computed} runs in {result.wall_s:.0f} s; wrote rates.csv, "
+        f"rates.json and the figures to {result.out_dir}"
+    )
 
 
 def _cmd_report(args: argparse.Namespace) -> None:
@@ -604,6 +623,7 @@ def build_parser() -> argparse.ArgumentParser:
         "pickup": (_cmd_pickup, "plan one location and run the pickup in physics"),
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
+        "robustness": (_cmd_robustness, "success rate against one factor at a time"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
         "strip": (_cmd_strip, "a pickup as one picture: N moments, close view above side view"),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
@@ -659,6 +679,15 @@ def build_parser() -> argparse.ArgumentParser:
                 help="write this run's rates as the new baseline first",
             )
             p.add_argument("--out", type=_path, default=None, help="folder for regress.json")
+        elif name == "robustness":
+            p.add_argument("--out", type=_path, default="results/robustness", help="folder")
+            p.add_argument(
+                "--per-level", type=POSITIVE_INT, default=4, help="runs per level and preset"
+            )
+            p.add_argument(
+                "--quick", action="store_true", help="two levels per factor (the extremes)"
+            )
+            p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes")
         elif name == "report":
             p.add_argument(
                 "dir", type=_path, help="a sweep, regress, compare or demo output folder"
@@ -696,6 +725,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "demo": (("--out", "folder", ()),),
     "strip": (("--out", "file", (".png",)),),
     "regress": (("--out", "folder", ()),),
+    "robustness": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
 
