@@ -8,8 +8,8 @@ import shutil
 import pytest
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.runfolder import config_hash
 from rotclone_sim.sweep import SweepConfig, load_rows, read_cells_csv, run_sweep
-from rotclone_sim.sweep.store import config_hash
 
 SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3)  # 5 x 5 cells
 

@@ -16,8 +16,8 @@ import pytest
 from rotclone_sim.cli.main import main
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError, DemoError
+from rotclone_sim.runfolder import folder_lock
 from rotclone_sim.sweep import SweepConfig, load_rows, run_sweep
-from rotclone_sim.sweep.store import folder_lock
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3, rotations=4)  # 5 x 5 cells
@@ -63,7 +63,7 @@ def _copy(small, tmp_path) -> Path:
 def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
     out = _copy(small, tmp_path)
     with folder_lock(out):
-        with pytest.raises(ConfigError, match=f"another sweep \\(pid {os.getpid()}\\)"):
+        with pytest.raises(ConfigError, match=f"another run \\(pid {os.getpid()}\\)"):
             _run(out)
     assert _run(out).computed_cells == 0  # released
 
@@ -74,7 +74,7 @@ def test_two_sweeps_at_once(clean_big, tmp_path):
     results = sorted((p.wait(timeout=300), p.stderr.read()) for p in procs)
     (ok, _), (refused, err) = results
     assert (ok, refused) == (0, 2)
-    assert err.count("\n") == 1 and "another sweep (pid " in err and "use another --out" in err
+    assert err.count("\n") == 1 and "another run (pid " in err and "use another --out" in err
     assert (out / "cells.csv").read_bytes() == clean_big
 
 

@@ -560,6 +560,9 @@ def _cmd_robustness(args: argparse.Namespace) -> None:
     except KeyboardInterrupt:
         print(f"interrupted; finished runs are in {args.out}, rerun to resume", file=sys.stderr)
         raise SystemExit(130) from None
+    from rotclone_sim.show.plots import plot_robustness
+
+    plot_robustness(result.out_dir, config, result.rates)
     for r in result.rates:
         unstable = r.outcomes.get("unstable", 0)
         print(

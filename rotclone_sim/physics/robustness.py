@@ -31,9 +31,10 @@ import numpy as np
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.tomato import get_preset
+from rotclone_sim.models.ur5_visuals import visual_source
 from rotclone_sim.physics.population import position_offset
 from rotclone_sim.physics.regression import LOCATIONS, wilson_interval
-from rotclone_sim.sweep.store import (
+from rotclone_sim.runfolder import (
     append_tagged,
     config_hash,
     environment,
@@ -388,7 +389,11 @@ def run_robustness(
                 "folder or delete it"
             )
         rows = _load(rows_path, key)
-        session = {"started": _now(), "workers": workers, "environment": environment()}
+        session = {
+            "started": _now(),
+            "workers": workers,
+            "environment": environment(ur5_visuals=visual_source("ur5")),
+        }
         manifest = {"config": identity, "sessions": [*sessions, session]}
         manifest_path.write_text(json.dumps(manifest, indent=1))
         done = {r.key for r in rows}
@@ -420,7 +425,6 @@ def run_robustness(
         manifest_path.write_text(json.dumps(manifest, indent=1))
         table = rates(config, rows)
         write_rates(out_dir, table)
-        write_figures(out_dir, config, table)
     return RobustnessResult(out_dir, table, wall, len(todo))
 
 
@@ -499,39 +503,3 @@ def write_rates(out_dir: Path, table: list[LevelRate]) -> None:
             indent=1,
         )
     )
-
-
-def write_figures(out_dir: Path, config: RobustnessConfig, table: list[LevelRate]) -> None:
-    """One figure ``<factor>.png`` per factor: the success rate of each preset against the
-    level, with its 95 % Wilson interval; a level with unstable runs is marked by their
-    count."""
-    from rotclone_sim.show.plots import plt, save
-
-    for factor in config.factors:
-        f = FACTORS[factor]
-        fig, ax = plt.subplots(figsize=(5.2, 3.4))
-        levels = list(config.levels(factor))
-        x = np.arange(len(levels))
-        for j, preset in enumerate(config.presets):
-            group = [r for r in table if r.factor == factor and r.preset == preset]
-            xs = x + (j - (len(config.presets) - 1) / 2) * 0.12
-            rate = np.array([r.rate for r in group])
-            err = np.array([[r.rate - r.low for r in group], [r.high - r.rate for r in group]])
-            ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
-            for xi, r in zip(xs, group, strict=True):
-                if r.outcomes.get("unstable"):
-                    ax.annotate(
-                        f"{r.outcomes['unstable']} unstable",
-                        (xi, r.rate),
-                        textcoords="offset points",
-                        xytext=(4, -12),
-                        fontsize=7,
-                    )
-        ax.set_xticks(x, [f"{v:g}" for v in levels])
-        ax.set_xlabel(f.label)
-        ax.set_ylabel("success rate (held)")
-        ax.set_ylim(-0.05, 1.05)
-        ax.set_title(f"{config.per_level} runs per point, 95 % Wilson intervals", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        save(fig, Path(out_dir) / f"{factor}.png")

@@ -300,3 +300,42 @@ def plot_symmetry(rings) -> plt.Figure:
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     return fig
+
+
+def plot_robustness(out_dir: Path, config, table) -> list[Path]:
+    """One figure ``<factor>.png`` per factor of a robustness run (``RobustnessConfig``,
+    its ``LevelRate`` table): the success rate of each preset against the level, with its
+    95 % Wilson interval; a level with unstable runs is marked by their count. Returns the
+    paths written."""
+    from rotclone_sim.physics.robustness import FACTORS
+
+    written = []
+    for factor in config.factors:
+        f = FACTORS[factor]
+        fig, ax = plt.subplots(figsize=(5.2, 3.4))
+        levels = list(config.levels(factor))
+        x = np.arange(len(levels))
+        for j, preset in enumerate(config.presets):
+            group = [r for r in table if r.factor == factor and r.preset == preset]
+            xs = x + (j - (len(config.presets) - 1) / 2) * 0.12
+            rate = np.array([r.rate for r in group])
+            err = np.array([[r.rate - r.low for r in group], [r.high - r.rate for r in group]])
+            ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
+            for xi, r in zip(xs, group, strict=True):
+                if r.outcomes.get("unstable"):
+                    ax.annotate(
+                        f"{r.outcomes['unstable']} unstable",
+                        (xi, r.rate),
+                        textcoords="offset points",
+                        xytext=(4, -12),
+                        fontsize=7,
+                    )
+        ax.set_xticks(x, [f"{v:g}" for v in levels])
+        ax.set_xlabel(f.label)
+        ax.set_ylabel("success rate (held)")
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_title(f"{config.per_level} runs per point, 95 % Wilson intervals", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        written.append(save(fig, Path(out_dir) / f"{factor}.png"))
+    return written

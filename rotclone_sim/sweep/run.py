@@ -11,17 +11,16 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.runfolder import config_hash, folder_lock
 from rotclone_sim.sweep.backends import BACKENDS, sweep_planner
 from rotclone_sim.sweep.config import SweepConfig
 from rotclone_sim.sweep.records import Cell
 from rotclone_sim.sweep.store import (
     append_rows,
     cell_table,
-    config_hash,
     environment,
-    folder_lock,
     load_rows,
-    read_manifest,
+    read_sweep_manifest,
     write_cells_csv,
 )
 
@@ -68,7 +67,7 @@ def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
     """The sessions of ``out_dir``'s manifest when it holds this config; [] for a new folder
     or one of another config that stores no complete cell (taken over: its rows go).
     ConfigError for a folder storing cells of another config."""
-    previous = read_manifest(out_dir / "manifest.json")
+    previous = read_sweep_manifest(out_dir / "manifest.json")
     if previous is None:
         return []
     old = previous["config"]

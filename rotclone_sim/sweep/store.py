@@ -10,85 +10,25 @@ over rotations per cell; ``manifest.json`` the config identity and one entry per
 from __future__ import annotations
 
 import csv
-import fcntl
-import hashlib
-import json
-import os
-import platform
-import subprocess
-import sys
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from typing import TypeVar
 
-from rotclone_sim.constants import DATA_DIR, VERSION
-from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.ur5_visuals import visual_source
+from rotclone_sim.runfolder import append_tagged, read_manifest, read_tagged_lines
+from rotclone_sim.runfolder import environment as run_environment
 from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow
 
-T = TypeVar("T")
 
-CONFIG_KEY = "config"
-"""The field of a ``rows.jsonl`` line holding its ``config_hash``."""
-
-
-@contextmanager
-def folder_lock(out_dir: Path) -> Iterator[None]:
-    """Hold an exclusive, non-blocking ``flock`` on ``out_dir/lock`` (which records the
-    holder's pid) while the block runs; ConfigError when another process holds it."""
-    path = Path(out_dir) / "lock"
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            pid = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
-            raise ConfigError(
-                f"{out_dir}: another sweep (pid {pid}) is writing here; wait for it or use "
-                "another --out"
-            ) from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-        yield
-    finally:
-        os.close(fd)  # releases the lock
+def read_sweep_manifest(path: Path) -> dict | None:
+    """A sweep folder's ``manifest.json`` (``runfolder.read_manifest``): its config must
+    have an integer ``rotations``."""
+    return read_manifest(path, _sweep_config_problem)
 
 
-def config_hash(identity: dict) -> str:
-    """Short hash of a config identity (``SweepConfig.identity``), stored in every row."""
-    return hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def read_manifest(path: Path, config_problem=None) -> dict | None:
-    """``manifest.json`` (None when absent), checked for its shape: ``config`` an object,
-    ``sessions`` a list of objects, and ``config_problem(config)`` (a message, or '' when the
-    config is sound; default: the sweep's, an integer ``rotations``)."""
-    path = Path(path)
-    if not path.exists():
-        return None
-    try:
-        doc = json.loads(path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        problem = "empty" if not path.read_bytes().strip() else f"not JSON ({exc})"
-    else:
-        problem = _manifest_problem(doc, config_problem or _sweep_config_problem)
-    if problem:
-        raise ConfigError(
-            f"{path}: {problem}; delete it (the rows stay, checked by their config hash) "
-            "or use another --out"
-        )
-    return doc
-
-
-def _manifest_problem(doc: object, config_problem) -> str:
-    if not isinstance(doc, dict):
-        return "not a JSON object"
-    config, sessions = doc.get("config"), doc.get("sessions")
-    if not isinstance(config, dict):
-        return "no 'config' object"
-    if not isinstance(sessions, list) or not all(isinstance(x, dict) for x in sessions):
-        return "no 'sessions' list of objects"
-    return config_problem(config)
+def environment() -> dict:
+    """``runfolder.environment`` plus ``ur5_visuals``: what the UR5's pictures on this
+    machine wear (the real ur_description meshes of ``make meshes`` or the procedural
+    shells); collision geometry, and so every planned figure, is the same either way."""
+    return run_environment(ur5_visuals=visual_source("ur5"))
 
 
 def _sweep_config_problem(config: dict) -> str:
@@ -96,52 +36,6 @@ def _sweep_config_problem(config: dict) -> str:
     if not isinstance(rotations, int) or isinstance(rotations, bool) or rotations < 1:
         return f"config.rotations: {rotations!r} is not an integer >= 1"
     return ""
-
-
-def environment() -> dict:
-    """Versions, git sha (None outside a git checkout, e.g. a wheel install), CPU, host, and
-    ``ur5_visuals``: what the UR5's pictures on this machine wear (the real ur_description
-    meshes of ``make meshes`` or the procedural shells); collision geometry, and so every
-    planned figure, is the same either way."""
-    import mink
-    import mujoco
-    import numpy
-
-    from rotclone_sim.models.ur5_visuals import visual_source
-
-    try:
-        sha = (
-            subprocess.run(
-                ["git", "rev-parse", "HEAD"],
-                cwd=DATA_DIR,
-                text=True,
-                capture_output=True,
-                check=False,
-            ).stdout.strip()
-            or None
-        )
-    except OSError:
-        sha = None
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {
-        "python": sys.version.split()[0],
-        "mujoco": mujoco.__version__,
-        "numpy": numpy.__version__,
-        "mink": getattr(mink, "__version__", "unknown"),
-        "rotclone_sim": VERSION,
-        "git_sha": sha,
-        "cpu": cpu,
-        "cpu_count": os.cpu_count(),
-        "host": platform.node(),
-        "ur5_visuals": visual_source("ur5"),
-    }
 
 
 def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
@@ -169,63 +63,10 @@ def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
     return unique
 
 
-def read_tagged_lines(
-    path: Path, config: str, parse: Callable[[dict], T], what: str
-) -> tuple[list[T], bool]:
-    """The rows of a JSON-lines file whose lines all carry config hash ``config``
-    (``CONFIG_KEY``), each made by ``parse`` of its fields (a ValueError: not a row), and
-    whether a torn last line (a kill mid-write) was skipped. [] for a missing file; any other
-    bad line raises ConfigError naming the file, the line and ``what`` the rows are of."""
-    path = Path(path)
-    if not path.exists():
-        return [], False
-    lines = path.read_text().splitlines()
-    rows = [
-        _parse_line(path, n, line, config, n == len(lines), parse, what)
-        for n, line in enumerate(lines, 1)
-    ]
-    return [r for r in rows if r is not None], None in rows
-
-
-def _parse_line(
-    path: Path, n: int, line: str, config: str, last: bool, parse: Callable[[dict], T], what: str
-) -> T | None:
-    """The row of line ``n``, or None for a torn last line."""
-    try:
-        doc = json.loads(line)
-    except json.JSONDecodeError:
-        if last:
-            return None  # a line torn by a kill
-        problem = "not JSON"
-    else:
-        row_config = doc.pop(CONFIG_KEY, None) if isinstance(doc, dict) else None
-        if row_config != config:
-            found = f"config hash {row_config!r}" if row_config else "no config hash"
-            raise ConfigError(
-                f"{path}:{n}: a row of another config ({found}, this {what}'s is {config!r}); "
-                "use another --out folder or delete this one"
-            )
-        try:
-            return parse(doc)
-        except ValueError as exc:
-            problem = str(exc)
-    raise ConfigError(
-        f"{path}:{n}: not a {what} row ({problem}); delete this line (its run is recomputed) "
-        "or the folder"
-    )
-
-
 def append_rows(f, rows: list[SweepRow], config: str) -> None:
     """Append rows, each tagged with config hash ``config``, to an open ``rows.jsonl`` and
     flush them to disk."""
     append_tagged(f, [r.to_json() for r in rows], config)
-
-
-def append_tagged(f, docs: list[dict], config: str) -> None:
-    """Append JSON objects, one a line, each tagged with config hash ``config``
-    (``CONFIG_KEY``), to an open file and flush them to disk."""
-    f.write("".join(json.dumps({**d, CONFIG_KEY: config}) + "\n" for d in docs))
-    f.flush()
 
 
 def cell_table(rows: list[SweepRow]) -> list[Cell]:
