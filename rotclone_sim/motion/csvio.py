@@ -43,8 +43,8 @@ def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) ->
             f"{path}: file ends without a newline: the last row may be cut; re-export it"
         )
     try:
-        rows = csv.reader(io.StringIO(text, newline=""))
-        lines = [(n, row) for n, row in enumerate(rows, start=1) if row]
+        reader = csv.reader(io.StringIO(text, newline=""))
+        lines = [(n, row) for n, row in enumerate(reader, start=1) if row]
     except csv.Error as err:
         raise DemoError(f"{path}: not a CSV file ({err}); export the data as CSV text") from None
     if not lines:
