@@ -33,6 +33,16 @@ STEMS = {
 """Body -> mesh file stem; the caps of a body are ``<stem>_caps``."""
 
 
+def _required(element: ET.Element, attribute: str) -> str:
+    """The ``attribute`` of an MJCF ``element``; raises ValueError when it is missing."""
+    value = element.get(attribute)
+    if value is None:
+        raise ValueError(
+            f"{SCENES_DIR / 'ur5.xml'}: <{element.tag}> without the '{attribute}' attribute"
+        )
+    return value
+
+
 def _pose(geom: ET.Element) -> np.ndarray:
     """(4, 4) pose of an MJCF geom in its body frame (pos, quat w x y z)."""
     pos = np.array(geom.get("pos", "0 0 0").split(), float)
@@ -61,16 +71,17 @@ def ur5_meshes() -> dict[str, trimesh.Trimesh]:
     root = ET.parse(SCENES_DIR / "ur5.xml").getroot()
     out = {}
     for body in root.iter("body"):
-        stem = STEMS[body.get("name")]
+        name = _required(body, "name")
+        stem = STEMS[name]
         shells, caps = [], []
         for geom in body.findall("geom"):
             if geom.get("class") != "collision":
                 continue
             kind = geom.get("type", "capsule")
-            size = np.array(geom.get("size").split(), float)
+            size = np.array(_required(geom, "size").split(), float)
             T = _pose(geom)
             shells.append(_primitive(kind, size, INSET).apply_transform(T))
-            if _is_housing(kind, size) and body.get("name") not in ("base", "wrist_3_link"):
+            if _is_housing(kind, size) and name not in ("base", "wrist_3_link"):
                 r, h = size[0], size[1]
                 for sign in (-1.0, 1.0):
                     z = sign * (h - INSET + CAP_PROUD - 0.0015)
