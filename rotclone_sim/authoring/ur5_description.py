@@ -130,7 +130,10 @@ def visual_origins(xacro_text: str) -> dict[str, tuple[str, np.ndarray]]:
                 raise ValueError(f"{name}: visual origin {text!r} is an expression")
             values = np.array(text.split(), float)
             xyz, rpy = values[:3], values[3:]
-        out[name] = (Path(mesh.get("filename")).name, make_transform(_rpy_matrix(rpy), xyz))
+        filename = mesh.get("filename") if mesh is not None else None
+        if filename is None:
+            raise ValueError(f"{name}: visual without <geometry><mesh filename=...>")
+        out[name] = (Path(filename).name, make_transform(_rpy_matrix(rpy), xyz))
     return out
 
 
@@ -175,6 +178,8 @@ def convert(archive: Path, cache_dir: Path = UR5_MESH_CACHE) -> Path:
             body = LINK_TO_BODY[link]
             T = make_transform(R_BODY_LINK[body], np.zeros(3)) @ T_link_visual
             scene = trimesh.load(base / "meshes/ur5/visual" / filename, force="scene")
+            if not isinstance(scene, trimesh.Scene):
+                raise TypeError(f"{filename}: loaded as {type(scene).__name__}, not a Scene")
             groups: dict[tuple, list] = {}
             for node in scene.graph.nodes_geometry:
                 T_node, geom_name = scene.graph[node]
