@@ -147,14 +147,15 @@ def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
     if not path.exists():
         return []
     lines = path.read_text().splitlines()
-    rows = [_parse_row(path, n, line, config, n == len(lines)) for n, line in enumerate(lines, 1)]
-    torn = None in rows
-    rows = [r for r in rows if r is not None]
+    parsed = [_parse_row(path, n, line, config, n == len(lines)) for n, line in enumerate(lines, 1)]
+    torn = None in parsed
+    rows = [r for r in parsed if r is not None]
     per_cell: dict[tuple[int, int], set[int]] = {}
     for r in rows:
         per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
     complete = {c for c, ks in per_cell.items() if len(ks) == rotations}
-    seen, unique = set(), []
+    seen: set[tuple[int, int, int]] = set()
+    unique: list[SweepRow] = []
     for r in rows:
         key = (r.ix, r.iy, r.rotation_index)
         if (r.ix, r.iy) in complete and key not in seen:
