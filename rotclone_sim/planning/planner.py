@@ -195,7 +195,9 @@ class Planner:
         self.checker.set_slice_xy(xy)
         W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
         solutions, valid = ur5_ik(W @ self.T_tip_flange)  # (N, T, 8, 6), (N, T, 8)
-        no_ik = ~valid.any(axis=-1)  # (N, T): waypoints with no IK solution at all
+        # (N, T): waypoints with no IK solution at all; asarray narrows the stubs' scalar or
+        # array result of ndarray.any (always an array here) to an array
+        no_ik = np.asarray(~valid.any(axis=-1))
         reachable = ~no_ik.any(axis=-1)
         q, failed_at, failure = self._track(W, solutions, valid, reachable)
         failed_at[~reachable] = np.argmax(no_ik[~reachable], axis=-1)[:, None]
