@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TypedDict
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -102,6 +103,14 @@ class _Interval:
     out_hi: float | None
 
 
+class _RefinedFields(TypedDict):
+    """The fields ``RefinedPlan`` adds to a ``Plan``."""
+
+    settings: RefineSettings
+    grid_best_cost: float | None
+    evaluations: int
+
+
 class RefinedPlanner(Planner):
     """The grid planner plus a continuous search of the rotation (module docstring).
 
@@ -128,11 +137,11 @@ class RefinedPlanner(Planner):
         for iv in self._intervals(grid.candidates, grid_best):
             search.refine(iv)
         best = search.best(grid_best)
-        common = dict(
-            settings=self.settings,
-            grid_best_cost=None if grid_best is None else grid_best.cost,
-            evaluations=search.evaluations,
-        )
+        common: _RefinedFields = {
+            "settings": self.settings,
+            "grid_best_cost": None if grid_best is None else grid_best.cost,
+            "evaluations": search.evaluations,
+        }
         if best is None or best is grid_best:
             return RefinedPlan(**{**grid.__dict__, **common})
         path_t, path_q = self.dense_path(xy, best)
