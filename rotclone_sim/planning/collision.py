@@ -167,6 +167,10 @@ class CollisionChecker:
                     return Collision(int(i), collision_kind(pair), pair)
         return None
 
+    def collides(self, q: np.ndarray) -> bool:
+        """Whether one configuration q (6,) [rad] has any contact."""
+        return self._collide(q) > 0
+
     def _collide(self, q: np.ndarray) -> int:
         self.data.qpos[self._qadr] = q
         mujoco.mj_kinematics(self.model, self.data)
