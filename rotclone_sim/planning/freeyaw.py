@@ -118,7 +118,7 @@ class FreeYawPlanner(Planner):
         W = self.world_tip_poses(xy, self.yaws).swapaxes(0, 1)  # (T, Y, 4, 4)
         g = ladder_graph(self, W, self.pairs)
         solver = LadderSolver(g, self.spec.lower, self.spec.upper)
-        dense_of: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        dense_of: dict[int, tuple[np.ndarray, np.ndarray | None]] = {}
 
         def check(path: LadderPath):
             yaws = self.path_yaws(path)
@@ -126,7 +126,7 @@ class FreeYawPlanner(Planner):
             dense_of[id(path)] = (yaws, dense)
             return obstruction
 
-        path, _ = solver.solve_lazily(check, self.yaw.max_solves, self.checker._collide)
+        path, _ = solver.solve_lazily(check, self.yaw.max_solves, self.checker.collides)
         common = dict(
             yaw=self.yaw,
             grid_best_cost=None if grid.best is None else grid.best.cost,
@@ -148,6 +148,8 @@ class FreeYawPlanner(Planner):
             )
             return FreeYawPlan(**{**grid.__dict__, **common, "yaws": yaws})
         yaws, dense = dense_of[id(path)]
+        if dense is None:
+            raise RuntimeError("free yaw: the clean ladder path has no executed joint path")
         k = int(np.argmin(np.abs(self.thetas - yaws[0] % TWO_PI)))
         verdict = ladder_verdict(path, k, float(yaws[0] % TWO_PI))
         return FreeYawPlan(
@@ -155,7 +157,7 @@ class FreeYawPlanner(Planner):
                 **grid.__dict__,
                 **common,
                 "best": verdict,
-                "tip_pos": self.tip_positions(verdict.q),
+                "tip_pos": self.tip_positions(path.q),  # verdict.q is path.q
                 "path_t": self.trajectory.t,
                 "path_q": dense,
                 "yaws": yaws,

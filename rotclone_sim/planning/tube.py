@@ -224,6 +224,8 @@ class TubePlanner(RefinedPlanner):
             offsets = None if rigid is None else np.zeros((len(self.waypoints.t), 5))
             return TubePlan(**{**base.__dict__, **common, "offsets": offsets})
         verdict, offsets, dense = best
+        if verdict.q is None:
+            raise RuntimeError(f"tube: best candidate {verdict} has no joint path")
         return TubePlan(
             **{
                 **base.__dict__,
@@ -263,7 +265,7 @@ class TubePlanner(RefinedPlanner):
         W = self._world(xy, theta, offset_poses(Tw, np.broadcast_to(self.samples, shape)))
         g = ladder_graph(self, W, self.pairs, self.sample_ok)
         solver = LadderSolver(g, self.spec.lower, self.spec.upper)
-        dense_of: dict[int, np.ndarray] = {}
+        dense_of: dict[int, np.ndarray | None] = {}
 
         def check(path: LadderPath):
             obstruction, dense = executed_obstruction(
@@ -272,17 +274,16 @@ class TubePlanner(RefinedPlanner):
             dense_of[id(path)] = dense
             return obstruction
 
-        path, _ = solver.solve_lazily(check, self.tube.max_solves, self.checker._collide)
+        path, _ = solver.solve_lazily(check, self.tube.max_solves, self.checker.collides)
         graph.setdefault("nodes", g.nodes)
         graph.setdefault("edges", solver.edges)
         graph["solves"] = graph.get("solves", 0) + solver.solves
         if path is None:
             return None
-        return (
-            ladder_verdict(path, k, theta % (2 * math.pi)),
-            self.samples[path.samples],
-            dense_of[id(path)],
-        )
+        dense = dense_of[id(path)]
+        if dense is None:
+            raise RuntimeError("tube: the clean ladder path has no executed joint path")
+        return (ladder_verdict(path, k, theta % (2 * math.pi)), self.samples[path.samples], dense)
 
     def _polish(self, xy, verdict: Verdict, offsets: np.ndarray, dense: np.ndarray):
         """SLSQP over all waypoint offsets inside the tube on the verdict's branch; the
@@ -295,6 +296,8 @@ class TubePlanner(RefinedPlanner):
         if not free.any():
             return verdict, offsets, dense
         Tw = self.waypoints.T_slice_tip
+        if verdict.q is None:
+            raise RuntimeError(f"tube: candidate {verdict} to polish has no joint path")
         q0 = verdict.q[0]
         h = 1e-6
 
