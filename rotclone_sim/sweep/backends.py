@@ -5,7 +5,7 @@ from __future__ import annotations
 import itertools
 import os
 import signal
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator, Iterator
 from typing import TypeVar
 
 from rotclone_sim.errors import ConfigError
@@ -16,6 +16,9 @@ from rotclone_sim.sweep.records import SweepRow
 
 Task = list[tuple[int, int, float, float]]
 """Cells (ix, iy, x, y) planned together: the unit of work and of resuming."""
+
+Rows = Generator[list[SweepRow], None, None]
+"""Each task's rows as it finishes; ``close()`` stops the tasks still running."""
 
 WINDOW_PER_WORKER = 2
 """Tasks submitted and not yet returned, per worker: enough to keep the workers busy, few
@@ -83,7 +86,7 @@ def _windowed(
         yield rows
 
 
-def _run_process_pool(config: SweepConfig, tasks: list[Task], workers: int):
+def _run_process_pool(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
@@ -114,7 +117,7 @@ def _run_process_pool(config: SweepConfig, tasks: list[Task], workers: int):
     pool.shutdown()
 
 
-def _run_ray(config: SweepConfig, tasks: list[Task], workers: int):
+def _run_ray(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
     try:
         import ray
     except ImportError:
@@ -150,12 +153,12 @@ def _run_ray(config: SweepConfig, tasks: list[Task], workers: int):
             ray.shutdown()
 
 
-def _run_inline(config: SweepConfig, tasks: list[Task], workers: int):
+def _run_inline(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
     for task in tasks:
         yield plan_cells(config, task)
 
 
-Backend = Callable[[SweepConfig, list[Task], int], Iterator[list[SweepRow]]]
+Backend = Callable[[SweepConfig, list[Task], int], Rows]
 BACKENDS: dict[str, Backend] = {
     "process": _run_process_pool,
     "ray": _run_ray,
