@@ -9,6 +9,7 @@ from contextlib import closing
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import NotRequired, TypedDict
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.sweep.backends import BACKENDS, sweep_planner
@@ -50,6 +51,35 @@ class SweepInterrupted(Exception):
         self.out_dir, self.stored_cells, self.total_cells = out_dir, stored_cells, total_cells
 
 
+class Session(TypedDict):
+    """One run of ``run_sweep`` on a folder, as ``manifest.json`` records it.
+
+    ``finished`` is None until it ends; an interrupted one has ``interrupted`` instead.
+    ``wall_s`` and ``computed_cells`` are set when it ends either way, ``cells_per_s``
+    (None when nothing was computed) when it finishes.
+    """
+
+    started: str
+    backend: str
+    workers: int
+    environment: dict
+    finished: str | None
+    interrupted: NotRequired[str]
+    wall_s: NotRequired[float]
+    computed_cells: NotRequired[int]
+    cells_per_s: NotRequired[float | None]
+
+
+class Manifest(TypedDict):
+    """``manifest.json``: the config identity and every session on the folder;
+    ``finished`` and ``wall_s`` (all sessions) are set when the last one finishes."""
+
+    config: dict
+    sessions: list[Session]
+    finished: str | None
+    wall_s: NotRequired[float]
+
+
 def _now() -> str:
     return datetime.now(UTC).isoformat(timespec="seconds")
 
@@ -64,7 +94,7 @@ def check_workers(workers: int | None) -> int:
     return workers
 
 
-def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
+def _previous_sessions(out_dir: Path, identity: dict) -> list[Session]:
     """The sessions of ``out_dir``'s manifest when it holds this config; [] for a new folder
     or one of another config that stores no complete cell (taken over: its rows go).
     ConfigError for a folder storing cells of another config."""
@@ -130,12 +160,12 @@ def _run_locked(
     manifest_path = out_dir / "manifest.json"
     identity = config.identity()
     key = config_hash(identity)
-    manifest = {
+    manifest: Manifest = {
         "config": identity,
         "sessions": _previous_sessions(out_dir, identity),
         "finished": None,
     }
-    session = {
+    session: Session = {
         "started": _now(),
         "backend": backend,
         "workers": workers,
@@ -169,9 +199,11 @@ def _run_locked(
     except KeyboardInterrupt:
         stored = len(rows) // config.rotations
         session.update(
-            interrupted=_now(),
-            wall_s=time.perf_counter() - t0,
-            computed_cells=stored - (total - len(todo)),
+            {
+                "interrupted": _now(),
+                "wall_s": time.perf_counter() - t0,
+                "computed_cells": stored - (total - len(todo)),
+            }
         )
         manifest_path.write_text(json.dumps(manifest, indent=1))
         raise SweepInterrupted(out_dir, stored, total) from None
@@ -182,14 +214,18 @@ def _run_locked(
     cells = cell_table(rows)
     write_cells_csv(out_dir / "cells.csv", cells)
     session.update(
-        finished=_now(),
-        wall_s=wall,
-        computed_cells=len(todo),
-        cells_per_s=len(todo) / wall if wall > 0 and todo else None,
+        {
+            "finished": _now(),
+            "wall_s": wall,
+            "computed_cells": len(todo),
+            "cells_per_s": len(todo) / wall if wall > 0 and todo else None,
+        }
     )
     manifest.update(
-        finished=session["finished"],
-        wall_s=sum(x.get("wall_s") or 0.0 for x in manifest["sessions"]),
+        {
+            "finished": session["finished"],
+            "wall_s": sum(x.get("wall_s") or 0.0 for x in manifest["sessions"]),
+        }
     )
     manifest_path.write_text(json.dumps(manifest, indent=1))
     return SweepResult(out_dir, cells, wall, len(todo))
