@@ -51,7 +51,8 @@ def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
     for r in rows:
         per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
     complete = {c for c, ks in per_cell.items() if len(ks) == rotations}
-    seen, unique = set(), []
+    seen: set[tuple[int, int, int]] = set()
+    unique: list[SweepRow] = []
     for r in rows:
         key = (r.ix, r.iy, r.rotation_index)
         if (r.ix, r.iy) in complete and key not in seen:
