@@ -443,21 +443,27 @@ def _rotation_progress(progress):
     return report
 
 
-def _cmd_compare(args: argparse.Namespace) -> None:
+def _compare(args: argparse.Namespace, planner, target_xy: tuple[float, float]):
+    """Every feasible rotation's best candidate in physics, with a progress line each."""
     from rotclone_sim.physics.rotation_comparison import compare_rotations
     from rotclone_sim.progress import Progress
 
-    _grid_only(args)
     with Progress("compare", unit="run") as progress:
-        outcomes = compare_rotations(
-            _planner_from_args(args),
-            (args.x, args.y),
+        return compare_rotations(
+            planner,
+            target_xy,
             args.tomato,
             seed=args.seed,
             slice_error_m=args.slice_error,
             workers=args.workers,
             on_outcome=_rotation_progress(progress),
         )
+
+
+def _cmd_compare(args: argparse.Namespace) -> None:
+
+    _grid_only(args)
+    outcomes = _compare(args, _planner_from_args(args), (args.x, args.y))
     print(format_comparison(outcomes))
     if args.out:
         _write_comparison(Path(args.out), _comparison_doc(args, outcomes))
@@ -475,8 +481,6 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     import time
 
     from rotclone_sim.physics.pickup import pickup
-    from rotclone_sim.physics.rotation_comparison import compare_rotations
-    from rotclone_sim.progress import Progress
     from rotclone_sim.show.plots import plot_plan
 
     _grid_only(args)
@@ -490,16 +494,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     _save_figure(fig, out / "plan.png")
     if plan.best is None:
         return
-    with Progress("compare", unit="run") as progress:
-        outcomes = compare_rotations(
-            planner,
-            plan.target_xy,
-            args.tomato,
-            seed=args.seed,
-            slice_error_m=args.slice_error,
-            workers=args.workers,
-            on_outcome=_rotation_progress(progress),
-        )
+    outcomes = _compare(args, planner, plan.target_xy)
     print(format_comparison(outcomes))
     _write_comparison(out, _comparison_doc(args, outcomes))
     film = _film(args)
