@@ -500,6 +500,29 @@ def _cmd_regress(args: argparse.Namespace) -> None:
         raise SystemExit(1)
 
 
+def _cmd_strategies(args: argparse.Namespace) -> None:
+    from rotclone_sim.physics import strategies as st
+    from rotclone_sim.progress import Progress
+
+    out = Path(args.out)
+
+    def report(row: dict, done: int, total: int) -> None:
+        progress.advance(
+            f"{row['strategy']} {row['tomato']} trial {row['trial']}: {row['outcome']}",
+            n=done - progress.count,  # a resumed run starts at the trials already done
+            total=total,
+        )
+
+    with Progress("strategies", unit="trial") as progress:
+        rows = st.run_population(
+            out, args.trials, hold_s=args.hold, workers=args.workers, on_row=report
+        )
+    table = st.comparison_markdown(rows)
+    print(table, end="")
+    write_text(out / "comparison.md", table)
+    print(f"wrote {out / 'trials.jsonl'}, {out / 'comparison.md'}")
+
+
 def _cmd_report(args: argparse.Namespace) -> None:
     from rotclone_sim.show.report import build_report
 
@@ -552,6 +575,7 @@ def build_parser() -> argparse.ArgumentParser:
         "compare": (_cmd_compare, "run every feasible rotation's plan in physics"),
         "regress": (_cmd_regress, "success-rate regression set against the baseline"),
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
+        "strategies": (_cmd_strategies, "VS / TV / TA / pierce-tilt-lift against Feng et al."),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
@@ -599,6 +623,18 @@ def build_parser() -> argparse.ArgumentParser:
                 help="write this run's rates as the new baseline first",
             )
             p.add_argument("--out", type=_path, default=None, help="folder for regress.json")
+        elif name == "strategies":
+            p.add_argument("--out", type=_path, default="results/strategies", help="output folder")
+            p.add_argument(
+                "--trials", type=POSITIVE_INT, default=30, help="trials per strategy and preset"
+            )
+            p.add_argument(
+                "--hold",
+                type=DISTANCE,
+                default=5.0,
+                help="hold after the motion [s] (the study: 5 s on the fork after lift-off)",
+            )
+            p.add_argument("--workers", type=POSITIVE_INT, default=1, help="processes")
         elif name == "report":
             p.add_argument(
                 "dir", type=_path, help="a sweep, regress, compare or demo output folder"
@@ -635,6 +671,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "compare": (("--out", "folder", ()),),
     "demo": (("--out", "folder", ()),),
     "regress": (("--out", "folder", ()),),
+    "strategies": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
 

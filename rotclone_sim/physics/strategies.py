@@ -1,0 +1,358 @@
+"""Skewering strategies of the fork-skewering study behind SPANet, simulated on the slice.
+
+Feng et al. 2019 ("Robot-Assisted Feeding: Generalizing Skewering Strategies across Food
+Items on a Plate") compare three approach strategies of a fork, 30 trials per food item,
+counting a trial a success when the food is still on the fork 5 s after lift-off. Our
+reading of each, scripted as fork-tip motions in the slice frame (the tip frame: z along
+the tines toward the tips, y the face normal; the tip ends 2.5 mm above the board and
+``START_X`` = 20 mm off the slice centre, as in the shipped takes):
+
+- ``VS`` vertical skewer: tines vertical, down along themselves into the slice, lift.
+- ``TV`` tilted-vertical: tines pitched ``TILT_DEG`` from vertical about the tip's x axis
+  (across the tines; the same sense as the seed paper's tilt, the face turning up), but the
+  fork moves straight down into the slice, then lifts.
+- ``TA`` tilted-angled: tilted the same, moving along its own tines into the slice, then
+  lifts. TV and TA end in the same pose; only the entry differs.
+- ``PTL`` the seed paper's pierce-tilt-lift: the shipped demonstration itself
+  (``DEFAULT_DEMO``), vertical pierce, tilt flat about the tips, lift.
+
+Every strategy lifts straight up by ``LIFT_HEIGHT``. The population is a seeded slice
+position error (``trial_slice_error``), not the population model of
+``rotclone_sim.physics.population``.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.authoring.demo_takes import (
+    APPROACH_HEIGHT,
+    DEMO_RATE_HZ,
+    LIFT_HEIGHT,
+    PIERCE_HEIGHT,
+    R_TINES_DOWN,
+    START_HEIGHT,
+    START_X,
+)
+from rotclone_sim.constants import DEFAULT_DEMO
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.physics.regression import wilson_interval
+from rotclone_sim.transforms import make_transform, rot_y
+
+TILT_DEG = 45.0
+"""Tilt of the TV and TA forks from vertical [deg] (the study: about 45 deg)."""
+ENTRY_M = APPROACH_HEIGHT - PIERCE_HEIGHT
+"""Length of the pierce stroke [m]: the vertical take's, 22 mm (TA: along the tines)."""
+STRATEGY_XY = (0.45, 0.10)
+"""Where the strategies are planned on the UR5 table [m]."""
+POSITION_SIGMA_M = 0.003
+"""Slice position error of the population: isotropic Gaussian, this sigma per axis [m]."""
+HOLD_S = 5.0
+"""Hold after the motion [s]: the study's 5 s on the fork after lift-off (the hold starts
+0.5 s after the lift ends, so the slice has been up at least 5 s when it is judged)."""
+ON_FORK = ("held", "hanging")
+"""Outcomes that count as on the fork under the study's rule (carried >= 90 % of the
+weight; ``hanging``: off the tines' footprint, still carried)."""
+PRESETS = ("firm", "ripe")
+
+PUBLISHED: dict[str, dict[str, tuple[int, int]]] = {
+    "banana slice": {"VS": (6, 30), "TV": (3, 30), "TA": (17, 30)},
+    "kiwi slice": {"VS": (15, 30), "TV": (17, 30), "TA": (12, 30)},
+}
+"""Feng et al. 2019, successes / trials of the foods closest to a tomato slice."""
+
+
+def _min_jerk(s: np.ndarray) -> np.ndarray:
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
+
+
+def keyframe_trajectory(
+    durations: list[float], positions: list[tuple[float, float]], tilts_deg: list[float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Tip poses through keyframes, minimum-jerk between them, at ``DEMO_RATE_HZ``.
+
+    Args:
+        durations: (K-1,) segment durations [s].
+        positions: (K,) tip (x, z) in the slice frame [m] (y = 0).
+        tilts_deg: (K,) tilt from vertical about the slice frame's y axis [deg]
+            (orientation ``rot_y(tilt) @ R_TINES_DOWN``).
+
+    Returns:
+        t (T,) [s] and T_slice_tip (T, 4, 4).
+    """
+    times = np.concatenate([[0.0], np.cumsum(durations)])
+    xz = np.asarray(positions, float)
+    phi = np.radians(np.asarray(tilts_deg, float))
+    t = np.arange(round(times[-1] * DEMO_RATE_HZ) + 1) / DEMO_RATE_HZ
+    seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+    s = _min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
+    p_xz = xz[seg] + s[:, None] * (xz[seg + 1] - xz[seg])
+    angle = phi[seg] + s * (phi[seg + 1] - phi[seg])
+    p = np.stack([p_xz[:, 0], np.zeros_like(t), p_xz[:, 1]], axis=-1)
+    return t, make_transform(rot_y(angle) @ R_TINES_DOWN, p)
+
+
+def _tines_direction(tilt_deg: float) -> np.ndarray:
+    """(x, z) of the tines' direction (toward the tips) at a tilt, slice frame."""
+    d = rot_y(math.radians(tilt_deg)) @ R_TINES_DOWN[:, 2]
+    return np.array([d[0], d[2]])
+
+
+def vertical_skewer() -> tuple[np.ndarray, np.ndarray]:
+    """VS: tines vertical; hold, approach, pierce (along the tines), hold, lift, hold."""
+    end = (START_X, PIERCE_HEIGHT)
+    return keyframe_trajectory(
+        [0.5, 1.2, 1.0, 0.5, 1.5, 0.5],
+        [(START_X, START_HEIGHT), (START_X, START_HEIGHT), (START_X, APPROACH_HEIGHT), end,
+         end, (START_X, PIERCE_HEIGHT + LIFT_HEIGHT), (START_X, PIERCE_HEIGHT + LIFT_HEIGHT)],
+        [0.0] * 7,
+    )  # fmt: skip
+
+
+def tilted(entry: str, tilt_deg: float = TILT_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """TV (``entry='vertical'``) or TA (``entry='axial'``): tilted ``tilt_deg`` from the
+    start, approach to ``ENTRY_M`` before the end pose (straight above it, or back along
+    the tines), pierce, hold, lift straight up, hold."""
+    end = np.array([START_X, PIERCE_HEIGHT])
+    if entry == "vertical":
+        start_pierce = end + np.array([0.0, ENTRY_M])
+    elif entry == "axial":
+        start_pierce = end - ENTRY_M * _tines_direction(tilt_deg)
+    else:
+        raise ConfigError(f"entry: {entry!r}; use 'vertical' or 'axial'")
+    top = (float(start_pierce[0]), START_HEIGHT)
+    up = (START_X, PIERCE_HEIGHT + LIFT_HEIGHT)
+    return keyframe_trajectory(
+        [0.5, 1.2, 1.0, 0.5, 1.5, 0.5],
+        [top, top, tuple(start_pierce), tuple(end), tuple(end), up, up],
+        [tilt_deg] * 7,
+    )
+
+
+def _shipped_demo() -> tuple[np.ndarray, np.ndarray]:
+    from rotclone_sim.motion.trajectory import TaskTrajectory
+
+    trajectory = TaskTrajectory.from_file(DEFAULT_DEMO)
+    return trajectory.t, trajectory.T_slice_tip
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """A named approach: a description and its tip trajectory (t, T_slice_tip)."""
+
+    name: str
+    description: str
+    trajectory: Callable[[], tuple[np.ndarray, np.ndarray]]
+
+
+STRATEGIES: dict[str, Strategy] = {
+    s.name: s
+    for s in (
+        Strategy("VS", "vertical skewer: tines vertical, pierce along them, lift", vertical_skewer),
+        Strategy(
+            "TV",
+            f"tilted-vertical: tines {TILT_DEG:g} deg from vertical, moved straight down, lift",
+            functools.partial(tilted, "vertical"),
+        ),
+        Strategy(
+            "TA",
+            f"tilted-angled: tines {TILT_DEG:g} deg from vertical, moved along them, lift",
+            functools.partial(tilted, "axial"),
+        ),
+        Strategy(
+            "PTL",
+            "the seed paper's pierce-tilt-lift (the shipped demonstration)",
+            _shipped_demo,
+        ),
+    )
+}
+"""The strategies, in table order."""
+
+
+def get_strategy(name: str) -> Strategy:
+    try:
+        return STRATEGIES[name]
+    except KeyError:
+        raise ConfigError(f"strategy: unknown {name!r}; use one of {list(STRATEGIES)}") from None
+
+
+@functools.cache
+def strategy_plan(name: str, xy: tuple[float, float] = STRATEGY_XY):
+    """The UR5 plan of a strategy at ``xy`` (16 rotations), built once per process."""
+    from rotclone_sim.motion.trajectory import TaskTrajectory
+    from rotclone_sim.planning import Planner, PlannerConfig
+
+    t, T = get_strategy(name).trajectory()
+    plan = Planner(TaskTrajectory(t, T), PlannerConfig(rotations=16)).plan(xy)
+    if plan.best is None:
+        raise ConfigError(f"strategy {name}: no feasible rotation at {xy}; move STRATEGY_XY")
+    return plan
+
+
+def trial_slice_error(trial: int, sigma_m: float = POSITION_SIGMA_M) -> float:
+    """Distance [m] of the slice from the target in trial ``trial``: Rayleigh(sigma), so
+    that with ``pickup``'s uniform direction (seed ``trial``) the error is an isotropic
+    Gaussian of ``sigma_m`` per axis. The same trial, the same slice, for every strategy."""
+    return float(np.random.default_rng([trial, 1]).rayleigh(sigma_m))
+
+
+def run_trial(args: tuple[str, str, int, float]) -> dict:
+    """One trial (a worker task): ``(strategy, tomato, trial, hold_s)`` -> a JSON row."""
+    from rotclone_sim.physics.pickup import pickup
+
+    name, tomato, trial, hold_s = args
+    plan = strategy_plan(name)
+    error = trial_slice_error(trial)
+    r = pickup(plan, tomato=tomato, seed=trial, slice_error_m=error, hold_s=hold_s)
+    return {
+        "strategy": name,
+        "tomato": tomato,
+        "trial": trial,
+        "hold_s": hold_s,
+        "slice_error_m": error,
+        "slice_xy": list(r.slice_xy),
+        "rotation_rad": plan.best.rotation_rad,
+        "outcome": r.outcome,
+        "on_fork": r.outcome in ON_FORK,
+        "carried_fraction": r.carried_fraction,
+        "max_embedded_m": r.max_embedded_m,
+        "tears": r.tears,
+        "slips": r.slips,
+        "wall_s": r.wall_s,
+    }
+
+
+def _key(row: dict) -> tuple[str, str, int]:
+    return (row["strategy"], row["tomato"], int(row["trial"]))
+
+
+def load_rows(path: Path, hold_s: float) -> dict[tuple[str, str, int], dict]:
+    """Finished trials of a results file (one JSON line each) made with ``hold_s``; a cut
+    last line is ignored, a row of another hold refused."""
+    rows: dict[tuple[str, str, int], dict] = {}
+    if not path.exists():
+        return rows
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by an interrupted run: that trial runs again
+        if row.get("hold_s") != hold_s:
+            raise ConfigError(
+                f"{path}:{n}: field hold_s: {row.get('hold_s')!r}, this run holds {hold_s}; "
+                "use another --out folder"
+            )
+        rows[_key(row)] = row
+    return rows
+
+
+def run_population(
+    out: Path,
+    trials: int,
+    hold_s: float = HOLD_S,
+    strategies: tuple[str, ...] = tuple(STRATEGIES),
+    presets: tuple[str, ...] = PRESETS,
+    workers: int = 1,
+    on_row: Callable[[dict, int, int], None] | None = None,
+) -> list[dict]:
+    """Run every (strategy, preset, trial) not yet in ``out/trials.jsonl``, appending one
+    line per finished trial; returns every row of the set, in task order (trial by trial,
+    each over the strategies and presets).
+
+    ``on_row(row, done, total)`` is called as each new trial finishes.
+    """
+    from rotclone_sim.physics.pool import ordered_map
+
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise ConfigError(f"trials: {trials!r}; give an integer >= 1")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "trials.jsonl"
+    done = load_rows(path, hold_s)
+    # trial-major: an interrupted set has about as many trials of every strategy
+    tasks = [(s, p, i, hold_s) for i in range(trials) for s in strategies for p in presets]
+    todo = [t for t in tasks if t[:3] not in done]
+    with path.open("a") as f:
+        for row in ordered_map(run_trial, todo, workers):
+            f.write(json.dumps(row) + "\n")
+            f.flush()
+            done[_key(row)] = row
+            if on_row is not None:
+                on_row(row, sum(t[:3] in done for t in tasks), len(tasks))
+    return [done[t[:3]] for t in tasks]
+
+
+@dataclass(frozen=True)
+class RateCell:
+    """Successes over trials with the 95 % Wilson interval."""
+
+    successes: int
+    n: int
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return wilson_interval(self.successes, self.n)
+
+    @property
+    def rate(self) -> float:
+        return self.successes / self.n if self.n else float("nan")
+
+    def text(self) -> str:
+        lo, hi = self.interval
+        return f"{self.successes}/{self.n} = {self.rate:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def rate_table(rows: list[dict]) -> dict[str, dict[str, RateCell]]:
+    """Column (each preset, on the fork by the study's rule, and ``<preset> held``) ->
+    strategy -> rate, over ``rows``."""
+    names = [s for s in STRATEGIES if any(r["strategy"] == s for r in rows)]
+    presets = [p for p in PRESETS if any(r["tomato"] == p for r in rows)]
+    table: dict[str, dict[str, RateCell]] = {}
+    for preset in presets:
+        for column, ok in ((preset, lambda r: r["on_fork"]), (f"{preset} held", None)):
+            table[column] = {}
+            for name in names:
+                group = [r for r in rows if r["strategy"] == name and r["tomato"] == preset]
+                k = sum(bool(ok(r)) if ok else r["outcome"] == "held" for r in group)
+                table[column][name] = RateCell(k, len(group))
+    return table
+
+
+def ranking(rates: dict[str, float]) -> str:
+    """``'TA > VS > TV'``: highest rate first, ``=`` for ties."""
+    order = sorted(rates, key=lambda s: -rates[s])
+    text = order[0]
+    for a, b in zip(order, order[1:], strict=False):
+        text += (" = " if math.isclose(rates[a], rates[b]) else " > ") + b
+    return text
+
+
+def comparison_markdown(rows: list[dict]) -> str:
+    """The table: simulated rates (on the fork; held) beside the published ones of the
+    closest foods, and each column's ranking of VS, TV, TA."""
+    table = rate_table(rows)
+    columns = list(table)
+    published = {
+        food: {s: RateCell(*counts[s]) for s in ("VS", "TV", "TA")}
+        for food, counts in PUBLISHED.items()
+    }
+    head = ["strategy", *[f"sim {c}" for c in columns], *[f"published {f}" for f in published]]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name in STRATEGIES:
+        if not any(name in table[c] for c in columns):
+            continue
+        cells = [table[c][name].text() if name in table[c] else "-" for c in columns]
+        cells += [published[f][name].text() if name in published[f] else "-" for f in published]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    ranks = [
+        ranking({s: table[c][s].rate for s in ("VS", "TV", "TA") if s in table[c]}) for c in columns
+    ]
+    ranks += [ranking({s: v.rate for s, v in published[f].items()}) for f in published]
+    lines.append("| ranking (VS, TV, TA) | " + " | ".join(ranks) + " |")
+    return "\n".join(lines) + "\n"
