@@ -1,44 +1,102 @@
-"""Physics speed: real-time factor of the pickup scene and time per regression run.
+"""Physics speed: real-time factor of the pickup scene, and what each layer costs.
 
-Real-time factor = simulated time / wall time of the physics loop (skewer update included,
-no rendering). The straightforward reference in the same run: the same scene stepped with
-no skewer bookkeeping (plain mj_step with the arm holding still), which bounds what the
-skewer costs.
+Real-time factor (RTF) = simulated time / wall time of the physics loop (no rendering).
+Three variants of the same pickup (the shipped demo planned at (0.45, 0.10), timestep
+2 ms), measured in the same run because the machine is shared:
 
-Run: .venv/bin/python benchmarks/bench_physics.py   (or `make bench`)
+1. ``mj_step`` alone: the arm's actuators driven along the plan's joint path (the same
+   controls the pickup computes), no skewer: the slice is not pierced;
+2. ``mj_step`` + ``Skewer.step_update``: the same, with the skewer's embedded lengths,
+   releases and captures every step;
+3. the full pickup loop (``run_pickup``): also the outcome bookkeeping (carried force,
+   board lift-off, bend, contact forces).
+
+Each variant runs ``--repeat`` times (default 2); the best wall time counts. Then the time
+per regression run (plan + physics) on one process.
+
+Run: .venv/bin/python benchmarks/bench_physics.py [--repeat N] [--no-regress]   (or `make bench`)
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 
+import numpy as np
+
+from rotclone_sim.models.tomato import resolve_preset
 from rotclone_sim.physics import regression as regress
-from rotclone_sim.physics.pickup import build_pickup_model, pickup
+from rotclone_sim.physics.pickup import build_pickup_model, run_pickup
+from rotclone_sim.physics.servo import feedforward_ctrl
+from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.sweep import SweepConfig, sweep_planner
+
+SETTLE_S = 0.3
+HOLD_S = 1.0
+
+
+def _controls(model, q_ref: np.ndarray, t_ref: np.ndarray, n_steps: int) -> np.ndarray:
+    """(n_steps, 6) the pickup's actuator commands (settle, track, hold), precomputed."""
+    dt = model.opt.timestep
+    qdot = np.gradient(q_ref, t_ref, axis=0)
+    tau = np.arange(n_steps) * dt - SETTLE_S
+    q = np.stack([np.interp(tau, t_ref, q_ref[:, j]) for j in range(6)], axis=1)
+    v = np.stack([np.interp(tau, t_ref, qdot[:, j]) for j in range(6)], axis=1)
+    v[(tau < 0) | (tau > t_ref[-1])] = 0.0
+    return feedforward_ctrl(model, q, v, np.arange(6))
+
+
+def _stepped(model, q_ref, t_ref, tomato: str, skewer: bool) -> tuple[float, float]:
+    """(simulated s, wall s) of variant 1 (``skewer=False``) or 2."""
+    import mujoco
+
+    data = mujoco.MjData(model)
+    data.qpos[:6] = q_ref[0]
+    data.ctrl[:6] = q_ref[0]
+    mujoco.mj_forward(model, data)
+    n_steps = int(round((SETTLE_S + t_ref[-1] + HOLD_S) / model.opt.timestep))
+    ctrl = _controls(model, q_ref, t_ref, n_steps)
+    sk = Skewer(model, data, resolve_preset(tomato)) if skewer else None
+    t0 = time.perf_counter()
+    for k in range(n_steps):
+        data.ctrl[:6] = ctrl[k]
+        mujoco.mj_step(model, data)
+        if sk is not None:
+            sk.step_update(model, data)
+    return data.time, time.perf_counter() - t0
+
+
+def measure(plan, tomato: str, repeat: int) -> dict[str, float]:
+    """Best RTF of each variant over ``repeat`` runs, interleaved."""
+    t_ref = plan.path_t - plan.path_t[0]
+    best = {"mj_step": 0.0, "mj_step + skewer": 0.0, "full pickup loop": 0.0}
+    for _ in range(repeat):
+        for skewer, name in ((False, "mj_step"), (True, "mj_step + skewer")):
+            model = build_pickup_model("ur5", plan.target_xy, tomato)
+            sim, wall = _stepped(model, plan.path_q, t_ref, tomato, skewer)
+            best[name] = max(best[name], sim / wall)
+        r = run_pickup(plan.path_q, plan.path_t, "ur5", plan.target_xy, tomato, HOLD_S)
+        best["full pickup loop"] = max(best["full pickup loop"], r.real_time_factor)
+    return best
 
 
 def main() -> None:
-    import mujoco  # after rotclone_sim, whose import picks the GL backend mujoco binds
-
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--no-regress", action="store_true", help="skip the regression timing")
+    args = parser.parse_args()
     planner = sweep_planner(SweepConfig(rotations=16))
     plan = planner.plan((0.45, 0.10))
     for tomato in ("firm", "ripe"):
-        result = pickup(plan, tomato=tomato)
-        print(
-            f"pickup ({tomato}): {result.sim_time_s:.2f} s simulated in {result.wall_s:.2f} s"
-            f" -> real-time factor {result.real_time_factor:.2f}"
-        )
-    model = build_pickup_model("ur5", plan.target_xy, "firm")
-    data = mujoco.MjData(model)
-    data.qpos[:6] = plan.path_q[0]
-    data.ctrl[:6] = plan.path_q[0]
-    t0 = time.perf_counter()
-    while data.time < 2.0:
-        mujoco.mj_step(model, data)
-    print(
-        f"bare mj_step of the same scene: real-time factor "
-        f"{data.time / (time.perf_counter() - t0):.2f}"
-    )
+        rtf = measure(plan, tomato, args.repeat)
+        base = rtf["mj_step"]
+        for name, value in rtf.items():
+            print(
+                f"{tomato:4s} {name:17s}: real-time factor {value:5.2f}  "
+                f"({value / base:.2f} x mj_step alone's)"
+            )
+    if args.no_regress:
+        return
     t0 = time.perf_counter()
     rows = regress.run_set(regress.subset_indices(4), workers=1)
     per_run = (time.perf_counter() - t0) / len(rows)

@@ -17,6 +17,7 @@ the footprint), ``dropped`` (it left the board but the fork does not carry it), 
 
 from __future__ import annotations
 
+import bisect
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -259,6 +260,9 @@ def run_pickup(
     sensor = model.sensor(FORK_SENSOR)
     sensor_rows = slice(sensor.adr[0], sensor.adr[0] + 3)
     qdot_ref = np.gradient(q_ref, t_ref, axis=0)
+    times = t_ref.tolist()  # bisect on a list: np.searchsorted's index, a tenth of its time
+    gain = feedforward_ctrl(model, np.zeros(6), np.ones(6), act)  # kv / kp of each actuator
+    vertex_z = probe.vertices(data)[:, 2]  # a view: follows the data every step
     t_track = settle_s
     t_end = settle_s + t_ref[-1] + hold_s
     dt = model.opt.timestep
@@ -272,7 +276,7 @@ def run_pickup(
     for step in range(n_steps):
         tau = data.time - t_track
         if 0.0 <= tau <= t_ref[-1]:
-            k = min(int(np.searchsorted(t_ref, tau, side="right")), len(t_ref) - 1)
+            k = min(bisect.bisect_right(times, tau), len(t_ref) - 1)
             w = (tau - t_ref[k - 1]) / (t_ref[k] - t_ref[k - 1])
             q_now = (1 - w) * q_ref[k - 1] + w * q_ref[k]
             v_now = (1 - w) * qdot_ref[k - 1] + w * qdot_ref[k]
@@ -280,7 +284,7 @@ def run_pickup(
         else:
             q_now = q_ref[0] if tau < 0 else q_ref[-1]
             v_now = np.zeros(6)
-        data.ctrl[act] = feedforward_ctrl(model, q_now, v_now, act)
+        data.ctrl[act] = q_now + gain * v_now  # feedforward_ctrl, gains taken once
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
         max_embedded = max(max_embedded, float(skewer.embedded.sum()))
@@ -291,7 +295,7 @@ def run_pickup(
             lift = data.sensordata[sensor_rows][2] + skewer.node_forces(data)[:, 2].sum()
             carried_sum += lift / preset.weight
             carried_n += 1
-        if left_board is None and probe.vertices(data)[:, 2].min() > BOARD_TOP_Z + LEFT_BOARD_M:
+        if left_board is None and vertex_z.min() > BOARD_TOP_Z + LEFT_BOARD_M:
             left_board = float(data.time)
         if step % BEND_EVERY == 0:
             peak_bend = max(peak_bend, probe.bend(data))

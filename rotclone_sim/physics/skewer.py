@@ -104,6 +104,14 @@ class SkewerEvent:
     force: float
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of (n, 3) arrays: ``np.cross``'s arithmetic without its
+    axis handling (a tenth of its time on a few rows)."""
+    a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
+    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def _prefix(fork_body: str) -> str:
     """Namespace prefix of an attached fork body name (``fork/fork`` -> ``fork/``)."""
     return fork_body.rsplit("/", 1)[0] + "/" if "/" in fork_body else ""
@@ -245,6 +253,12 @@ class Skewer:
             )
         self._eq_row = np.full(model.neq, -1)
         self._eq_row[self._eqs] = np.arange(len(self._eqs))
+        self._far_reach = float(
+            np.hypot(preset.diameter / 2, preset.thickness / 2)
+            + np.hypot(0.5 * TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS))
+        )
+        self._box_half = np.array([self._reach[0], self._reach[1], preset.thickness / 4])
+        self._sign_rest = np.sign(self._rest[:, 2])
         self.reset(model, data)
 
     @staticmethod
@@ -330,10 +344,7 @@ class Skewer:
         """Whether every tine point lies farther from the slice than it can reach: the
         middle of the tines is beyond the slice's circumradius plus half a tine (and the
         widest tine offset) from the nodes' centroid."""
-        reach = np.hypot(self.preset.diameter / 2, self.preset.thickness / 2) + np.hypot(
-            0.5 * TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS)
-        )
-        return bool(np.linalg.norm(tine_middle - nodes.mean(axis=0)) > reach)
+        return bool(np.linalg.norm(tine_middle - nodes.mean(axis=0)) > self._far_reach)
 
     def _embedded_lengths(
         self,
@@ -358,27 +369,29 @@ class Skewer:
         lengths = embedded_lengths(
             (roots - origin) @ R_slice, (tips - origin) @ R_slice, radius, half
         )
-        box_half = np.array([self._reach[0], self._reach[1], half / 2])
-        for i in np.unique(self._tine[self._held]):
-            mine = np.flatnonzero(self._held & (self._tine == i))
-            normal = np.repeat(R_slice[:, 2][None], len(mine), axis=0)
-            partner = self._partner[mine]
-            both = self._held[partner] & (self._tine[partner] == i)
-            column = nodes[mine] - nodes[partner]
-            column *= np.sign(self._rest[mine, 2])[:, None]  # bottom to top
-            normal[both] = column[both] / np.linalg.norm(column[both], axis=1)[:, None]
-            x = R_slice[:, 0] - (normal @ R_slice[:, 0])[:, None] * normal
-            x /= np.linalg.norm(x, axis=1)[:, None]
-            axes = np.stack([x, np.cross(normal, x), normal], axis=-1)  # (n, 3, 3) columns
-            inward = -np.sign(self._rest[mine, 2])[:, None] * normal * half / 2
-            lo, hi = segment_box_intervals(
-                np.repeat(roots[i][None], len(mine), axis=0),
-                np.repeat(tips[i][None], len(mine), axis=0),
-                nodes[mine] + inward,
-                axes,
-                box_half,
-            )
-            lengths[i] = union_length(lo, hi) * TINE_LENGTH
+        held = np.flatnonzero(self._held)
+        if not held.size:
+            return lengths
+        # every held node at once (the boxes of all tines in one pass), then per tine the
+        # union of its nodes' intervals
+        tine = self._tine[held]
+        sign = self._sign_rest[held]
+        normal = np.repeat(R_slice[:, 2][None], len(held), axis=0)
+        partner = self._partner[held]
+        both = self._held[partner] & (self._tine[partner] == tine)
+        column = nodes[held] - nodes[partner]
+        column *= sign[:, None]  # bottom to top
+        normal[both] = column[both] / np.linalg.norm(column[both], axis=1)[:, None]
+        x = R_slice[:, 0] - (normal @ R_slice[:, 0])[:, None] * normal
+        x /= np.linalg.norm(x, axis=1)[:, None]
+        axes = np.stack([x, _cross(normal, x), normal], axis=-1)  # (n, 3, 3) columns
+        inward = -sign[:, None] * normal * half / 2
+        lo, hi = segment_box_intervals(
+            roots[tine], tips[tine], nodes[held] + inward, axes, self._box_half
+        )
+        for i in np.unique(tine):
+            mine = tine == i
+            lengths[i] = union_length(lo[mine], hi[mine]) * TINE_LENGTH
         return lengths
 
     def _release(

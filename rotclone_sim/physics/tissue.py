@@ -55,8 +55,9 @@ def friction_per_length(modulus: float, friction: float) -> float:
     return friction * TINE_PERIMETER * GRIP_STRAIN * modulus
 
 
-def _linear_interval(x0: np.ndarray, dx: np.ndarray, bound: float):
-    """Parameter interval (lo, hi) of s in [0, 1] where |x0 + s dx| <= bound, each (n,)."""
+def _linear_interval(x0: np.ndarray, dx: np.ndarray, bound):
+    """Parameter interval (lo, hi) of s where |x0 + s dx| <= bound, elementwise (``bound``
+    broadcasts against ``x0``)."""
     moving = np.abs(dx) > 1e-15
     safe = np.where(moving, dx, 1.0)
     s1, s2 = (-bound - x0) / safe, (bound - x0) / safe
@@ -141,13 +142,10 @@ def segment_box_intervals(
     Returns:
         lo, hi: (n,) parameters; the segment is inside where lo < s < hi (empty: lo >= hi).
     """
-    lo, hi = np.zeros(len(roots)), np.ones(len(roots))
     start = np.einsum("nij,ni->nj", R, roots - centres)
     d = np.einsum("nij,ni->nj", R, tips - roots)
-    for k in range(3):
-        a, b = _linear_interval(start[:, k], d[:, k], half[k])
-        lo, hi = np.maximum(lo, a), np.minimum(hi, b)
-    return lo, hi
+    a, b = _linear_interval(start, d, np.asarray(half, float))  # the three axes at once
+    return np.maximum(a.max(axis=1), 0.0), np.minimum(b.min(axis=1), 1.0)
 
 
 def union_length(lo: np.ndarray, hi: np.ndarray) -> float:
