@@ -81,3 +81,15 @@ def test_boxes_and_their_union():
     np.testing.assert_allclose(hi, [0.5, 0.65])
     assert tissue.union_length(lo, hi) == pytest.approx(0.35)  # [-0.02, 0.015] of 0.1 m
     assert tissue.union_length(np.array([0.5]), np.array([0.4])) == 0.0
+
+
+def test_rigid_fit_of_a_fixed_rest_is_fit_rigid():
+    rng = np.random.default_rng(3)
+    rest = rng.normal(size=(72, 3)) * 0.02
+    fit = tissue.RigidFit(rest)
+    for _ in range(5):
+        now = rest @ tissue.fit_rigid(rest, rng.normal(size=(72, 3)))[0].T + rng.normal(size=3)
+        now += rng.normal(size=now.shape) * 1e-4
+        R1, t1 = fit(now)
+        R2, t2 = tissue.fit_rigid(rest, now)
+        assert np.array_equal(R1, R2) and np.array_equal(t1, t2)

@@ -43,8 +43,8 @@ from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import T_MOUNT_TIP
 from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, node_grid_shape
 from rotclone_sim.physics.tissue import (
+    RigidFit,
     embedded_lengths,
-    fit_rigid,
     friction_per_length,
     segment_box_intervals,
     union_length,
@@ -232,6 +232,7 @@ class Skewer:
         R_wrapper = data.xmat[wrapper].reshape(3, 3)
         rest = (data.xpos[self._nodes] - data.xpos[wrapper]) @ R_wrapper
         self._rest = rest - rest.mean(axis=0)
+        self._fit = RigidFit(self._rest)
         cell = (rest.max(axis=0) - rest.min(axis=0)) / np.array(SLICE_CELLS)
         # A node's material: half a cell around it across the slice, the whole thickness
         # through it (the slice is one cell thick), so a tine engages both faces together.
@@ -327,7 +328,7 @@ class Skewer:
             self.embedded[:] = 0.0  # no tine can reach the slice: nothing to measure
             model.dof_frictionloss[self._carrier_dof] = 0.0
             return []
-        R_slice, origin = fit_rigid(self._rest, nodes)
+        R_slice, origin = self._fit(nodes)
         tips = tip + self._tips_tip @ R_tip.T
         self.embedded = self._embedded_lengths(
             tips, tips - TINE_LENGTH * axis, nodes, R_slice, origin
@@ -444,8 +445,20 @@ class Skewer:
         free = np.flatnonzero(~self._held)
         if not inside.any() or not free.size:
             return []
+        points = points[inside]
+        # only free nodes near the box of the points can hold one (a margin over the
+        # exact test below, so no node it would accept is dropped)
+        reach = self._reach + 1e-6
+        near = np.all(
+            (nodes[free] >= points.min(axis=0) - reach)
+            & (nodes[free] <= points.max(axis=0) + reach),
+            axis=1,
+        )
+        free = free[near]
+        if not free.size:
+            return []
         tines = self._sample_tine[inside]
-        in_cell = self._in_cell(points[inside], nodes[free]) & ~self._torn[tines][:, free]
+        in_cell = self._in_cell(points, nodes[free]) & ~self._torn[tines][:, free]
         hit = np.flatnonzero(in_cell.any(axis=0))
         if not hit.size:
             return []
