@@ -11,8 +11,10 @@ Three variants of the same pickup (the shipped demo planned at (0.45, 0.10), tim
 3. the full pickup loop (``run_pickup``): also the outcome bookkeeping (carried force,
    board lift-off, bend, contact forces).
 
-Each variant runs ``--repeat`` times (default 2); the best wall time counts. Then the time
-per regression run (plan + physics) on one process.
+Each variant runs ``--repeat`` times (default 2), interleaved; the best counts. Two
+figures each: by wall time, and by this process's CPU time (``time.process_time``), which
+a machine shared with other jobs does not inflate. Then the time per regression run (plan +
+physics) on one process.
 
 Run: .venv/bin/python benchmarks/bench_physics.py [--repeat N] [--no-regress]   (or `make bench`)
 """
@@ -33,6 +35,7 @@ from rotclone_sim.sweep import SweepConfig, sweep_planner
 
 SETTLE_S = 0.3
 HOLD_S = 1.0
+VARIANTS = ("mj_step", "mj_step + skewer", "full pickup loop")
 
 
 def _controls(model, q_ref: np.ndarray, t_ref: np.ndarray, n_steps: int) -> np.ndarray:
@@ -46,8 +49,8 @@ def _controls(model, q_ref: np.ndarray, t_ref: np.ndarray, n_steps: int) -> np.n
     return feedforward_ctrl(model, q, v, np.arange(6))
 
 
-def _stepped(model, q_ref, t_ref, tomato: str, skewer: bool) -> tuple[float, float]:
-    """(simulated s, wall s) of variant 1 (``skewer=False``) or 2."""
+def _stepped(model, q_ref, t_ref, tomato: str, skewer: bool) -> tuple[float, float, float]:
+    """(simulated s, wall s, CPU s) of variant 1 (``skewer=False``) or 2."""
     import mujoco
 
     data = mujoco.MjData(model)
@@ -57,26 +60,33 @@ def _stepped(model, q_ref, t_ref, tomato: str, skewer: bool) -> tuple[float, flo
     n_steps = int(round((SETTLE_S + t_ref[-1] + HOLD_S) / model.opt.timestep))
     ctrl = _controls(model, q_ref, t_ref, n_steps)
     sk = Skewer(model, data, resolve_preset(tomato)) if skewer else None
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for k in range(n_steps):
         data.ctrl[:6] = ctrl[k]
         mujoco.mj_step(model, data)
         if sk is not None:
             sk.step_update(model, data)
-    return data.time, time.perf_counter() - t0
+    return data.time, time.perf_counter() - t0, time.process_time() - c0
 
 
-def measure(plan, tomato: str, repeat: int) -> dict[str, float]:
-    """Best RTF of each variant over ``repeat`` runs, interleaved."""
+def measure(plan, tomato: str, repeat: int) -> dict[str, tuple[float, float]]:
+    """Best (wall, CPU) RTF of each variant over ``repeat`` interleaved runs."""
     t_ref = plan.path_t - plan.path_t[0]
-    best = {"mj_step": 0.0, "mj_step + skewer": 0.0, "full pickup loop": 0.0}
+    best = dict.fromkeys(VARIANTS, (0.0, 0.0))
     for _ in range(repeat):
-        for skewer, name in ((False, "mj_step"), (True, "mj_step + skewer")):
+        for skewer, name in ((False, VARIANTS[0]), (True, VARIANTS[1])):
             model = build_pickup_model("ur5", plan.target_xy, tomato)
-            sim, wall = _stepped(model, plan.path_q, t_ref, tomato, skewer)
-            best[name] = max(best[name], sim / wall)
-        r = run_pickup(plan.path_q, plan.path_t, "ur5", plan.target_xy, tomato, HOLD_S)
-        best["full pickup loop"] = max(best["full pickup loop"], r.real_time_factor)
+            sim, wall, cpu = _stepped(model, plan.path_q, t_ref, tomato, skewer)
+            best[name] = (max(best[name][0], sim / wall), max(best[name][1], sim / cpu))
+        model = build_pickup_model("ur5", plan.target_xy, tomato)
+        c0 = time.process_time()
+        r = run_pickup(plan.path_q, plan.path_t, "ur5", plan.target_xy, tomato, HOLD_S, model=model)
+        cpu = time.process_time() - c0
+        name = VARIANTS[2]
+        best[name] = (
+            max(best[name][0], r.real_time_factor),
+            max(best[name][1], r.sim_time_s / cpu),
+        )
     return best
 
 
@@ -89,11 +99,13 @@ def main() -> None:
     plan = planner.plan((0.45, 0.10))
     for tomato in ("firm", "ripe"):
         rtf = measure(plan, tomato, args.repeat)
-        base = rtf["mj_step"]
-        for name, value in rtf.items():
+        wall0, cpu0 = rtf[VARIANTS[0]]
+        for name, (wall, cpu) in rtf.items():
             print(
-                f"{tomato:4s} {name:17s}: real-time factor {value:5.2f}  "
-                f"({value / base:.2f} x mj_step alone's)"
+                f"{tomato:4s} {name:17s}: real-time factor {wall:5.2f} by wall time "
+                f"({wall / wall0:.2f} x mj_step alone), {cpu:5.2f} by CPU time "
+                f"({cpu / cpu0:.2f} x)",
+                flush=True,
             )
     if args.no_regress:
         return

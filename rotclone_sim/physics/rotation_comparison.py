@@ -5,11 +5,15 @@ The point of the benchmark: rotations change the cost, not the outcome of the pi
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import json
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
 from rotclone_sim.physics.pool import ordered_map
+from rotclone_sim.physics.regression import wilson_interval
 
 
 @dataclass(frozen=True)
@@ -36,6 +40,7 @@ def compare_rotations(
     slice_error_m: float = 0.0,
     workers: int = 2,
     on_outcome: Callable[[RotationOutcome, int], None] | None = None,
+    rotation_indices: Sequence[int] | None = None,
 ) -> list[RotationOutcome]:
     """Plan at ``target_xy``; run each feasible rotation's cheapest candidate in physics.
 
@@ -47,11 +52,14 @@ def compare_rotations(
         workers: processes for the physics runs (1: in this process).
         on_outcome: called with each outcome, in rotation order, as soon as it and the
             ones before it are done, and the number of runs (for progress).
+        rotation_indices: run only these rotations (those of them that are feasible).
     """
     plan = planner.plan(target_xy)
     by_key = {(v.rotation_index, v.start_index): v for v in plan.candidates}
     verdicts = [
-        by_key[(s.rotation_index, s.start_index)] for s in plan.rotation_summaries() if s.feasible
+        by_key[(s.rotation_index, s.start_index)]
+        for s in plan.rotation_summaries()
+        if s.feasible and (rotation_indices is None or s.rotation_index in rotation_indices)
     ]
     slice_xy = perturbed_slice_xy(plan.target_xy, seed, slice_error_m)
     tasks = []
@@ -65,3 +73,98 @@ def compare_rotations(
         if on_outcome is not None:
             on_outcome(outcome, len(tasks))
     return outcomes
+
+
+def run_rotation_set(
+    planner,
+    cells: Sequence[tuple[float, float]],
+    presets: Sequence[str] = ("firm", "ripe"),
+    path: Path | None = None,
+    rotation_indices: Sequence[int] | None = None,
+    workers: int = 1,
+    on_row: Callable[[dict], None] | None = None,
+) -> list[dict]:
+    """Every feasible rotation of every cell on every preset, one row each (cell, preset,
+    rotation, outcome). With ``path``, rows already in it (one JSON line each) are kept
+    and the new ones appended as each (cell, preset) finishes: a cut run resumes."""
+    done: dict[tuple, dict] = {}
+    if path is not None and Path(path).exists():
+        for line in Path(path).read_text().splitlines():
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue  # a line cut by an interrupted run
+            done[(tuple(row["xy"]), row["tomato"], row["rotation_index"])] = row
+    rows = []
+    for xy in cells:
+        for tomato in presets:
+            mine = [r for k, r in done.items() if k[0] == tuple(xy) and k[1] == tomato]
+            if mine and (
+                rotation_indices is None
+                or {r["rotation_index"] for r in mine} >= set(rotation_indices)
+            ):
+                rows.extend(sorted(mine, key=lambda r: r["rotation_index"]))
+                continue
+            new = [
+                {
+                    "xy": list(xy),
+                    "tomato": tomato,
+                    "rotation_index": o.rotation_index,
+                    "rotation_deg": math.degrees(o.rotation_rad),
+                    "outcome": o.result.outcome,
+                    "success": o.result.success,
+                    "carried_fraction": o.result.carried_fraction,
+                }
+                for o in compare_rotations(
+                    planner, xy, tomato, workers=workers, rotation_indices=rotation_indices
+                )
+            ]
+            if path is not None:
+                with Path(path).open("a") as f:
+                    f.writelines(json.dumps(r) + "\n" for r in new)
+            for r in new:
+                if on_row is not None:
+                    on_row(r)
+            rows.extend(new)
+    return rows
+
+
+def rotation_rates(rows: list[dict], by: str) -> dict:
+    """Success rate with its 95 % Wilson interval per group of ``rows``: ``by='cell'``
+    (cell and preset, over the cell's feasible rotations) or ``by='rotation'`` (rotation
+    index and preset, over the cells). Returns {group: (successes, n, low, high)}."""
+    groups: dict[tuple, list[bool]] = {}
+    for r in rows:
+        key = (tuple(r["xy"]) if by == "cell" else r["rotation_index"], r["tomato"])
+        groups.setdefault(key, []).append(bool(r["success"]))
+    out = {}
+    for key, ok in groups.items():
+        low, high = wilson_interval(sum(ok), len(ok))
+        out[key] = (sum(ok), len(ok), low, high)
+    return out
+
+
+def intervals_agree(rates: dict) -> bool:
+    """Whether every interval of ``rotation_rates`` shares a common rate with every other
+    (the largest lower bound is below the smallest upper bound)."""
+    return max(v[2] for v in rates.values()) <= min(v[3] for v in rates.values())
+
+
+def rotation_table_markdown(rows: list[dict]) -> str:
+    """Per cell and preset: held / feasible rotations with the Wilson interval."""
+    rates = rotation_rates(rows, "cell")
+    presets = sorted({k[1] for k in rates})
+    cells = list(dict.fromkeys(k[0] for k in rates))
+    lines = [
+        "| cell (x, y) [m] | "
+        + " | ".join(f"{p}: held / rotations [95 % Wilson]" for p in presets)
+        + " |",
+        "|---|" + "---|" * len(presets),
+    ]
+    for xy in cells:
+        cells_text = []
+        for p in presets:
+            k, n, lo, hi = rates.get((xy, p), (0, 0, 0.0, 1.0))
+            cells_text.append(f"{k}/{n} [{lo:.2f}, {hi:.2f}]" if n else "-")
+        lines.append(f"| ({xy[0]:.2f}, {xy[1]:.2f}) | " + " | ".join(cells_text) + " |")
+    return "\n".join(lines) + "\n"
