@@ -367,15 +367,17 @@ class Skewer:
         ``origin``).
         """
         radius, half = self.preset.diameter / 2, self.preset.thickness / 2
-        lengths = embedded_lengths(
-            (roots - origin) @ R_slice, (tips - origin) @ R_slice, radius, half
-        )
         held = np.flatnonzero(self._held)
+        tine = self._tine[held]
+        lengths = np.zeros(len(TINE_OFFSETS))
+        if len(np.unique(tine)) < len(TINE_OFFSETS):  # some tine holds nothing: the rest shape
+            lengths = embedded_lengths(
+                (roots - origin) @ R_slice, (tips - origin) @ R_slice, radius, half
+            )
         if not held.size:
             return lengths
         # every held node at once (the boxes of all tines in one pass), then per tine the
         # union of its nodes' intervals
-        tine = self._tine[held]
         sign = self._sign_rest[held]
         normal = np.repeat(R_slice[:, 2][None], len(held), axis=0)
         partner = self._partner[held]
