@@ -309,13 +309,13 @@ class RateCell:
 
 
 def rate_table(rows: list[dict]) -> dict[str, dict[str, RateCell]]:
-    """Column (each preset, on the fork by the study's rule, and ``<preset> held``) ->
-    strategy -> rate, over ``rows``."""
+    """Column (``<preset> on fork``: the study's rule, ``<preset> held``) -> strategy ->
+    rate, over ``rows``."""
     names = [s for s in STRATEGIES if any(r["strategy"] == s for r in rows)]
     presets = [p for p in PRESETS if any(r["tomato"] == p for r in rows)]
     table: dict[str, dict[str, RateCell]] = {}
     for preset in presets:
-        for column, ok in ((preset, lambda r: r["on_fork"]), (f"{preset} held", None)):
+        for column, ok in ((f"{preset} on fork", lambda r: r["on_fork"]), (f"{preset} held", None)):
             table[column] = {}
             for name in names:
                 group = [r for r in rows if r["strategy"] == name and r["tomato"] == preset]
