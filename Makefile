@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 
 UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
 
-.PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
+.PHONY: strategies meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	stills bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
@@ -73,6 +73,9 @@ video: $(STAMP) sysdeps
 
 regress: $(STAMP) sysdeps
 	$(ROTCLONE) regress --out results/regress
+
+strategies: $(STAMP) sysdeps
+	$(ROTCLONE) strategies --out results/strategies --workers 2
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images
