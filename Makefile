@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	robustness stills strip bench sysdeps report examples clean
+	robustness strategies stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -77,6 +77,9 @@ regress: $(STAMP) sysdeps
 # Success rate against one factor at a time (docs/physics.md); about 30 min on 2 cores.
 robustness: $(STAMP) sysdeps
 	$(ROTCLONE) robustness --out results/robustness
+
+strategies: $(STAMP) sysdeps
+	$(ROTCLONE) strategies --out results/strategies --workers 2
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images

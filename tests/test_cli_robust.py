@@ -174,7 +174,9 @@ def test_empty_video_is_an_error_and_leaves_no_file(tmp_path):
 def test_failed_video_keeps_the_result_json(tmp_path, monkeypatch, capsys):
     """The result JSON is written before the video, so a failing video loses nothing."""
     result = argparse.Namespace(
+        outcome="held",
         success=True,
+        carried_fraction=1.0,
         slice_height_m=0.1,
         slice_to_tip_m=0.01,
         captures=1,

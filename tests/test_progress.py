@@ -48,7 +48,19 @@ def test_bar_on_a_terminal():
 def test_run_set_reports_each_row(monkeypatch):
     def fake_case(task):
         index, tomato = task
-        return regression.RegressionRow(index, 0.0, 0.0, tomato, True, 0.1, 0.0, 1.0)
+        return regression.RegressionRow(
+            index=index,
+            x=0.0,
+            y=0.0,
+            tomato=tomato,
+            outcome="held",
+            success=True,
+            carried_fraction=1.0,
+            slice_height_m=0.1,
+            rotation_rad=0.0,
+            cost=1.0,
+            draw={},
+        )
 
     monkeypatch.setattr(regression, "run_case", fake_case)
     seen = []

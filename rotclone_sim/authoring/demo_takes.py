@@ -16,16 +16,23 @@ from rotclone_sim.constants import (
     DEFAULT_SLICE_XY,
     SHIPPED_DEMOS,
     SLICE_CENTER_Z,
-    SLICE_THICKNESS,
 )
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics import niryo_one as niryo_kinematics
 from rotclone_sim.models.robots import NIRYO_ONE
 from rotclone_sim.motion.demonstration import Demonstration
+from rotclone_sim.motion.takes import (
+    APPROACH_HEIGHT,
+    DEMO_RATE_HZ,
+    LIFT_HEIGHT,
+    PIERCE_HEIGHT,
+    R_TINES_DOWN,
+    START_HEIGHT,
+    START_X,
+    min_jerk,
+)
 from rotclone_sim.transforms import make_transform, rot_y
 
-DEMO_RATE_HZ = 50.0
-"""Sample rate of the scripted recordings [Hz]."""
 DEFAULT_SLICE_CENTER = np.array([*DEFAULT_SLICE_XY["niryo_one"], SLICE_CENTER_Z])
 """Slice centre of the shipped recordings, Niryo base frame [m].
 
@@ -42,18 +49,6 @@ A 2.5 s tilt instead of 2.0 s would scale the speed peak to 0.74.
 DEMO_Q_SEED = np.array([1.9, -0.7, 0.37, -0.5, -1.45, 0.44])
 """IK seed of the first pose at ``DEFAULT_SLICE_CENTER`` (elbow up, wrist bent down) [rad]."""
 
-START_X = -0.020
-"""Tip x in the slice frame throughout [m] (the tines end up centred under the slice)."""
-START_HEIGHT = 0.10
-"""Tip start height above the slice centre [m]."""
-APPROACH_HEIGHT = 0.020
-"""Tip height at the end of the approach [m]."""
-PIERCE_HEIGHT = -SLICE_THICKNESS / 2 + 0.0025
-"""Tip height at the end of the pierce: 2.5 mm above the board [m]."""
-LIFT_HEIGHT = 0.15
-"""Lift at the end [m]."""
-R_TINES_DOWN = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T
-"""Start tip orientation (columns x, y, z): tines straight down, face normal -X."""
 
 KINDS = ("tilt", "vertical")
 """Scripted takes: the paper's pierce-tilt-lift, and a pierce-lift with tines vertical."""
@@ -63,11 +58,6 @@ _DESCRIPTIONS = {
     "vertical": "Scripted Niryo One fork pickup: approach, pierce, lift 0.15 m with the "
     "tines vertical.",
 }
-
-
-def _min_jerk(s: np.ndarray) -> np.ndarray:
-    """Minimum-jerk (quintic) time law 10 s^3 - 15 s^4 + 6 s^5 on s in [0, 1]."""
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
 def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -105,7 +95,7 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     times, heights, angles = _keyframes(kind)
     t = np.arange(round(times[-1] * DEMO_RATE_HZ) + 1) / DEMO_RATE_HZ
     seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-    s = _min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
+    s = min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
     z = heights[seg] + s * (heights[seg + 1] - heights[seg])
     phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
     p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)

@@ -1,0 +1,29 @@
+"""The shape of the scripted fork takes, shared by the shipped demonstrations and the
+skewering strategies: their figures in the slice frame (origin at the slice centre,
+mid-thickness) and the minimum-jerk time law between keyframes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rotclone_sim.constants import SLICE_THICKNESS
+
+DEMO_RATE_HZ = 50.0
+"""Sample rate of the scripted recordings [Hz]."""
+START_X = -0.020
+"""Tip x in the slice frame throughout [m] (the tines end up centred under the slice)."""
+START_HEIGHT = 0.10
+"""Tip start height above the slice centre [m]."""
+APPROACH_HEIGHT = 0.020
+"""Tip height at the end of the approach [m]."""
+PIERCE_HEIGHT = -SLICE_THICKNESS / 2 + 0.0025
+"""Tip height at the end of the pierce: 2.5 mm above the board [m]."""
+LIFT_HEIGHT = 0.15
+"""Lift at the end [m]."""
+R_TINES_DOWN = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T
+"""Start tip orientation (columns x, y, z): tines straight down, face normal -X."""
+
+
+def min_jerk(s: np.ndarray) -> np.ndarray:
+    """Minimum-jerk (quintic) time law 10 s^3 - 15 s^4 + 6 s^5 on s in [0, 1]."""
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
