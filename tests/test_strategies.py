@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from rotclone_sim.motion.takes import PIERCE_HEIGHT, START_X
 from rotclone_sim.cli.main import main
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.motion.takes import PIERCE_HEIGHT, START_X
 from rotclone_sim.physics import strategies as st
 
 
