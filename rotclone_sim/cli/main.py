@@ -523,7 +523,7 @@ def _cmd_regress(args: argparse.Namespace) -> None:
     )
 
     def report(row, total: int) -> None:
-        verdict = "success" if row.success else "failed"
+        verdict = row.outcome
         progress.advance(f"location {row.index} ({row.tomato}): {verdict}", total=total)
 
     with Progress("regress", unit="run") as progress:
