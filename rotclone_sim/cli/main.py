@@ -388,7 +388,7 @@ def _cmd_strip(args: argparse.Namespace) -> None:
         plan, tomato=args.tomato, seed=args.seed, slice_error_m=args.slice_error, on_frame=recorder
     )
     print(
-        f"pickup ({args.tomato}): {'SUCCESS' if result.success else 'FAILED'}; "
+        f"pickup ({args.tomato}): {result.outcome}, {100 * result.carried_fraction:.0f} % carried; "
         f"{len(recorder.states)} frames recorded"
     )
     strip = render_strip(recorder, args.frames, args.width, args.height)
