@@ -305,8 +305,8 @@ def plot_symmetry(rings) -> plt.Figure:
 def plot_robustness(out_dir: Path, config, table) -> list[Path]:
     """One figure ``<factor>.png`` per factor of a robustness run (``RobustnessConfig``,
     its ``LevelRate`` table): the success rate of each preset against the level, with its
-    95 % Wilson interval; a level with unstable runs is marked by their count. Returns the
-    paths written."""
+    95 % Wilson interval; a level with unstable or unplanned runs is marked by their
+    count. Returns the paths written."""
     from rotclone_sim.physics.robustness import FACTORS
 
     written = []
@@ -322,9 +322,13 @@ def plot_robustness(out_dir: Path, config, table) -> list[Path]:
             err = np.array([[r.rate - r.low for r in group], [r.high - r.rate for r in group]])
             ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
             for xi, r in zip(xs, group, strict=True):
-                if r.outcomes.get("unstable"):
+                # runs that say nothing of the grip: MuJoCo warned, or no feasible plan
+                notes = [
+                    f"{r.outcomes[k]} {k}" for k in ("unstable", "unplanned") if r.outcomes.get(k)
+                ]
+                if notes:
                     ax.annotate(
-                        f"{r.outcomes['unstable']} unstable",
+                        ", ".join(notes),
                         (xi, r.rate),
                         textcoords="offset points",
                         xytext=(4, -12),
