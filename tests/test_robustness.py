@@ -42,7 +42,11 @@ def test_tiny_sweep_resumes_without_losing_or_repeating_rows(tmp_path):
     assert [r.successes for r in again.rates] == [r.successes for r in first.rates]
     manifest = json.loads((out / "manifest.json").read_text())
     assert len(manifest["sessions"]) == 2 and manifest["sessions"][1]["computed_runs"] == 1
-    assert (out / "toughness.png").is_file() and (out / "rates.csv").is_file()
+    assert (out / "rates.csv").is_file()
+    from rotclone_sim.show.plots import plot_robustness  # the CLI draws the figures
+
+    assert plot_robustness(out, TINY, again.rates) == [out / "toughness.png"]
+    assert (out / "toughness.png").stat().st_size > 1000
     # nothing left to run
     assert rb.run_robustness(TINY, out, workers=1, progress=False).computed == 0
 
