@@ -18,6 +18,7 @@ one with the smallest |q0| when several do).
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 
@@ -180,7 +181,11 @@ class Planner:
         return self.evaluate_thetas(target_xy, self.thetas, exhaustive)
 
     def evaluate_thetas(
-        self, target_xy: tuple[float, float], thetas: np.ndarray, exhaustive: bool
+        self,
+        target_xy: tuple[float, float],
+        thetas: np.ndarray,
+        exhaustive: bool,
+        branches: Collection[int] | None = None,
     ) -> list[Verdict]:
         """Verdicts of all candidates at the rotation angles ``thetas`` (N,) [rad], any
         angles; ``rotation_index`` k indexes ``thetas``.
@@ -188,6 +193,8 @@ class Planner:
         With ``exhaustive=False`` the contact check of a rotation stops at its first
         feasible candidate in cost order; the cheaper ones were all checked and failed, so
         the rotation summaries equal the exhaustive ones. Unchecked candidates are omitted.
+        With ``branches`` given, only those start branches are contact-checked; the other
+        branches' candidates that passed every earlier check are omitted too.
         """
         xy = (float(target_xy[0]), float(target_xy[1]))
         if not all(math.isfinite(v) for v in xy):
@@ -204,7 +211,11 @@ class Planner:
         pre = self._pre_contact_verdicts(q, failed_at, failure, reachable, thetas)
         verdicts = []
         for k in range(len(thetas)):
-            pending = [v for v in pre[k] if v.reason == "pending"]
+            pending = [
+                v
+                for v in pre[k]
+                if v.reason == "pending" and (branches is None or v.start_index in branches)
+            ]
             verdicts += [v for v in pre[k] if v.reason != "pending"]
             pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
             for v in pending:

@@ -58,7 +58,7 @@ class RefinedPlan(Plan):
     Attributes:
         settings: the search settings.
         grid_best_cost: the grid's best cost [rad], None if the grid had no feasible one.
-        evaluations: rotation angles checked beyond the grid.
+        evaluations: (rotation angle, branch) pairs checked beyond the grid.
     """
 
     settings: RefineSettings = field(default_factory=RefineSettings)
@@ -195,23 +195,29 @@ class RefinedPlanner(Planner):
 
 
 class _Search:
-    """Evaluations of one slice at off-grid rotations, remembered by angle."""
+    """Evaluations of one slice at off-grid rotations, remembered by angle and branch."""
 
     def __init__(self, planner: RefinedPlanner, xy: tuple[float, float]):
         self.planner, self.xy = planner, xy
-        self.seen: dict[float, list[Verdict]] = {}
+        self.seen: dict[tuple[float, int], Verdict] = {}
         self.evaluations = 0
 
     def verdict(self, theta: float, branch: int, grid_index: int) -> Verdict:
-        """The verdict of ``branch`` at rotation ``theta`` [rad] (every branch is checked
-        in one call and remembered)."""
-        if theta not in self.seen:
-            self.seen[theta] = [
-                replace(v, rotation_index=grid_index, rotation_rad=theta % TWO_PI)
-                for v in self.planner.evaluate_thetas(self.xy, np.array([theta]), True)
-            ]
+        """The verdict of ``branch`` at rotation ``theta`` [rad]; only that branch is
+        contact-checked (the search follows one branch at a time)."""
+        if (theta, branch) not in self.seen:
+            (v,) = (
+                v
+                for v in self.planner.evaluate_thetas(
+                    self.xy, np.array([theta]), True, branches=(branch,)
+                )
+                if v.start_index == branch
+            )
+            self.seen[theta, branch] = replace(
+                v, rotation_index=grid_index, rotation_rad=theta % TWO_PI
+            )
             self.evaluations += 1
-        return self.seen[theta][branch]
+        return self.seen[theta, branch]
 
     def _edge(self, inside: float, outside: float, iv: _Interval) -> float:
         """The feasible end of the bracketed feasibility edge between ``inside``
@@ -252,7 +258,7 @@ class _Search:
 
     def best(self, grid_best: Verdict | None) -> Verdict | None:
         """The cheapest feasible verdict met, the grid's best winning ties."""
-        met = [v for vs in self.seen.values() for v in vs if v.feasible]
+        met = [v for v in self.seen.values() if v.feasible]
         best = min(met, key=lambda v: cost_key(v.cost), default=None)
         if best is None or (
             grid_best is not None and cost_key(grid_best.cost) <= cost_key(best.cost)
