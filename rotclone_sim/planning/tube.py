@@ -301,43 +301,48 @@ class TubePlanner(RefinedPlanner):
         q0 = verdict.q[0]
         h = 1e-6
 
+        def paths(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            """Unwrapped paths (..., T, 6) of branch b through offsets x (..., T, 5), and
+            (...) whether the branch reaches every pose."""
+            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
+            a = a[..., b, :]
+            q = np.empty_like(a)
+            d0 = a[..., 0, :] - q0
+            q[..., 0, :] = q0 + (d0 - 2 * np.pi * np.round(d0 / (2 * np.pi)))
+            steps = np.diff(a, axis=-2)
+            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
+            q[..., 1:, :] = q[..., :1, :] + np.cumsum(steps, axis=-2)
+            return q, ok[..., b].all(axis=-1)
+
         def joints(x: np.ndarray) -> np.ndarray | None:
             """(T, 6) unwrapped path of branch b through offsets x (T, 5), None if lost."""
-            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
-            if not ok[:, b].all():
-                return None
-            a = a[:, b]
-            q = np.empty_like(a)
-            q[0] = q0 + (a[0] - q0 - 2 * np.pi * np.round((a[0] - q0) / (2 * np.pi)))
-            steps = np.diff(a, axis=0)
-            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
-            q[1:] = q[0] + np.cumsum(steps, axis=0)
-            return q
+            q, ok = paths(x)
+            return q if ok else None
 
         def unpack(z):
             x = np.zeros_like(offsets)
             x[free] = z
             return x
 
+        steps5 = h * np.eye(5)[:, None, :]  # (5, 1, 5): one coordinate moved by h
+
         def fun(z):
-            q = joints(unpack(z))
-            if q is None:
+            """Path length [rad] and its gradient by forward differences, the five
+            perturbed paths solved in one batch with the unperturbed one."""
+            x = unpack(z)
+            Q, ok = paths(np.concatenate([x[None], x[None] + steps5]))  # (6, T, 6), (6,)
+            if not ok[0]:
                 return _PENALTY, np.zeros_like(z)
+            q = Q[0]
             step = np.diff(q, axis=0)
             n = np.linalg.norm(step, axis=1, keepdims=True)
+            if not ok[1:].all():
+                return float(n.sum()), np.zeros_like(z)
             u = step / np.maximum(n, 1e-12)
             dL_dq = np.zeros_like(q)
             dL_dq[1:] += u
             dL_dq[:-1] -= u
-            grad = np.zeros_like(offsets)
-            x = unpack(z)
-            for c in range(5):
-                xc = x.copy()
-                xc[:, c] += h
-                qc = joints(xc)
-                if qc is None:
-                    return float(n.sum()), np.zeros_like(z)
-                grad[:, c] = ((qc - q) / h * dL_dq).sum(axis=1)
+            grad = ((Q[1:] - q) / h * dL_dq).sum(axis=2).T  # (T, 5)
             return float(n.sum()), grad[free]
 
         rows = np.flatnonzero(free.any(axis=1))
