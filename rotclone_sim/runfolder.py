@@ -6,6 +6,7 @@ each session. Imports nothing of the package's subpackages, so every one of them
 
 from __future__ import annotations
 
+import dataclasses
 import fcntl
 import hashlib
 import json
@@ -13,15 +14,24 @@ import os
 import platform
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
+import time
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from datetime import UTC, datetime
 from pathlib import Path
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from rotclone_sim.constants import DATA_DIR, VERSION
 from rotclone_sim.errors import ConfigError
 
 T = TypeVar("T")
+J = TypeVar("J")
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+    R = TypeVar("R", bound=DataclassInstance)
+else:
+    R = TypeVar("R")
 
 CONFIG_KEY = "config"
 """The field of a ``rows.jsonl`` line holding its ``config_hash``."""
@@ -84,6 +94,18 @@ def _manifest_problem(doc: object, config_problem) -> str:
     if not isinstance(sessions, list) or not all(isinstance(x, dict) for x in sessions):
         return "no 'sessions' list of objects"
     return config_problem(config)
+
+
+def demo_identity(path: Path) -> tuple[str, str]:
+    """A demo file's name in a manifest (relative to the package data when shipped, else
+    absolute) and the sha256 of the file and its JSON sidecar."""
+    demo, data = Path(path).resolve(), DATA_DIR.resolve()
+    h = hashlib.sha256(demo.read_bytes())
+    sidecar = demo.with_suffix(".json")
+    if sidecar.exists():
+        h.update(sidecar.read_bytes())
+    name = str(demo.relative_to(data) if demo.is_relative_to(data) else demo)
+    return name, h.hexdigest()
 
 
 def environment(**extra: object) -> dict:
@@ -179,3 +201,85 @@ def append_tagged(f, docs: list[dict], config: str) -> None:
     (``CONFIG_KEY``), to an open file and flush them to disk."""
     f.write("".join(json.dumps({**d, CONFIG_KEY: config}) + "\n" for d in docs))
     f.flush()
+
+
+def run_jobs(
+    out_dir: Path,
+    identity: dict,
+    jobs: Sequence[J],
+    work: Callable[[J], R],
+    row_of: Callable[[dict], R],
+    job_of: Callable[[R], J],
+    *,
+    workers: int = 2,
+    progress: str | None = None,
+    describe: Callable[[R], str] = str,
+    session_extra: dict | None = None,
+) -> list[R]:
+    """Run (or resume) ``work`` on every job into ``out_dir`` holding its lock; the rows
+    (dataclasses, stored as JSON lines tagged with the hash of ``identity``) in job order.
+
+    ``identity`` must hold a ``kind`` (e.g. 'planners'); a manifest of another kind or a
+    folder holding rows of another identity raises ConfigError. ``row_of`` parses a stored
+    line (ValueError: not a row), ``job_of`` names the job of a row. With ``progress`` (a
+    label) each finished job is reported (``describe``). On Ctrl-C the session is recorded as
+    interrupted (the finished rows stay) and KeyboardInterrupt propagates.
+    """
+    from rotclone_sim.pool import ordered_map
+
+    def now() -> str:
+        return datetime.now(UTC).isoformat(timespec="seconds")
+
+    kind = identity["kind"]
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    key = config_hash(identity)
+    manifest_path, rows_path = out_dir / "manifest.json", out_dir / "rows.jsonl"
+    with folder_lock(out_dir):
+        previous = read_manifest(
+            manifest_path, lambda c: "" if c.get("kind") == kind else f"not a {kind} manifest"
+        )
+        sessions = []
+        if previous is not None and previous["config"] == identity:
+            sessions = previous["sessions"]
+        elif rows_path.exists() and rows_path.stat().st_size:
+            raise ConfigError(
+                f"{out_dir}: holds rows of another {kind} config; use another --out folder "
+                "or delete it"
+            )
+        stored, torn = read_tagged_lines(rows_path, key, row_of, kind)
+        by_job = {job_of(r): r for r in stored}
+        if torn or len(by_job) != len(stored):
+            with rows_path.open("w") as f:
+                append_tagged(f, [dataclasses.asdict(r) for r in by_job.values()], key)
+        session = {
+            "started": now(),
+            "workers": workers,
+            "environment": environment(**(session_extra or {})),
+        }
+        manifest = {"config": identity, "sessions": [*sessions, session]}
+        manifest_path.write_text(json.dumps(manifest, indent=1))
+        todo = [j for j in jobs if j not in by_job]
+        bar = None
+        if progress:
+            from rotclone_sim.progress import Progress
+
+            bar = Progress(progress, len(jobs), unit="job", initial=len(jobs) - len(todo))
+        t0 = time.perf_counter()
+        try:
+            with rows_path.open("a") as f:
+                for row in ordered_map(work, todo, workers):
+                    append_tagged(f, [dataclasses.asdict(row)], key)
+                    by_job[job_of(row)] = row
+                    if bar is not None:
+                        bar.advance(describe(row))
+        except KeyboardInterrupt:
+            session.update(interrupted=now(), wall_s=time.perf_counter() - t0)
+            manifest_path.write_text(json.dumps(manifest, indent=1))
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+        session.update(finished=now(), wall_s=time.perf_counter() - t0, computed=len(todo))
+        manifest_path.write_text(json.dumps(manifest, indent=1))
+    return [by_job[j] for j in jobs]

@@ -20,7 +20,7 @@ FLOW = (
     "cli",
 )
 """Subpackages in flow order; a subpackage may import only those before it."""
-LIGHT = {"errors", "transforms", "constants", "glbackend", "progress", "runfolder"}
+LIGHT = {"errors", "transforms", "constants", "glbackend", "progress", "runfolder", "pool"}
 """Root modules that every subpackage may import (no MuJoCo)."""
 FORBIDDEN = {
     "models": set(FLOW[1:]),

@@ -570,6 +570,12 @@ def _cmd_robustness(args: argparse.Namespace) -> None:
     )
 
 
+def _cmd_planners(args: argparse.Namespace) -> None:
+    from rotclone_sim.cli.planners import cmd_planners
+
+    cmd_planners(args)
+
+
 def _cmd_strategies(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import strategies as st
     from rotclone_sim.progress import Progress
@@ -648,6 +654,7 @@ def build_parser() -> argparse.ArgumentParser:
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
         "strip": (_cmd_strip, "a pickup as one picture: N moments, close view above side view"),
         "strategies": (_cmd_strategies, "VS / TV / TA / pierce-tilt-lift against Feng et al."),
+        "planners": (_cmd_planners, "every planner on the same cells: maps, series, physics"),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
@@ -723,6 +730,13 @@ def build_parser() -> argparse.ArgumentParser:
                 help="hold after the motion [s] (the study: 5 s on the fork after lift-off)",
             )
             p.add_argument("--workers", type=POSITIVE_INT, default=1, help="processes")
+        elif name == "planners":
+            p.add_argument("--out", type=_path, default="results/planners", help="folder")
+            p.add_argument(
+                "--quick", action="store_true", help="CI size: maps at 0.5 m, 6 series cells"
+            )
+            p.add_argument("--no-physics", action="store_true", help="plans and maps only")
+            p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes")
         elif name == "report":
             p.add_argument(
                 "dir", type=_path, help="a sweep, regress, compare or demo output folder"
@@ -762,6 +776,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "regress": (("--out", "folder", ()),),
     "robustness": (("--out", "folder", ()),),
     "strategies": (("--out", "folder", ()),),
+    "planners": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
 

@@ -116,7 +116,7 @@ def run_set(
     ``on_row`` is called with each row, in task order, as soon as it and the ones before it
     are done, and the number of tasks (for progress).
     """
-    from rotclone_sim.physics.pool import ordered_map
+    from rotclone_sim.pool import ordered_map
 
     tasks = [(i, t) for i in indices for t in PRESETS]
     rows = []

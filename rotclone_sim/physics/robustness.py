@@ -371,7 +371,7 @@ def run_robustness(
     figures. A folder holding runs of another config raises ConfigError. On Ctrl-C the
     session is recorded as interrupted (the finished runs stay) and KeyboardInterrupt
     propagates."""
-    from rotclone_sim.physics.pool import ordered_map
+    from rotclone_sim.pool import ordered_map
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
-from rotclone_sim.physics.pool import ordered_map
 from rotclone_sim.physics.regression import wilson_interval
+from rotclone_sim.pool import ordered_map
 
 
 @dataclass(frozen=True)

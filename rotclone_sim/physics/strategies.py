@@ -265,7 +265,7 @@ def run_population(
 
     ``on_row(row, done, total)`` is called as each new trial finishes.
     """
-    from rotclone_sim.physics.pool import ordered_map
+    from rotclone_sim.pool import ordered_map
 
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise ConfigError(f"trials: {trials!r}; give an integer >= 1")

@@ -6,7 +6,7 @@ from rotclone_sim.planning.collision import CollisionChecker
 from rotclone_sim.planning.costs import COSTS, get_cost
 from rotclone_sim.planning.plan import REASONS, Plan, RotationSummary, Verdict, selection_key
 from rotclone_sim.planning.planner import Planner, PlannerConfig
-from rotclone_sim.planning.registry import PLANNERS, build_planner
+from rotclone_sim.planning.registry import PLANNERS, PlannerSpec, build_planner
 
 __all__ = [
     "REASONS",
@@ -20,5 +20,6 @@ __all__ = [
     "Planner",
     "PlannerConfig",
     "PLANNERS",
+    "PlannerSpec",
     "build_planner",
 ]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
@@ -9,7 +10,7 @@ from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.freeyaw import FreeYawPlanner
 from rotclone_sim.planning.planner import Planner, PlannerConfig
 from rotclone_sim.planning.refined import RefinedPlanner
-from rotclone_sim.planning.tube import TubePlanner
+from rotclone_sim.planning.tube import TubePlanner, TubeSettings
 
 PLANNERS: dict[str, type[Planner]] = {
     "grid": Planner,
@@ -33,3 +34,51 @@ def build_planner(
     if name not in PLANNERS:
         raise ConfigError(f"planner: unknown {name!r}; use one of {sorted(PLANNERS)}")
     return PLANNERS[name](TaskTrajectory.from_file(demo), config or PlannerConfig(), **settings)
+
+
+@dataclass(frozen=True)
+class PlannerSpec:
+    """A planner by name with the settings that change its plans: ``eps_m`` [m] and
+    ``delta_deg`` [deg] of the tube (None for the other planners)."""
+
+    name: str
+    eps_m: float | None = None
+    delta_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.name not in PLANNERS:
+            raise ConfigError(f"planner: unknown {self.name!r}; use one of {sorted(PLANNERS)}")
+        tube = self.eps_m is not None or self.delta_deg is not None
+        if tube and self.name != "tube":
+            raise ConfigError(f"eps / delta: apply to planner tube, not {self.name!r}")
+        if tube:
+            self.tube_settings()  # validates the values
+
+    def tube_settings(self) -> TubeSettings:
+        """The tube settings (defaults where not given)."""
+        default = TubeSettings()
+        return TubeSettings(
+            eps_m=default.eps_m if self.eps_m is None else self.eps_m,
+            delta_deg=default.delta_deg if self.delta_deg is None else self.delta_deg,
+        )
+
+    @property
+    def key(self) -> str:
+        """A file-safe name, e.g. ``grid``, ``tube-e5-d10`` (eps in mm, delta in deg)."""
+        if self.name != "tube":
+            return self.name
+        s = self.tube_settings()
+        return f"tube-e{1000 * s.eps_m:g}-d{s.delta_deg:g}"
+
+    @property
+    def label(self) -> str:
+        """A caption, e.g. ``tube eps 5 mm delta 10 deg``."""
+        if self.name != "tube":
+            return self.name
+        s = self.tube_settings()
+        return f"tube eps {1000 * s.eps_m:g} mm delta {s.delta_deg:g} deg"
+
+    def build(self, demo: str | Path, config: PlannerConfig | None = None) -> Planner:
+        """This planner for the demo file ``demo`` (``build_planner``)."""
+        settings = {"tube": self.tube_settings()} if self.name == "tube" else {}
+        return build_planner(demo, config, self.name, **settings)

@@ -214,8 +214,16 @@ def plot_cost_map(
     return fig
 
 
-def plot_difference_map(unrotated: list[Cell], rotated: list[Cell]):
-    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey."""
+def plot_difference_map(
+    unrotated: list[Cell],
+    rotated: list[Cell],
+    by: str = "rotating",
+    only: str = "with rotation",
+    vmax: float | None = None,
+):
+    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey.
+    ``by``, ``only``: the change named in the title and colour bar (another planner against
+    the grid: ``by='tube eps 5 mm'``, ``only='with it'``); ``vmax``: colour limit [rad]."""
     a = {(round(c.x, 9), round(c.y, 9)): c for c in unrotated}
 
     def before(c: Cell) -> Cell | None:
@@ -233,10 +241,10 @@ def plot_difference_map(unrotated: list[Cell], rotated: list[Cell]):
 
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(rotated, saved)
-    _map_axes(ax, xs, ys, Z, "magma", "cost saved by rotating [rad]", 0, None, fig)
+    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [rad]", 0, vmax, fig)
     _, _, G = _grid(rotated, gained)
     _map_axes(ax, xs, ys, G, "Greys", "", 0, 2)
-    ax.set_title("cost saved by rotating (grey: feasible only with rotation)")
+    ax.set_title(f"cost saved by {by} (grey: feasible only {only})")
     return fig
 
 

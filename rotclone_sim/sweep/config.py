@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from rotclone_sim.constants import DATA_DIR, DEFAULT_DEMO
+from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.planner import PlannerConfig
+from rotclone_sim.runfolder import demo_identity
 
 
 @dataclass(frozen=True)
@@ -74,19 +74,5 @@ class SweepConfig:
         """The config as stored in the manifest: the demo named relative to the package data
         when shipped (else absolute), with the content hash of the file and its sidecar."""
         doc = asdict(self)
-        demo = Path(self.demo).resolve()
-        doc["demo"] = str(
-            demo.relative_to(DATA_DIR.resolve())
-            if demo.is_relative_to(DATA_DIR.resolve())
-            else demo
-        )
-        doc["demo_sha256"] = _demo_hash(Path(self.demo))
+        doc["demo"], doc["demo_sha256"] = demo_identity(Path(self.demo))
         return doc
-
-
-def _demo_hash(path: Path) -> str:
-    h = hashlib.sha256(path.read_bytes())
-    sidecar = path.with_suffix(".json")
-    if sidecar.exists():
-        h.update(sidecar.read_bytes())
-    return h.hexdigest()

@@ -1,0 +1,187 @@
+"""The planners benchmark, physics part: the chosen plan of each planner run in physics.
+
+Each planner (``PlannerSpec``) plans every location of ``LOCATIONS`` (every second one of
+the regression set: 20 locations on its five circles); at location ``i`` the slice is the
+regression set's draw ``i`` of the slice population (its figures and position error), the
+same slice for every planner, so the planners are compared on the same runs. The outcome is
+the pickup's (``pickup.OUTCOMES``); success is ``held``. Rates carry 95 % Wilson
+intervals, beside the mean cost of the plans: the cost-success trade-off of leaving the
+demonstration.
+
+The folder (``runfolder.run_jobs``): ``rows.jsonl``, ``manifest.json``, ``lock``; a rerun
+resumes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+
+from rotclone_sim.constants import DEFAULT_DEMO
+from rotclone_sim.physics.regression import LOCATIONS as REGRESSION_LOCATIONS
+from rotclone_sim.physics.regression import PRESETS, wilson_interval
+from rotclone_sim.planning.planner import PlannerConfig
+from rotclone_sim.planning.registry import PlannerSpec
+from rotclone_sim.runfolder import demo_identity, run_jobs
+
+LOCATIONS = REGRESSION_LOCATIONS[::2]
+"""20 slice locations [m]: every second one of the regression set (4 on each circle)."""
+
+
+@dataclass(frozen=True)
+class PickupJob:
+    """One run: the planner's key, the location index into ``LOCATIONS``, the preset."""
+
+    spec: str
+    index: int
+    tomato: str
+
+
+@dataclass(frozen=True)
+class PlannerPickupRow:
+    """One run (a line of ``rows.jsonl``): the job, the outcome (``pickup.OUTCOMES`` or
+    'unplanned'), the carried fraction of the weight, the plan's cost [rad] (None: no
+    plan) and the slice's population draw (``SliceDraw.to_json``)."""
+
+    spec: str
+    index: int
+    tomato: str
+    x: float
+    y: float
+    outcome: str
+    carried_fraction: float
+    cost: float | None
+    draw: dict
+
+    @property
+    def job(self) -> PickupJob:
+        return PickupJob(self.spec, self.index, self.tomato)
+
+    @classmethod
+    def from_json(cls, doc: dict) -> PlannerPickupRow:
+        """A row back from its JSON object; ValueError names what is wrong."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        if not isinstance(doc, dict) or set(doc) != names:
+            raise ValueError(f"fields {sorted(doc) if isinstance(doc, dict) else doc!r}")
+        return cls(**doc)
+
+
+@functools.cache
+def _planner(spec: PlannerSpec, demo: str, rotations: int):
+    """The planner of a spec, built once per worker process."""
+    return spec.build(demo, PlannerConfig(rotations=rotations))
+
+
+def run_job(specs: tuple[PlannerSpec, ...], demo: str, rotations: int, job: PickupJob):
+    """Plan the job's location with its planner and run the plan on the drawn slice."""
+    from rotclone_sim.physics.pickup import run_pickup
+    from rotclone_sim.physics.population import POPULATION, draw
+
+    (spec,) = (s for s in specs if s.key == job.spec)
+    x, y = LOCATIONS[job.index]
+    sample = draw(job.tomato, 2 * job.index, POPULATION)  # the regression set's draw
+    plan = _planner(spec, demo, rotations).plan((x, y))
+    row = functools.partial(PlannerPickupRow, job.spec, job.index, job.tomato, x, y)
+    if plan.best is None:
+        return row("unplanned", 0.0, None, sample.to_json())
+    dx, dy = sample.offset_m
+    result = run_pickup(plan.path_q, plan.path_t, "ur5", (x + dx, y + dy), sample.preset)
+    return row(result.outcome, round(result.carried_fraction, 4), plan.best.cost, sample.to_json())
+
+
+def run_planner_pickups(
+    specs: tuple[PlannerSpec, ...],
+    out_dir: Path,
+    workers: int = 2,
+    progress: bool = True,
+    locations: int = len(LOCATIONS),
+    demo: str = str(DEFAULT_DEMO),
+    rotations: int = 16,
+) -> list[PlannerPickupRow]:
+    """Run (or resume) every planner x location x preset into ``out_dir``; the rows in job
+    order. ``locations``: the first that many of ``LOCATIONS`` (fewer for a quick run)."""
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+    from rotclone_sim.physics.population import POPULATION
+
+    name, sha = demo_identity(Path(demo))
+    identity = {
+        "kind": "planner_pickups",
+        "specs": [dataclasses.asdict(s) for s in specs],
+        "locations": [list(xy) for xy in LOCATIONS[:locations]],
+        "presets": list(PRESETS),
+        "demo": name,
+        "demo_sha256": sha,
+        "rotations": rotations,
+        "physics_model_version": PHYSICS_MODEL_VERSION,
+        "population": POPULATION.identity(),
+    }
+    jobs = [PickupJob(s.key, i, t) for s in specs for i in range(locations) for t in PRESETS]
+
+    def describe(row: PlannerPickupRow) -> str:
+        return (
+            f"{row.spec} {row.tomato} location {row.index}: {row.outcome} "
+            f"({row.carried_fraction:.2f} carried)"
+        )
+
+    return run_jobs(
+        Path(out_dir),
+        identity,
+        jobs,
+        functools.partial(run_job, tuple(specs), demo, rotations),
+        PlannerPickupRow.from_json,
+        lambda row: row.job,
+        workers=workers,
+        progress="planner pickups" if progress else None,
+        describe=describe,
+    )
+
+
+@dataclass(frozen=True)
+class PlannerRate:
+    """Pickup success of one planner on one preset (a line of ``pickups.csv``): held runs
+    of the planned ones with the 95 % Wilson interval, the unplanned locations, the
+    outcomes by name, and the mean cost of the plans [rad]."""
+
+    spec: str
+    tomato: str
+    successes: int
+    n: int
+    low: float
+    high: float
+    unplanned: int
+    outcomes: dict
+    mean_cost: float | None
+
+
+def planner_rates(
+    specs: tuple[PlannerSpec, ...], rows: list[PlannerPickupRow]
+) -> list[PlannerRate]:
+    """The rate of every planner and preset from the runs ``rows``."""
+    out = []
+    for s in specs:
+        for tomato in PRESETS:
+            group = [r for r in rows if r.spec == s.key and r.tomato == tomato]
+            planned = [r for r in group if r.outcome != "unplanned"]
+            k = sum(r.outcome == "held" for r in planned)
+            low, high = wilson_interval(k, len(planned))
+            outcomes: dict[str, int] = {}
+            for r in group:
+                outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
+            costs = [r.cost for r in planned if r.cost is not None]
+            out.append(
+                PlannerRate(
+                    s.key,
+                    tomato,
+                    k,
+                    len(planned),
+                    round(low, 4),
+                    round(high, 4),
+                    len(group) - len(planned),
+                    outcomes,
+                    round(statistics.fmean(costs), 4) if costs else None,
+                )
+            )
+    return out

@@ -1,0 +1,344 @@
+"""The planners benchmark, planning part: every planner on the same cells, with the same
+checks (executed path, contacts) and the same cost.
+
+Two sets of jobs in one folder:
+
+- maps: ``StudyConfig.map_specs`` on the grid of slice centres at ``map_step`` (10 cm:
+  441 cells over [-1, 1]^2 m);
+- series: ``series_specs`` (the tube at every eps x delta, beside grid, refined and
+  freeyaw) on ``series_cells`` slice centres drawn uniformly (seeded) from the annulus
+  ``SERIES_RADII`` about the UR5 base.
+
+A job is one (spec, cell): planned, timed (CPU seconds of the worker process: one core,
+numba single-threaded) and stored as a line of ``rows.jsonl`` tagged with the config hash;
+``manifest.json`` holds the config and one entry per session. A rerun resumes: finished
+jobs are skipped, a torn last line (a kill) is dropped. The study's tables and figures are
+made from the rows (``study_table``) and ``cost_curves``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import statistics
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rotclone_sim.constants import DEFAULT_DEMO
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.planning.plan import selection_key, summarize_rotations
+from rotclone_sim.planning.planner import PlannerConfig
+from rotclone_sim.planning.registry import PlannerSpec
+from rotclone_sim.runfolder import demo_identity, run_jobs
+
+SERIES_RADII = (0.25, 0.85)
+"""The series' cells are drawn uniformly over this annulus about the base [m]: the UR5's
+reach (0.85 m, ``docs``) less the column it cannot fold into."""
+TUBE_EPS_M = (0.0, 0.002, 0.005, 0.01, 0.02)
+"""The series' tube radii [m] (the issue's eps in {0, 2, 5, 10, 20} mm)."""
+TUBE_DELTA_DEG = (0.0, 10.0)
+"""The series' tilt caps [deg]."""
+MAP_EPS_M = (0.0, 0.005, 0.02)
+"""The maps' tube radii [m], each at ``MAP_DELTA_DEG``."""
+MAP_DELTA_DEG = 10.0
+"""The maps' tilt cap [deg] (the tube's default)."""
+RIVALS = (PlannerSpec("grid"), PlannerSpec("refined"), PlannerSpec("freeyaw"))
+"""The planners without a tube."""
+
+
+def _tubes(eps: tuple[float, ...], deltas: tuple[float, ...]) -> tuple[PlannerSpec, ...]:
+    return tuple(PlannerSpec("tube", e, d) for d in deltas for e in eps)
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Everything that changes the study's numbers (its identity guards resuming).
+
+    Attributes:
+        map_step: spacing of the maps' cells [m] over [-map_extent, map_extent]^2.
+        map_extent: half side of the maps' square [m].
+        series_cells: number of the series' cells.
+        seed: seed of the series' cells.
+        rotations: the grid's N (the bracket of refined and tube).
+        demo: the demo file.
+        map_specs, series_specs: the planners of the maps and of the series.
+    """
+
+    map_step: float = 0.1
+    map_extent: float = 1.0
+    series_cells: int = 40
+    seed: int = 0
+    rotations: int = 16
+    demo: str = str(DEFAULT_DEMO)
+    map_specs: tuple[PlannerSpec, ...] = RIVALS + _tubes(MAP_EPS_M, (MAP_DELTA_DEG,))
+    series_specs: tuple[PlannerSpec, ...] = RIVALS + _tubes(TUBE_EPS_M, TUBE_DELTA_DEG)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.map_step) and self.map_step > 0):
+            raise ConfigError(f"map_step: {self.map_step!r}; give a positive spacing [m]")
+        if not (math.isfinite(self.map_extent) and self.map_extent >= 0):
+            raise ConfigError(f"map_extent: {self.map_extent!r}; give a half side >= 0 [m]")
+        if self.series_cells < 0:
+            raise ConfigError(f"series_cells: {self.series_cells}; give a count >= 0")
+        if not Path(self.demo).is_file():
+            raise ConfigError(f"demo: {self.demo} does not exist; give a recording CSV")
+        PlannerConfig(rotations=self.rotations)  # validates rotations
+
+    @classmethod
+    def quick(cls) -> StudyConfig:
+        """The CI-sized study: maps at 0.5 m (25 cells), 6 series cells, every planner."""
+        return cls(map_step=0.5, series_cells=6)
+
+    def map_cells(self) -> list[tuple[float, float]]:
+        """Cell centres (x, y) [m] of the maps, row by row."""
+        n = int(math.floor(2 * self.map_extent / self.map_step + 1e-9)) + 1
+        axis = [round(-self.map_extent + i * self.map_step, 10) for i in range(n)]
+        return [(x, y) for y in axis for x in axis]
+
+    def series_xy(self) -> list[tuple[float, float]]:
+        """The series' cell centres (x, y) [m]: uniform over the annulus, seeded."""
+        rng = np.random.default_rng(self.seed)
+        lo, hi = SERIES_RADII
+        r = np.sqrt(rng.uniform(lo**2, hi**2, self.series_cells))
+        a = rng.uniform(0, 2 * math.pi, self.series_cells)
+        xy = np.round(np.stack([r * np.cos(a), r * np.sin(a)], axis=1), 4)
+        return [(float(x), float(y)) for x, y in xy]
+
+    def jobs(self) -> list[Job]:
+        """Every (spec, cell) of the maps, then of the series."""
+        return [Job("map", s.key, x, y) for s in self.map_specs for x, y in self.map_cells()] + [
+            Job("series", s.key, x, y) for s in self.series_specs for x, y in self.series_xy()
+        ]
+
+    def spec(self, key: str) -> PlannerSpec:
+        """The spec of ``key`` (a ``PlannerSpec.key``)."""
+        for s in (*self.map_specs, *self.series_specs):
+            if s.key == key:
+                return s
+        raise KeyError(key)
+
+    def identity(self) -> dict:
+        """The config as stored in the manifest (the demo by package-relative name and
+        content hash)."""
+        doc = dataclasses.asdict(self)
+        doc["demo"], doc["demo_sha256"] = demo_identity(Path(self.demo))
+        doc["kind"] = "planners"
+        return doc
+
+
+@dataclass(frozen=True)
+class Job:
+    """One plan of the study: ``part`` 'map' or 'series', the spec's key, the cell [m]."""
+
+    part: str
+    spec: str
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class PlanRow:
+    """One planned job (a line of ``rows.jsonl``).
+
+    Attributes:
+        part, spec, x, y: the job.
+        feasible: the plan has a feasible best candidate.
+        reason: '' or the furthest failure's reason (``selection_key``).
+        cost: the best cost [rad] (path length), None when infeasible.
+        rotation_deg: the best candidate's rotation [deg], None when infeasible.
+        grid_cost: the grid's best cost at this cell as the planner saw it [rad] or None.
+        cpu_s, wall_s: time of ``plan`` [s]: CPU of the worker process, and wall clock.
+        graph: the DP graph sizes of tube and freeyaw (layers, samples, nodes, edges,
+            solves), {} for grid and refined.
+    """
+
+    part: str
+    spec: str
+    x: float
+    y: float
+    feasible: bool
+    reason: str
+    cost: float | None
+    rotation_deg: float | None
+    grid_cost: float | None
+    cpu_s: float
+    wall_s: float
+    graph: dict = field(default_factory=dict)
+
+    @property
+    def job(self) -> Job:
+        return Job(self.part, self.spec, self.x, self.y)
+
+    @classmethod
+    def from_json(cls, doc: dict) -> PlanRow:
+        """A row back from its JSON object; ValueError names what is wrong."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        if not isinstance(doc, dict) or set(doc) != names:
+            raise ValueError(f"fields {sorted(doc) if isinstance(doc, dict) else doc!r}")
+        return cls(**doc)
+
+
+@functools.cache
+def _planner(spec: PlannerSpec, demo: str, rotations: int):
+    """The planner of a spec, built once per worker process."""
+    return spec.build(demo, PlannerConfig(rotations=rotations))
+
+
+def plan_job(config: StudyConfig, job: Job) -> PlanRow:
+    """Plan one job and time it (a worker task)."""
+    spec = config.spec(job.spec)
+    planner = _planner(spec, config.demo, config.rotations)
+    c0, w0 = time.process_time(), time.perf_counter()
+    plan = planner.plan((job.x, job.y))
+    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+    grid_best = min(
+        (v for v in plan.candidates if v.feasible),
+        key=lambda v: selection_key(v.reason, v.cost, v.rotation_index),
+        default=None,
+    )
+    if plan.best is None:
+        top = min(
+            summarize_rotations(plan.candidates),
+            key=lambda s: selection_key(s.reason, s.cost, s.rotation_index),
+        )
+        reason = top.reason
+    else:
+        reason = ""
+    best = plan.best
+    return PlanRow(
+        part=job.part,
+        spec=job.spec,
+        x=job.x,
+        y=job.y,
+        feasible=best is not None,
+        reason=reason,
+        cost=None if best is None else best.cost,
+        rotation_deg=None if best is None else round(math.degrees(best.rotation_rad), 3),
+        grid_cost=None if grid_best is None else grid_best.cost,
+        cpu_s=round(cpu, 4),
+        wall_s=round(wall, 4),
+        graph=dict(getattr(plan, "graph", {})),
+    )
+
+
+def run_plans(
+    config: StudyConfig, out_dir: Path, workers: int = 2, progress: bool = True
+) -> list[PlanRow]:
+    """Plan (or resume) every job into ``out_dir`` (``runfolder.run_jobs``); the rows in
+    job order."""
+
+    def describe(row: PlanRow) -> str:
+        cost = "infeasible" if row.cost is None else f"{row.cost:.3f} rad"
+        return f"{row.part} {row.spec} ({row.x:+.2f}, {row.y:+.2f}): {cost}, {row.cpu_s:.2f} s"
+
+    return run_jobs(
+        Path(out_dir),
+        config.identity(),
+        config.jobs(),
+        functools.partial(plan_job, config),
+        PlanRow.from_json,
+        lambda row: row.job,
+        workers=workers,
+        progress="planners" if progress else None,
+        describe=describe,
+    )
+
+
+@dataclass(frozen=True)
+class StudyLine:
+    """One planner of one part of the study (a line of ``table.csv``).
+
+    Attributes:
+        part, spec, label: the part ('map' or 'series') and the planner.
+        cells, feasible: cells planned, cells with a feasible plan.
+        area_m2: feasible area [m^2] (maps: feasible x map_step^2), None for the series.
+        common: cells feasible for every planner of the part.
+        mean_cost, median_cost: over the common cells [rad], None without any.
+        gain_vs_grid: mean of grid cost minus this cost over the common cells [rad].
+        cpu_median_s, cpu_p95_s: plan time per cell on one core [s].
+        nodes, edges: median DP graph size over the planned cells (None: no DP).
+    """
+
+    part: str
+    spec: str
+    label: str
+    cells: int
+    feasible: int
+    area_m2: float | None
+    common: int
+    mean_cost: float | None
+    median_cost: float | None
+    gain_vs_grid: float | None
+    cpu_median_s: float
+    cpu_p95_s: float
+    nodes: int | None
+    edges: int | None
+
+
+def study_table(config: StudyConfig, rows: list[PlanRow]) -> list[StudyLine]:
+    """The table of the study from its rows (both parts, planners in config order)."""
+    out = []
+    for part, specs in (("map", config.map_specs), ("series", config.series_specs)):
+        by_spec = {s.key: [r for r in rows if r.part == part and r.spec == s.key] for s in specs}
+        if not any(by_spec.values()):
+            continue
+        feasible_sets = [{(r.x, r.y) for r in rs if r.feasible} for rs in by_spec.values()]
+        common = set.intersection(*feasible_sets) if feasible_sets else set()
+        grid = {(r.x, r.y): r.cost for r in by_spec.get("grid", []) if r.cost is not None}
+        for s in specs:
+            rs = by_spec[s.key]
+            costs = [r.cost for r in rs if (r.x, r.y) in common and r.cost is not None]
+            gains = [
+                grid[r.x, r.y] - r.cost
+                for r in rs
+                if (r.x, r.y) in common and r.cost is not None and (r.x, r.y) in grid
+            ]
+            cpu = sorted(r.cpu_s for r in rs)
+            nodes = [r.graph["nodes"] for r in rs if "nodes" in r.graph]
+            edges = [r.graph["edges"] for r in rs if "edges" in r.graph]
+            n_ok = sum(r.feasible for r in rs)
+            out.append(
+                StudyLine(
+                    part=part,
+                    spec=s.key,
+                    label=s.label,
+                    cells=len(rs),
+                    feasible=n_ok,
+                    area_m2=round(n_ok * config.map_step**2, 4) if part == "map" else None,
+                    common=len(costs),
+                    mean_cost=_round(statistics.fmean(costs)) if costs else None,
+                    median_cost=_round(statistics.median(costs)) if costs else None,
+                    gain_vs_grid=_round(statistics.fmean(gains)) if gains else None,
+                    cpu_median_s=_round(statistics.median(cpu)) if cpu else 0.0,
+                    cpu_p95_s=_round(float(np.percentile(cpu, 95))) if cpu else 0.0,
+                    nodes=int(statistics.median(nodes)) if nodes else None,
+                    edges=int(statistics.median(edges)) if edges else None,
+                )
+            )
+    return out
+
+
+def _round(x: float) -> float:
+    return round(float(x), 4)
+
+
+def cost_curve(
+    config: StudyConfig, xy: tuple[float, float], step_deg: float = 1.0
+) -> dict[str, Any]:
+    """The rigid clone's best cost against its rotation at one cell: theta [deg] every
+    ``step_deg`` and the cheapest feasible cost there [rad] (None: infeasible), every
+    candidate fully checked (``Planner.evaluate_thetas``)."""
+    planner = _planner(PlannerSpec("grid"), config.demo, config.rotations)
+    thetas = np.radians(np.arange(0.0, 360.0, step_deg))
+    summaries = summarize_rotations(planner.evaluate_thetas(xy, thetas, exhaustive=False))
+    return {
+        "x": xy[0],
+        "y": xy[1],
+        "theta_deg": [round(float(math.degrees(t)), 6) for t in thetas],
+        "cost": [s.cost if s.feasible else None for s in summaries],
+    }
