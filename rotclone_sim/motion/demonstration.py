@@ -4,7 +4,8 @@ A demonstration is two files side by side: ``<name>.csv`` with the header
 ``t,joint_1,...,joint_6`` (time [s], joint angles [rad], one row a sample) and the sidecar
 ``<name>.json`` with the keys ``robot``, ``slice_center`` (the slice centre in the demo
 robot's base frame [m]), ``T_flange_mount`` (the fork mount in the flange frame, 4x4),
-``rate_hz``, ``description`` and ``kind``.
+``rate_hz``, ``description`` and ``kind``, and optionally ``phases``: named spans of the
+time axis, each optionally capping the tube planner's radii (``rotclone_sim.motion.phases``).
 
 The shipped recordings are made by ``rotclone_sim.authoring.demo_takes``. Tip frame
 convention: ``rotclone_sim.models.fork``.
@@ -21,6 +22,7 @@ import numpy as np
 from rotclone_sim.errors import DemoError
 from rotclone_sim.models.robots import ROBOTS, get_robot
 from rotclone_sim.motion.csvio import read_numeric_csv, read_text_file
+from rotclone_sim.motion.phases import PHASES_KEY, Phases
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
 """Keys every sidecar JSON must hold."""
@@ -39,6 +41,8 @@ class Demonstration:
         source: the CSV it was read from, or None.
         kind: what the take does ('tilt', 'vertical' or a user label).
         description: free text.
+        phases: the recording's phases (``Phases``: names, until_s, max_eps_m and
+            max_delta_deg, each (P,)), covering ``t``; None where the sidecar has none.
     """
 
     t: np.ndarray
@@ -49,6 +53,7 @@ class Demonstration:
     source: Path | None = None
     kind: str = "tilt"
     description: str = ""
+    phases: Phases | None = None
 
     def __post_init__(self) -> None:
         for name in ("t", "q", "slice_center", "T_flange_mount"):
@@ -61,6 +66,9 @@ class Demonstration:
                 f"Demonstration: t {self.t.shape} and q {self.q.shape} must be (T,) and "
                 "(T, 6) with T >= 2"
             )
+        if self.phases is not None:
+            where = _sidecar_path(self.source) if self.source is not None else "Demonstration"
+            self.phases.check_covers(self.t, where)
 
     @property
     def rate_hz(self) -> float:
@@ -69,15 +77,19 @@ class Demonstration:
 
     @staticmethod
     def is_recording(path: Path) -> bool:
-        """Whether ``path`` is meant as a joint recording: it has a sidecar, or its header
-        names joint columns (then a missing sidecar is reported as such)."""
-        if _sidecar_path(path).exists():
-            return True
+        """Whether ``path`` is meant as a joint recording: its header names joint columns
+        (then a missing sidecar is reported as such), or it has a sidecar and its header
+        is not a pose file's (whose optional sidecar holds only ``phases``)."""
         try:
             with Path(path).open("rb") as f:
-                return b"joint_" in f.readline(4096)
+                header = f.readline(4096)
         except OSError:
-            return False  # the pose reader reports the unreadable file
+            header = b""  # the reader reports the unreadable file
+        if b"joint_" in header:
+            return True
+        if b"qw" in header:
+            return False
+        return _sidecar_path(path).exists()
 
     @classmethod
     def from_csv(cls, path: str | Path) -> Demonstration:
@@ -106,6 +118,7 @@ class Demonstration:
             source=path,
             kind=meta["kind"],
             description=meta["description"],
+            phases=meta.get(PHASES_KEY),
         )
 
     def to_csv(self, path: str | Path) -> tuple[Path, Path]:
@@ -129,7 +142,9 @@ class Demonstration:
             "T_flange_mount": self.T_flange_mount.tolist(),
         }
         sidecar = _sidecar_path(path)
-        items = (f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in meta.items())
+        items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in meta.items()]
+        if self.phases is not None:
+            items.append(self.phases.sidecar_entry())
         sidecar.write_text("{\n" + ",\n".join(items) + "\n}\n")
         return path, sidecar
 
@@ -189,6 +204,8 @@ def _read_sidecar(path: Path) -> dict:
             f"{sidecar}: field 'rate_hz': {rate} is not positive; give the sample rate in Hz"
         )
     meta["rate_hz"] = float(rate)
+    if PHASES_KEY in meta:
+        meta[PHASES_KEY] = Phases.from_json(meta[PHASES_KEY], sidecar)
     return meta
 
 

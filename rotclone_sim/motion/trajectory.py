@@ -4,11 +4,18 @@ The slice frame S has its origin at the slice centre (mid-thickness) and axes pa
 the robot base (z up). A ``TaskTrajectory`` holds tip poses ``T_slice_tip`` (T, 4, 4) with
 times ``t`` (T,) [s]; ``placed`` moves it to a slice on the UR5 table and turns it by theta
 about the vertical axis through the slice centre: ``T_world_tip = Trans(c) Rz(theta) T_S_tip``.
+
+Phases (``rotclone_sim.motion.phases``) travel with the trajectory: they come from the
+sidecar's optional ``phases`` field (a recording's, or a pose file's optional sidecar
+``<name>.json`` that holds only ``phases``), are defined on the time axis, and so hold
+unchanged for any subsequence of the samples (``sparsified``); ``Phases.caps_at`` resamples
+them to waypoint times.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,7 +25,8 @@ import numpy as np
 
 from rotclone_sim.constants import SLICE_DIAMETER
 from rotclone_sim.errors import DemoError
-from rotclone_sim.motion.csvio import read_numeric_csv
+from rotclone_sim.motion.csvio import read_numeric_csv, read_text_file
+from rotclone_sim.motion.phases import PHASES_KEY, Phases
 from rotclone_sim.transforms import make_transform, rot_z, rotation_angle_between
 
 POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
@@ -39,10 +47,13 @@ class TaskTrajectory:
     Attributes:
         t: (T,) strictly increasing times [s].
         T_slice_tip: (T, 4, 4) tip poses in the slice frame S.
+        phases: the demo file's phases (``Phases``: names, until_s [s], max_eps_m [m] and
+            max_delta_deg [deg], each (P,)) on the clock of ``t``, None where it has none.
     """
 
     t: np.ndarray
     T_slice_tip: np.ndarray
+    phases: Phases | None = None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -67,7 +78,7 @@ class TaskTrajectory:
             poses[k] = make_transform(data.site_xmat[site].reshape(3, 3), data.site_xpos[site])
         poses[:, :3, 3] -= np.asarray(demo.slice_center, dtype=float)
         _check_reaches_slice(demo, poses[:, :3, 3])
-        return cls(np.asarray(demo.t, dtype=float).copy(), poses)
+        return cls(np.asarray(demo.t, dtype=float).copy(), poses, demo.phases)
 
     def placed(self, slice_center: np.ndarray, theta: float = 0.0) -> np.ndarray:
         """World tip poses (T, 4, 4) for a slice centred at ``slice_center`` (3,), turned by
@@ -77,7 +88,8 @@ class TaskTrajectory:
     def sparsified(self, max_step_m: float = 0.01, max_step_rad: float = math.radians(5)):
         """The subsequence of waypoints in which consecutive kept poses differ by at most
         ``max_step_m`` in tip position and ``max_step_rad`` in orientation, where the
-        recording allows (first and last always kept). Times are kept as recorded."""
+        recording allows (first and last always kept). Times (and phases) are kept as
+        recorded."""
         P, R = self.T_slice_tip[:, :3, 3], self.T_slice_tip[:, :3, :3]
 
         def apart(a: int, b: int) -> bool:
@@ -95,7 +107,7 @@ class TaskTrajectory:
                 keep.append(k)
         keep.append(len(self.t) - 1)
         idx = np.array(keep)
-        return TaskTrajectory(self.t[idx], self.T_slice_tip[idx])
+        return TaskTrajectory(self.t[idx], self.T_slice_tip[idx], self.phases)
 
     @classmethod
     def from_file(cls, path: str | Path) -> TaskTrajectory:
@@ -114,7 +126,9 @@ class TaskTrajectory:
 
     @classmethod
     def from_pose_csv(cls, path: Path) -> TaskTrajectory:
-        """Read a pose file (columns ``POSE_COLUMNS``); raises DemoError on bad content."""
+        """Read a pose file (columns ``POSE_COLUMNS``) and its optional sidecar
+        ``<name>.json``, a JSON object whose key ``phases`` (optional too) is read as a
+        recording's; raises DemoError on bad content."""
         path = Path(path)
         values = read_numeric_csv(path, POSE_COLUMNS)
         t = values[:, 0]
@@ -131,10 +145,11 @@ class TaskTrajectory:
             R = np.zeros(9)
             mujoco.mju_quat2Mat(R, quat[k])
             poses[k] = make_transform(R.reshape(3, 3), values[k, 1:4])
-        return cls(t, poses)
+        return cls(t, poses, _pose_phases(path, t))
 
     def to_pose_csv(self, path: Path) -> Path:
-        """Write the poses in the ``POSE_COLUMNS`` format (17 significant digits)."""
+        """Write the poses in the ``POSE_COLUMNS`` format (17 significant digits), and the
+        phases, if any, to the sidecar ``<name>.json``."""
         from rotclone_sim.transforms import quat_wxyz
 
         path = Path(path)
@@ -143,7 +158,30 @@ class TaskTrajectory:
             writer.writerow(POSE_COLUMNS)
             for t, T in zip(self.t, self.T_slice_tip, strict=True):
                 writer.writerow([f"{v:.17g}" for v in (t, *T[:3, 3], *quat_wxyz(T[:3, :3]))])
+        if self.phases is not None:
+            path.with_suffix(".json").write_text("{\n" + self.phases.sidecar_entry() + "\n}\n")
         return path
+
+
+def _pose_phases(path: Path, t: np.ndarray) -> Phases | None:
+    """The phases of a pose file's optional sidecar, checked against its times t (T,)."""
+    sidecar = path.with_suffix(".json")
+    if not sidecar.is_file():
+        return None
+    try:
+        meta = json.loads(read_text_file(sidecar))
+    except json.JSONDecodeError as err:
+        raise DemoError(
+            f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
+            "fix the syntax"
+        ) from None
+    if not isinstance(meta, dict):
+        raise DemoError(f'{sidecar}: not a JSON object; write one such as {{"phases": [...]}}')
+    if PHASES_KEY not in meta:
+        return None
+    phases = Phases.from_json(meta[PHASES_KEY], sidecar)
+    phases.check_covers(t, sidecar)
+    return phases
 
 
 def _check_reaches_slice(demo, tip_in_slice: np.ndarray) -> None:
