@@ -21,6 +21,7 @@ from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics import niryo_one as niryo_kinematics
 from rotclone_sim.models.robots import NIRYO_ONE
 from rotclone_sim.motion.demonstration import Demonstration
+from rotclone_sim.motion.phases import Phases
 from rotclone_sim.motion.takes import (
     APPROACH_HEIGHT,
     DEMO_RATE_HZ,
@@ -31,6 +32,7 @@ from rotclone_sim.motion.takes import (
     START_X,
     min_jerk,
 )
+from rotclone_sim.planning.tube import TubeSettings
 from rotclone_sim.transforms import make_transform, rot_y
 
 DEFAULT_SLICE_CENTER = np.array([*DEFAULT_SLICE_XY["niryo_one"], SLICE_CENTER_Z])
@@ -77,6 +79,29 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     else:
         raise ConfigError(f"demo kind: unknown {kind!r}; use one of {list(KINDS)}")
     return np.concatenate([[0.0], np.cumsum(durations)]), np.array(heights), np.array(angles)
+
+
+def take_phases(kind: str = "tilt") -> Phases:
+    """The phases of a scripted take, ended at its own segment ends (``_keyframes``).
+
+    tilt: approach (the first hold and the approach), pierce, tilt, lift (with the last
+    hold); vertical: approach, pierce (with the hold at depth), lift. The tines are in the
+    slice during the pierce and the tilt: position offsets there are capped at the tube's
+    default pierce cap (``TubeSettings.pierce_eps_m``, 2 mm) and tilt offsets at 0; the lift
+    (the slice on the tines) caps the tilt at 0.
+    """
+    times = _keyframes(kind)[0]
+    pierce = {"max_eps_m": TubeSettings().pierce_eps_m, "max_delta_deg": 0.0}
+    ends = {  # phase: (index of its last segment end in times, caps)
+        "tilt": [("approach", 2, {}), ("pierce", 3, pierce), ("tilt", 4, pierce)]
+        + [("lift", 6, {"max_delta_deg": 0.0})],
+        "vertical": [("approach", 2, {}), ("pierce", 4, pierce)]
+        + [("lift", 6, {"max_delta_deg": 0.0})],
+    }[kind]
+    return Phases.from_json(
+        [{"name": name, "until_s": float(times[i]), **caps} for name, i, caps in ends],
+        f"take {kind!r}",
+    )
 
 
 def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]:
@@ -129,6 +154,7 @@ def record_scripted_demo(
         T_flange_mount=NIRYO_ONE.T_flange_mount,
         kind=kind,
         description=_DESCRIPTIONS[kind],
+        phases=take_phases(kind),
     )
 
 
