@@ -18,11 +18,16 @@ lazily on the executed path. Then SLSQP (``scipy.optimize.minimize``) polishes a
 offsets of every waypoint jointly, inside the tube, on the DP path's branch; its result
 replaces the DP's only if it passes every check and is cheaper.
 
-Phases (a rule on the trajectory): a waypoint whose tip is at or below the slice top
-(slice-frame z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets
-min(eps, ``pierce_eps_m``) and no tilt, every later waypoint (the lift, the slice on the
-tines) no tilt. Offsets are interpolated linearly in time along the executed path, and
-the executed path is what is checked.
+Phases: where the trajectory has phases (the demo file's optional ``phases`` field,
+``rotclone_sim.motion.phases``), each waypoint's radii are min(eps, max_eps_m) and
+min(delta, max_delta_deg) with the tightest caps of every phase the path next to it passes
+through (``Phases.caps_at``); the shipped demos cap the pierce and the tilt at 2 mm and
+no tilt, the lift at no tilt. Without phases (older or user files) a rule on the
+trajectory stands in: a waypoint whose tip is at or below the slice top (slice-frame
+z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets min(eps, ``pierce_eps_m``) and no
+tilt, every later waypoint (the lift, the slice on the tines) no tilt. Offsets are
+interpolated linearly in time along the executed path, and the executed path is what is
+checked.
 """
 
 from __future__ import annotations
@@ -189,7 +194,12 @@ class TubePlanner(RefinedPlanner):
 
     def tube_radii(self) -> tuple[np.ndarray, np.ndarray]:
         """Per waypoint, the position [m] and tilt [rad] radii of its tube (phases: module
-        docstring); (T,), (T,)."""
+        docstring; the z rule where the trajectory has none); (T,), (T,)."""
+        phases = self.waypoints.phases
+        if phases is not None:
+            max_eps, max_delta = phases.caps_at(self.waypoints.t)
+            eps = np.minimum(self.tube.eps_m, max_eps)
+            return eps, np.radians(np.minimum(self.tube.delta_deg, max_delta))
         z = self.waypoints.T_slice_tip[:, 2, 3]
         pierce = z <= SLICE_THICKNESS / 2
         after = np.arange(len(z)) > (np.argmax(pierce) if pierce.any() else len(z))
