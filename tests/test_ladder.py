@@ -5,15 +5,19 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import shutil
 
 import numpy as np
 import pytest
 
+from rotclone_sim.constants import SLICE_THICKNESS
+from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning import PLANNERS, PlannerConfig
 from rotclone_sim.planning.freeyaw import FreeYawPlanner, FreeYawSettings
 from rotclone_sim.planning.ladder import LadderGraph, LadderSolver
 from rotclone_sim.planning.refined import RefinedPlanner
 from rotclone_sim.planning.tube import TubePlanner, TubeSettings, star_lattice
+from tests.conftest import PICKUP_DEMO
 
 CELLS = [(0.45, 0.10), (0.0, 0.55), (2.0, 0.0)]
 CONFIG = PlannerConfig(rotations=4)
@@ -134,6 +138,76 @@ def test_tube_plan_is_checked_and_inside_the_tube(pickup_trajectory):
     assert doc["graph"]["layers"] == len(tube.waypoints.t) and doc["graph"]["edges"] > 0
     assert len(doc["path"]["q"]) == len(tube.trajectory.t)
     assert tube.plan(CELLS[0]).to_json() == plan.to_json()  # deterministic
+
+
+def _z_rule(tube: TubePlanner) -> tuple[np.ndarray, np.ndarray]:
+    """The fallback radii, computed here: at or below the slice top min(eps, pierce_eps_m),
+    no tilt from the first such waypoint on."""
+    z = tube.waypoints.T_slice_tip[:, 2, 3]
+    low = z <= SLICE_THICKNESS / 2
+    settings = tube.tube
+    eps = np.where(low, min(settings.eps_m, settings.pierce_eps_m), settings.eps_m)
+    later = np.arange(len(z)) >= np.flatnonzero(low)[0]
+    return eps, np.where(later, 0.0, math.radians(settings.delta_deg))
+
+
+def test_tube_radii_from_the_shipped_phases(pickup_trajectory):
+    """The shipped pickup's phases: the executed path (offsets interpolated in time) stays
+    within 2 mm and no tilt in the pierce and the tilt, no tilt in the lift; the tube is
+    never wider than the z rule's, and it is eps, delta at the start of the approach."""
+    phases = pickup_trajectory.phases
+    assert phases is not None and phases.names == ("approach", "pierce", "tilt", "lift")
+    tube = TubePlanner(pickup_trajectory, CONFIG, tube=TubeSettings(0.01, 10.0))
+    eps, delta = tube.tube_radii()
+    t, tw = pickup_trajectory.t, tube.waypoints.t
+    name = np.array(phases.names)[phases.index(t)]
+    dense_eps, dense_delta = np.interp(t, tw, eps), np.interp(t, tw, delta)
+    assert (dense_eps[(name == "pierce") | (name == "tilt")] <= 0.002 + 1e-12).all()
+    assert (dense_delta[name != "approach"] == 0).all()
+    z_eps, z_delta = _z_rule(tube)
+    assert (eps <= z_eps).all() and (delta <= z_delta).all()
+    assert eps[0] == 0.01 and delta[0] == pytest.approx(math.radians(10.0))
+    assert (eps[tw > 5.2] == 0.01).all()  # the lift well above the slice: eps
+
+
+def test_without_phases_the_z_rule_stands_in(pickup_trajectory, tmp_path):
+    """An older or user file without phases: the radii follow the z rule."""
+    csv = tmp_path / "take.csv"
+    shutil.copy(PICKUP_DEMO, csv)
+    meta = json.loads(PICKUP_DEMO.with_suffix(".json").read_text())
+    del meta["phases"]
+    csv.with_suffix(".json").write_text(json.dumps(meta))
+    trajectory = TaskTrajectory.from_file(csv)
+    assert trajectory.phases is None
+    tube = TubePlanner(trajectory, CONFIG, tube=TubeSettings(0.01, 10.0))
+    for got, want in zip(tube.tube_radii(), _z_rule(tube), strict=True):
+        np.testing.assert_array_equal(got, want)
+    assert tube.tube_radii()[0].min() == 0.002
+
+
+def test_a_phase_capped_at_zero_keeps_the_demo_there(tmp_path):
+    """A custom file narrowing a middle phase (1.0 s to 2.0 s) to 0: the tube's offsets are
+    zero at its waypoints and on the executed path through it, not elsewhere."""
+    csv = tmp_path / "take.csv"
+    shutil.copy(PICKUP_DEMO, csv)
+    meta = json.loads(PICKUP_DEMO.with_suffix(".json").read_text())
+    meta["phases"] = [
+        {"name": "before", "until_s": 1.0},
+        {"name": "held", "until_s": 2.0, "max_eps_m": 0, "max_delta_deg": 0},
+        {"name": "after", "until_s": 6.7},
+    ]
+    csv.with_suffix(".json").write_text(json.dumps(meta))
+    trajectory = TaskTrajectory.from_file(csv)
+    tube = TubePlanner(trajectory, CONFIG, tube=TubeSettings(0.002, 2.5))
+    plan = tube.plan(CELLS[0])
+    assert plan.best.feasible and plan.best.cost < plan.refined_best_cost
+    eps, delta = tube.tube_radii()
+    held = (eps == 0) & (delta == 0)
+    tw = tube.waypoints.t
+    assert held[(tw > 1.0) & (tw <= 2.0)].all()
+    assert (plan.offsets[held] == 0).all() and np.abs(plan.offsets).max() > 0
+    dense = tube.dense_offsets(plan.offsets)
+    assert (dense[(trajectory.t > 1.0) & (trajectory.t <= 2.0)] == 0).all()
 
 
 @pytest.fixture(scope="module")
