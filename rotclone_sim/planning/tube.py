@@ -366,12 +366,23 @@ class TubePlanner(RefinedPlanner):
                 ]
             )
 
+        R = len(rows)
+        pos_part = np.arange(5) < 3  # (5,): the position coordinates of an offset
+
+        def cons_jac(z):
+            """(2 R, free) the exact Jacobian of ``cons``: -2 x of the row's coordinates."""
+            x = unpack(z)
+            J = np.zeros((2, R, *x.shape))
+            J[0, np.arange(R), rows] = -2 * x[rows] * pos_part
+            J[1, np.arange(R), rows] = -2 * x[rows] * ~pos_part
+            return J.reshape(2 * R, *x.shape)[:, free]
+
         result = minimize(
             fun,
             offsets[free],
             jac=True,
             method="SLSQP",
-            constraints=[{"type": "ineq", "fun": cons}],
+            constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
             options={"maxiter": 30, "ftol": 1e-6},
         )
         x = unpack(result.x)
