@@ -30,9 +30,7 @@ from rotclone_sim.sweep.planner_study import (
 
 CURVE_CELLS = ((0.45, 0.10), (0.30, -0.40), (-0.50, 0.20))
 """The cells of the cost(theta) curves [m] (the README's example cell and two others)."""
-DESCARTES_LIGHT = (
-    "descartes_light (published): 50 waypoints x 100 samples, 0.70 s build + 0.05 s search"
-)
+DESCARTES_LIGHT = "descartes_light (published: 0.70 s build + 0.051 s search)"
 """The published ladder-graph timing the speed table is set beside (facts.md)."""
 
 
@@ -166,7 +164,8 @@ def planners_markdown(
         out += [
             "",
             f"Costs [rad] on the {common} cells feasible for every planner of the part; "
-            "time: CPU seconds of `plan` per cell on one core; graph: median DP size.",
+            "time: CPU seconds of `plan` per cell on one core; graph: median DP size over the "
+            "feasible cells.",
             "",
         ]
     pairs, worse, excess, lost = monotonicity(config, rows)
@@ -180,7 +179,8 @@ def planners_markdown(
     ]
     if rates:
         out += [
-            "**Pickup success of each planner's plan** (20 locations, the slice population)",
+            f"**Pickup success of each planner's plan** ({rates[0].n + rates[0].unplanned} "
+            "locations, the slice population)",
             "",
             "| planner | preset | held | rate | 95 % Wilson | unplanned | outcomes | mean cost |",
             "|---|---|---|---|---|---|---|---|",

@@ -261,7 +261,7 @@ class StudyLine:
         mean_cost, median_cost: over the common cells [rad], None without any.
         gain_vs_grid: mean of grid cost minus this cost over the common cells [rad].
         cpu_median_s, cpu_p95_s: plan time per cell on one core [s].
-        nodes, edges: median DP graph size over the planned cells (None: no DP).
+        nodes, edges: median DP graph size over the feasible cells (None: no DP).
     """
 
     part: str
@@ -299,8 +299,8 @@ def study_table(config: StudyConfig, rows: list[PlanRow]) -> list[StudyLine]:
                 if (r.x, r.y) in common and r.cost is not None and (r.x, r.y) in grid
             ]
             cpu = sorted(r.cpu_s for r in rs)
-            nodes = [r.graph["nodes"] for r in rs if "nodes" in r.graph]
-            edges = [r.graph["edges"] for r in rs if "edges" in r.graph]
+            nodes = [r.graph["nodes"] for r in rs if r.feasible and "nodes" in r.graph]
+            edges = [r.graph["edges"] for r in rs if r.feasible and "edges" in r.graph]
             n_ok = sum(r.feasible for r in rs)
             out.append(
                 StudyLine(
