@@ -322,7 +322,7 @@ class TubePlanner(RefinedPlanner):
             steps = np.diff(a, axis=-2)
             steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
             q[..., 1:, :] = q[..., :1, :] + np.cumsum(steps, axis=-2)
-            return q, ok[..., b].all(axis=-1)
+            return q, np.asarray(ok[..., b].all(axis=-1))
 
         def joints(x: np.ndarray) -> np.ndarray | None:
             """(T, 6) unwrapped path of branch b through offsets x (T, 5), None if lost."""
