@@ -230,6 +230,7 @@ def run_jobs(
     def now() -> str:
         return datetime.now(UTC).isoformat(timespec="seconds")
 
+    identity = json.loads(json.dumps(identity))  # as the manifest stores it: tuples as lists
     kind = identity["kind"]
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import itertools
 import json
 import sys
 import time
@@ -24,6 +23,7 @@ from rotclone_sim.sweep.planner_study import (
     StudyConfig,
     StudyLine,
     cost_curve,
+    nesting,
     run_plans,
     study_table,
 )
@@ -104,33 +104,6 @@ def _write_csv(path: Path, records: list) -> None:
             )
 
 
-def monotonicity(config: StudyConfig, rows: list[PlanRow]) -> tuple[int, int, float, int]:
-    """Of the series: (pairs compared, pairs where the wider tube (both radii at least the
-    narrower's) costs more, the largest excess [rad], cells a wider tube lost). The DP's
-    samples nest; the SLSQP polish is local, so its final cost need not."""
-    cost = {(r.spec, r.x, r.y): r for r in rows if r.part == "series"}
-    tubes = [s for s in config.series_specs if s.name == "tube"]
-    pairs = worse = lost = 0
-    excess = 0.0
-    for a, b in itertools.permutations(tubes, 2):
-        sa, sb = a.tube_settings(), b.tube_settings()
-        if not (sb.eps_m >= sa.eps_m and sb.delta_deg >= sa.delta_deg):
-            continue
-        for x, y in config.series_xy():
-            narrow, wide = cost.get((a.key, x, y)), cost.get((b.key, x, y))
-            if narrow is None or wide is None or not narrow.feasible:
-                continue
-            pairs += 1
-            if not wide.feasible:
-                lost += 1
-            elif (
-                wide.cost is not None and narrow.cost is not None and wide.cost > narrow.cost + 1e-9
-            ):
-                worse += 1
-                excess = max(excess, wide.cost - narrow.cost)
-    return pairs, worse, excess, lost
-
-
 def _f(x: float | None, fmt: str = ".3f") -> str:
     return "–" if x is None else format(x, fmt)
 
@@ -168,7 +141,7 @@ def planners_markdown(
             "feasible cells.",
             "",
         ]
-    pairs, worse, excess, lost = monotonicity(config, rows)
+    pairs, worse, excess, lost = nesting(config.series_specs, config.series_xy(), rows)
     eps = ", ".join(f"{1000 * e:g}" for e in TUBE_EPS_M)
     deltas = ", ".join(f"{d:g}" for d in TUBE_DELTA_DEG)
     out += [

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import math
 import statistics
 import time
@@ -325,6 +326,36 @@ def study_table(config: StudyConfig, rows: list[PlanRow]) -> list[StudyLine]:
 
 def _round(x: float) -> float:
     return round(float(x), 4)
+
+
+def nesting(
+    specs: tuple[PlannerSpec, ...], cells: list[tuple[float, float]], rows: list[PlanRow]
+) -> tuple[int, int, float, int]:
+    """Of the tubes among ``specs`` on ``cells``: (pairs compared, pairs where the wider
+    tube (both radii at least the narrower's) costs more, the largest excess [rad], cells a
+    wider tube lost). The DP's samples nest; the SLSQP polish is local, so its final cost
+    need not."""
+    cost = {(r.spec, r.x, r.y): r for r in rows if r.part == "series"}
+    tubes = [s for s in specs if s.name == "tube"]
+    pairs = worse = lost = 0
+    excess = 0.0
+    for a, b in itertools.permutations(tubes, 2):
+        sa, sb = a.tube_settings(), b.tube_settings()
+        if not (sb.eps_m >= sa.eps_m and sb.delta_deg >= sa.delta_deg):
+            continue
+        for x, y in cells:
+            narrow, wide = cost.get((a.key, x, y)), cost.get((b.key, x, y))
+            if narrow is None or wide is None or not narrow.feasible:
+                continue
+            pairs += 1
+            if not wide.feasible:
+                lost += 1
+            elif (
+                wide.cost is not None and narrow.cost is not None and wide.cost > narrow.cost + 1e-9
+            ):
+                worse += 1
+                excess = max(excess, wide.cost - narrow.cost)
+    return pairs, worse, excess, lost
 
 
 def cost_curve(
