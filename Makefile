@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	robustness strategies stills strip bench sysdeps report examples clean
+	robustness strategies planners planners-quick stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -80,6 +80,15 @@ robustness: $(STAMP) sysdeps
 
 strategies: $(STAMP) sysdeps
 	$(ROTCLONE) strategies --out results/strategies --workers 2
+
+# Every planner on the same cells (maps at 10 cm, the 40-cell eps series, each planner's plan
+# in physics at 20 locations); resumable, writes results/planners/planners.md and figures.
+planners: $(STAMP) sysdeps
+	$(ROTCLONE) planners --out results/planners
+
+# The same at CI size (maps at 0.5 m, 6 series cells, 2 physics locations): about 5 min.
+planners-quick: $(STAMP) sysdeps
+	$(ROTCLONE) planners --quick --out results/planners-quick
 
 stills: $(STAMP) sysdeps
 	$(ROTCLONE) stills --out docs/images
