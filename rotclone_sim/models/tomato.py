@@ -54,11 +54,13 @@ class TomatoPreset:
 
     Attributes:
         name: registry key.
-        young: flex Young's modulus [Pa]. The measured tissue modulus is 0.2-0.6 MPa; MuJoCo
-            4 flex elasticity is stiffer than tissue of the same figure, and above about
-            1e5 Pa (with the damping below) the discrete integrator reports an ill-conditioned
-            flex (measured here), so both presets are scaled down by the same factor: the
-            firm/ripe ratio 8/3 follows the instantaneous/equilibrium ratio 0.6/0.22.
+        young: flex Young's modulus [Pa], a numerical stand-in. The measured tissue modulus
+            is 0.2-0.6 MPa, but above about 1e5 Pa (with the damping below) the discrete
+            integrator reports an ill-conditioned flex (measured here), so both presets are
+            scaled down by the same factor: the firm/ripe ratio 8/3 follows the
+            instantaneous/equilibrium ratio 0.6/0.22. Pressed on the board, the flex
+            compresses as an elastic slab of 0.97-0.98 x ``young`` (``physics.calibration``):
+            it bends like flesh about 5-6x softer than the published figure.
         poisson: Poisson's ratio (tissue 0.3-0.45); 0.45 made the ripe slice's stiffness
             ill-conditioned (mjWARN_INERTIA) once captured, so both use 0.4.
         damping: flex Rayleigh damping [s]. Young x damping of 400 Pa s warned in a skewer
