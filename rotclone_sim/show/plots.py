@@ -214,8 +214,12 @@ def plot_cost_map(
     return fig
 
 
-def plot_difference_map(unrotated: list[Cell], rotated: list[Cell]):
-    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey."""
+def plot_difference_map(
+    unrotated: list[Cell], rotated: list[Cell], names: tuple[str, str] = ("unrotated", "rotated")
+):
+    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey.
+    ``names``: the baseline's and the sweep's (``sweep.summary.sweep_name``), where they
+    are not the unrotated and the rotated grid."""
     a = {(round(c.x, 9), round(c.y, 9)): c for c in unrotated}
 
     def before(c: Cell) -> Cell | None:
@@ -231,21 +235,25 @@ def plot_difference_map(unrotated: list[Cell], rotated: list[Cell]):
         u = before(c)
         return 1.0 if c.feasible and not (u is not None and u.feasible) else None
 
+    plain = names == ("unrotated", "rotated")
+    by = "rotating" if plain else f"{names[1]} over {names[0]}"
+    only = "rotation" if plain else names[1]
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(rotated, saved)
-    _map_axes(ax, xs, ys, Z, "magma", "cost saved by rotating [rad]", 0, None, fig)
+    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [rad]", 0, None, fig)
     _, _, G = _grid(rotated, gained)
     _map_axes(ax, xs, ys, G, "Greys", "", 0, 2)
-    ax.set_title("cost saved by rotating (grey: feasible only with rotation)")
+    ax.set_title(f"cost saved by {by} (grey: feasible only with {only})")
     return fig
 
 
-def plot_rotation_map(cells: list[Cell], rotations: int):
-    """The chosen rotation [deg] per cell (cyclic colour map)."""
+def plot_rotation_map(cells: list[Cell], rotations: int, title: str | None = None):
+    """The chosen rotation [deg] per cell (cyclic colour map); ``title`` defaults to the
+    grid planner's ('best of N')."""
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(cells, lambda c: c.best_rotation_rad)
     _map_axes(ax, xs, ys, np.degrees(Z), "twilight", "chosen rotation [deg]", 0, 360, fig)
-    ax.set_title(f"chosen rotation (best of {rotations})")
+    ax.set_title(title or f"chosen rotation (best of {rotations})")
     return fig
 
 

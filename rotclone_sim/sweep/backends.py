@@ -9,10 +9,11 @@ from collections.abc import Callable, Generator, Iterator
 from typing import TypeVar
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.planning.plan import RotationSummary
 from rotclone_sim.planning.planner import Planner
 from rotclone_sim.planning.registry import build_planner
 from rotclone_sim.sweep.config import SweepConfig
-from rotclone_sim.sweep.records import SweepRow
+from rotclone_sim.sweep.records import SweepRow, plan_summary
 
 Task = list[tuple[int, int, float, float]]
 """Cells (ix, iy, x, y) planned together: the unit of work and of resuming."""
@@ -33,12 +34,24 @@ def sweep_planner(config: SweepConfig) -> Planner:
     """The planner of a sweep config, built once per process."""
     global _WORKER_PLANNER
     if _WORKER_PLANNER is None or _WORKER_PLANNER[0] != config:
-        _WORKER_PLANNER = (config, build_planner(config.demo, config.planner_config()))
+        planner = build_planner(
+            config.demo, config.planner_config(), config.planner, **config.planner_settings()
+        )
+        _WORKER_PLANNER = (config, planner)
     return _WORKER_PLANNER[1]
 
 
+def cell_summaries(planner: Planner, xy: tuple[float, float]) -> list[RotationSummary]:
+    """What a sweep stores for a slice at ``xy``: for the grid planner itself, one summary
+    per rotation (``best_per_rotation``, the same as its ``plan``); for any other planner,
+    whose ``plan`` goes beyond the grid, one: its plan's (``plan_summary``)."""
+    if type(planner) is Planner:
+        return planner.best_per_rotation(xy)
+    return [plan_summary(planner.plan(xy))]
+
+
 def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
-    """Rows (one per cell x rotation) for a task of cells; runs in a worker."""
+    """Rows (``config.rows_per_cell`` per cell) for a task of cells; runs in a worker."""
     planner = sweep_planner(config)
     return [
         SweepRow(
@@ -54,7 +67,7 @@ def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
             start_index=s.start_index,
         )
         for ix, iy, x, y in cells
-        for s in planner.best_per_rotation((x, y))
+        for s in cell_summaries(planner, (x, y))
     ]
 
 

@@ -1,15 +1,59 @@
-"""The typed records of a sweep: one row per cell x rotation, one cell per grid point."""
+"""The typed records of a sweep: one row per cell x rotation (one per cell for planners
+other than ``grid``), one cell per grid point."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Protocol, TypeVar
 
-from rotclone_sim.planning.plan import selection_key
+from rotclone_sim.planning.plan import Plan, RotationSummary, selection_key
+
+
+class _Ranked(Protocol):
+    @property
+    def reason(self) -> str: ...
+    @property
+    def cost(self) -> float | None: ...
+    @property
+    def rotation_index(self) -> int: ...
+
+
+R = TypeVar("R", bound=_Ranked)
+
+
+def best_rotation(rows: Sequence[R]) -> R:
+    """The row (a ``SweepRow`` or ``RotationSummary``) a cell keeps: the cheapest feasible
+    rotation, else the furthest failure (``selection_key``, ties to the lower rotation
+    index)."""
+    return min(rows, key=lambda r: selection_key(r.reason, r.cost, r.rotation_index))
+
+
+def plan_summary(plan: Plan) -> RotationSummary:
+    """The one row of a cell for a planner other than ``grid``: the plan's best candidate
+    (``rotation_rad`` its continuous angle, ``rotation_index`` the grid index the plan
+    reports), or without one the furthest failure of its grid rotations, as a grid cell's
+    reason is found."""
+    best = plan.best
+    if best is None:
+        top = best_rotation(plan.rotation_summaries())
+        if top.feasible:
+            raise RuntimeError(f"plan at {plan.target_xy}: a feasible rotation but no best")
+        return top
+    return RotationSummary(
+        rotation_index=best.rotation_index,
+        rotation_rad=best.rotation_rad,
+        feasible=True,
+        reason="",
+        cost=best.cost,
+        start_index=best.start_index,
+    )
 
 
 @dataclass(frozen=True)
 class SweepRow:
-    """The best candidate of one rotation at one cell (a line of ``rows.jsonl``).
+    """The best candidate of one rotation at one cell (a line of ``rows.jsonl``); for a
+    planner other than ``grid``, the plan's best at the cell (``plan_summary``).
 
     Attributes:
         ix, iy: grid indices of the cell.
@@ -70,7 +114,7 @@ class Cell:
     def best_of(cls, rows: list[SweepRow]) -> Cell:
         """The cell of one grid point's rows: cheapest feasible rotation, else the furthest
         failure (``selection_key``, ties to the lower rotation index)."""
-        best = min(rows, key=lambda r: selection_key(r.reason, r.cost, r.rotation_index))
+        best = best_rotation(rows)
         ok = best.feasible
         return cls(
             x=best.x,

@@ -14,7 +14,7 @@ from typing import NotRequired, TypedDict
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.runfolder import config_hash, folder_lock
 from rotclone_sim.sweep.backends import BACKENDS, sweep_planner
-from rotclone_sim.sweep.config import SweepConfig
+from rotclone_sim.sweep.config import SweepConfig, identity_value, rows_per_cell
 from rotclone_sim.sweep.records import Cell
 from rotclone_sim.sweep.store import (
     append_rows,
@@ -101,14 +101,16 @@ def _previous_sessions(out_dir: Path, identity: dict) -> list[Session]:
     if previous is None:
         return []
     old = previous["config"]
-    diff = [k for k in sorted(set(old) | set(identity)) if old.get(k) != identity.get(k)]
+    keys = sorted(set(old) | set(identity), key=lambda k: (k != "planner", k))  # it first
+    diff = [k for k in keys if identity_value(old, k) != identity_value(identity, k)]
     if not diff:
         return previous["sessions"]
-    if load_rows(out_dir, old["rotations"], config_hash(old)):
+    if load_rows(out_dir, rows_per_cell(old), config_hash(old)):
         k = diff[0]
         raise ConfigError(
-            f"{out_dir}: holds a sweep of another config ({k}: {old.get(k)!r} there, "
-            f"{identity.get(k)!r} now); use another --out folder or delete it"
+            f"{out_dir}: holds a sweep of another config ({k}: {identity_value(old, k)!r} "
+            f"there, {identity_value(identity, k)!r} now); use another --out folder or "
+            "delete it"
         )
     (out_dir / "rows.jsonl").unlink(missing_ok=True)
     return []
@@ -171,7 +173,7 @@ def _run_locked(
         "environment": environment(),
         "finished": None,
     }
-    rows = load_rows(out_dir, config.rotations, key)  # checked before the manifest changes
+    rows = load_rows(out_dir, config.rows_per_cell, key)  # checked before the manifest changes
     manifest["sessions"].append(session)
     manifest_path.write_text(json.dumps(manifest, indent=1))
     done = {(r.ix, r.iy) for r in rows}
@@ -193,10 +195,10 @@ def _run_locked(
                 append_rows(f, task_rows, key)
                 rows.extend(task_rows)
                 if bar is not None:
-                    n = len(task_rows) // config.rotations
+                    n = len(task_rows) // config.rows_per_cell
                     bar.advance(f"sweep {out_dir.name}: {n} cells planned", n)
     except KeyboardInterrupt:
-        stored = len(rows) // config.rotations
+        stored = len(rows) // config.rows_per_cell
         session.update(
             {
                 "interrupted": _now(),

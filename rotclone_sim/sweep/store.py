@@ -1,6 +1,7 @@
 """A sweep folder on disk: ``rows.jsonl``, ``cells.csv``, ``manifest.json`` and ``lock``.
 
-``rows.jsonl`` holds one JSON object per cell x rotation, appended and flushed as tasks
+``rows.jsonl`` holds one JSON object per cell x rotation (per cell for planners other than
+``grid``), appended and flushed as tasks
 finish, each with the short hash of its config (``config_hash``); ``cells.csv`` the best
 over rotations per cell; ``manifest.json`` the config identity and one entry per session
 (start, end, wall time, cells/s and the environment it ran in: versions, git sha, CPU);
@@ -35,22 +36,27 @@ def _sweep_config_problem(config: dict) -> str:
     rotations = config.get("rotations")
     if not isinstance(rotations, int) or isinstance(rotations, bool) or rotations < 1:
         return f"config.rotations: {rotations!r} is not an integer >= 1"
+    planner = config.get("planner", "grid")
+    if not isinstance(planner, str):
+        return f"config.planner: {planner!r} is not a planner name"
     return ""
 
 
-def load_rows(out_dir: Path, rotations: int, config: str) -> list[SweepRow]:
+def load_rows(out_dir: Path, rows_per_cell: int, config: str) -> list[SweepRow]:
     """Rows of complete cells in ``rows.jsonl``, all of config hash ``config``.
 
-    A torn last line and rows of cells that lack some rotation are dropped (the file is
-    rewritten without them); any other line that is not a row of this config raises
-    ConfigError naming the file and line.
+    A cell is complete with ``rows_per_cell`` distinct rotations (``SweepConfig
+    .rows_per_cell``: the rotations for ``grid``, else 1). A torn last line and rows of
+    cells that lack some rotation are dropped (the file is rewritten without them); any
+    other line that is not a row of this config raises ConfigError naming the file and
+    line.
     """
     path = Path(out_dir) / "rows.jsonl"
     rows, torn = read_tagged_lines(path, config, SweepRow.from_json, "sweep")
     per_cell: dict[tuple[int, int], set[int]] = {}
     for r in rows:
         per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
-    complete = {c for c, ks in per_cell.items() if len(ks) == rotations}
+    complete = {c for c, ks in per_cell.items() if len(ks) == rows_per_cell}
     seen: set[tuple[int, int, int]] = set()
     unique: list[SweepRow] = []
     for r in rows:

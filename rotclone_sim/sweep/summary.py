@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotclone_sim.sweep.backends import cell_summaries
+from rotclone_sim.sweep.config import identity_value
 from rotclone_sim.sweep.records import Cell
 
 
@@ -36,17 +38,30 @@ class SweepSummary:
     rotated_only_cells: int
     unrotated_only_cells: int
 
-    def lines(self) -> list[str]:
+    def lines(self, before: str = "unrotated", after: str = "rotated") -> list[str]:
+        """The summary as text; ``before`` and ``after`` name the baseline and the sweep
+        (``sweep_name``)."""
+        plain = (before, after) == ("unrotated", "rotated")
+        saved = "rotating" if plain else f"{after} over {before}"
         return [
-            f"feasible area: unrotated {self.area_unrotated:.4f} m^2, rotated "
+            f"feasible area: {before} {self.area_unrotated:.4f} m^2, {after} "
             f"{self.area_rotated:.4f} m^2 ({self.rotated_only_cells} cells gained, "
             f"{self.unrotated_only_cells} lost)",
             f"cells feasible in both: {self.both}",
             f"cost on them [rad]: mean {self.mean_unrotated:.4f} -> {self.mean_rotated:.4f}, "
             f"median {self.median_unrotated:.4f} -> {self.median_rotated:.4f}",
-            f"cost saved by rotating: {self.mean_saved:.4f} rad on average "
+            f"cost saved by {saved}: {self.mean_saved:.4f} rad on average "
             f"({100 * self.mean_saved_rel:.1f} %)",
         ]
+
+
+def sweep_name(identity: dict) -> str:
+    """A short name of a sweep by its config identity: 'unrotated' or 'rotated' for the
+    grid planner at 1 or more rotations, else the planner's name."""
+    planner = identity_value(identity, "planner")
+    if planner != "grid":
+        return str(planner)
+    return "unrotated" if identity["rotations"] == 1 else "rotated"
 
 
 def _by_xy(cells: list[Cell]) -> dict[tuple[float, float], Cell]:
@@ -118,14 +133,16 @@ class SymmetryRing:
 def symmetry_rings(
     planner, radii: tuple[float, ...] = (0.3, 0.45, 0.6, 0.75), n_angles: int = 72
 ) -> list[SymmetryRing]:
-    """Best cost over the planner's rotations at points on circles about the base."""
+    """Best cost at points on circles about the base, as a sweep finds it
+    (``backends.cell_summaries``: over the grid planner's rotations, or another planner's
+    plan)."""
     rings = []
     angles = 2 * np.pi * np.arange(n_angles) / n_angles
     for r in radii:
         cost = np.full(n_angles, np.nan)
         for i, a in enumerate(angles):
-            summaries = planner.best_per_rotation((r * np.cos(a), r * np.sin(a)))
-            feasible = [s.cost for s in summaries if s.feasible]
+            summaries = cell_summaries(planner, (r * np.cos(a), r * np.sin(a)))
+            feasible = [s.cost for s in summaries if s.feasible and s.cost is not None]
             if feasible:
                 cost[i] = min(feasible)
         rings.append(SymmetryRing(r, angles, cost))
