@@ -290,10 +290,12 @@ def test_slice_position_needs_a_seed_that_is_an_integer_from_0(seed):
 
 
 @pytest.mark.parametrize("command", ["sweep", "compare", "demo"])
-def test_grid_only_commands_refuse_other_planners(command, tmp_path, capsys):
-    """Sweeps and comparisons store one row per grid rotation: another planner is refused
-    in one line before any work, not silently replaced by the grid."""
-    argv = [command, "--planner", "refined", "--out", str(tmp_path / "o")]
+@pytest.mark.parametrize("planner", ["grid", "refined"])
+def test_tube_settings_with_another_planner_are_refused(
+    command, planner, tmp_path, capsys, no_work
+):
+    """Every planner runs in sweeps and comparisons; --eps/--delta belong to the tube and
+    are refused in one line with any other planner, before any work."""
+    argv = [command, "--planner", planner, "--eps", "0.002", "--out", str(tmp_path / "o")]
     assert cli.main(argv) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "grid planner only" in err[0]
+    _one_line_error(capsys, "--eps", "tube")

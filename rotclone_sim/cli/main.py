@@ -17,6 +17,7 @@ from rotclone_sim.cli.reports import (
     comparison_doc,
     format_comparison,
     format_plan_table,
+    sweep_label,
 )
 from rotclone_sim.constants import (
     DEFAULT_DEMO,
@@ -164,16 +165,6 @@ def _add_plan_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", type=_path, default=None, help="write a PNG of the tip paths here")
 
 
-def _grid_only(args: argparse.Namespace) -> None:
-    """Refuse a planner the command cannot run yet: sweeps and the rotation comparison
-    store one row per grid rotation, so only ``grid`` fits them so far."""
-    if args.planner != "grid":
-        raise ConfigError(
-            f"--planner {args.planner}: `rotclone {args.command}` runs the grid planner only "
-            "so far; use `rotclone plan` or `rotclone pickup` with this planner"
-        )
-
-
 def _cmd_sweep(args: argparse.Namespace) -> None:
     import json
 
@@ -186,7 +177,6 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         sweep_planner,
     )
 
-    _grid_only(args)
     config = SweepConfig(
         xmin=args.xmin,
         xmax=args.xmax,
@@ -197,6 +187,9 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         tracker=args.tracker,
         cost=args.cost,
         demo=args.demo or str(DEFAULT_DEMO),
+        planner=args.planner,
+        eps_m=args.eps,
+        delta_deg=args.delta,
     )
     out = Path(args.out)
     try:
@@ -217,35 +210,37 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
     else:
         print(f"{len(cells)} cells, {n_feasible} feasible; all were done already (resumed)")
     planner = sweep_planner(config)
+    identity = config.identity()
 
-    def sweep_label(rotations: int) -> str:
-        return "unrotated clone" if rotations == 1 else f"best of {rotations} rotations"
-
-    def cost_map(sweep_cells, rotations: int, limits):
-        title = f"min joint path length, {sweep_label(rotations)}"
+    def cost_map(sweep_cells, sweep_identity: dict, limits):
+        title = f"min joint path length, {sweep_label(sweep_identity)}"
         return plots.plot_cost_map(sweep_cells, title, planner.waypoints.T_slice_tip, *limits)
 
-    label = sweep_label(config.rotations)
+    label = sweep_label(identity)
 
     # With a baseline both cost maps share the percentiles of their union (re-drawn there).
     base = read_cells_csv(Path(args.baseline) / "cells.csv") if args.baseline else []
     limits = plots.robust_limits(cells, base)
     figures = [
-        (cost_map(cells, config.rotations, limits), "cost_map.png"),
+        (cost_map(cells, identity, limits), "cost_map.png"),
         (plots.plot_reason_map(cells, f"why infeasible, {label}"), "reasons.png"),
     ]
-    if config.rotations > 1:
-        figures.append((plots.plot_rotation_map(cells, config.rotations), "rotation_map.png"))
+    if config.rotations > 1 or config.planner != "grid":
+        title = None if config.planner == "grid" else f"chosen rotation, {label}"
+        figures.append(
+            (plots.plot_rotation_map(cells, config.rotations, title), "rotation_map.png")
+        )
     lines = []
     if args.baseline:
-        from rotclone_sim.sweep.summary import summarize
+        from rotclone_sim.sweep.summary import summarize, sweep_name
 
         base_config = json.loads((Path(args.baseline) / "manifest.json").read_text())["config"]
-        base_map = cost_map(base, base_config["rotations"], limits)
+        base_map = cost_map(base, base_config, limits)
         print(f"wrote {plots.save(base_map, Path(args.baseline) / 'cost_map.png')}")
         summary = summarize(base, cells, config.step)
-        lines += summary.lines()
-        figures.append((plots.plot_difference_map(base, cells), "difference_map.png"))
+        names = (sweep_name(base_config), sweep_name(identity))
+        lines += summary.lines(*names)
+        figures.append((plots.plot_difference_map(base, cells, names), "difference_map.png"))
         write_text(out / "summary.json", json.dumps(summary.__dict__, indent=1))
     if args.symmetry:
         from rotclone_sim.sweep.summary import symmetry_rings
@@ -436,15 +431,17 @@ def _rotation_progress(progress):
 
     def report(outcome, total: int) -> None:
         verdict = outcome.result.outcome
+        which = "" if outcome.planner == "grid" else f" ({outcome.planner} plan)"
         progress.advance(
-            f"rotation {np.degrees(outcome.rotation_rad):.1f} deg: {verdict}", total=total
+            f"rotation {np.degrees(outcome.rotation_rad):.1f} deg{which}: {verdict}", total=total
         )
 
     return report
 
 
-def _compare(args: argparse.Namespace, planner, target_xy: tuple[float, float]):
-    """Every feasible rotation's best candidate in physics, with a progress line each."""
+def _compare(args: argparse.Namespace, planner, target_xy: tuple[float, float], plan=None):
+    """Every feasible rotation's best candidate in physics, and a non-grid plan's own
+    path, with a progress line each."""
     from rotclone_sim.physics.rotation_comparison import compare_rotations
     from rotclone_sim.progress import Progress
 
@@ -457,12 +454,11 @@ def _compare(args: argparse.Namespace, planner, target_xy: tuple[float, float]):
             slice_error_m=args.slice_error,
             workers=args.workers,
             on_outcome=_rotation_progress(progress),
+            plan=plan,
         )
 
 
 def _cmd_compare(args: argparse.Namespace) -> None:
-
-    _grid_only(args)
     outcomes = _compare(args, _planner_from_args(args), (args.x, args.y))
     print(format_comparison(outcomes))
     if args.out:
@@ -483,7 +479,6 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     from rotclone_sim.physics.pickup import pickup
     from rotclone_sim.show.plots import plot_plan
 
-    _grid_only(args)
     t0 = time.perf_counter()
     out = Path(args.out)
     planner = _planner_from_args(args)
@@ -494,7 +489,7 @@ def _cmd_demo(args: argparse.Namespace) -> None:
     _save_figure(fig, out / "plan.png")
     if plan.best is None:
         return
-    outcomes = _compare(args, planner, plan.target_xy)
+    outcomes = _compare(args, planner, plan.target_xy, plan)
     print(format_comparison(outcomes))
     _write_comparison(out, _comparison_doc(args, outcomes))
     film = _film(args)

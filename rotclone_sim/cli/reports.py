@@ -18,8 +18,10 @@ COMPARISON_COLUMNS = (
     "slice_to_tip_m",
     "slips",
     "tears",
+    "planner",
 )
-"""Columns of ``compare.csv``."""
+"""Columns of ``compare.csv``; ``planner``: 'grid' for a grid rotation's best candidate,
+else the planner whose chosen path ran."""
 
 
 def format_plan_table(plan) -> str:
@@ -48,6 +50,21 @@ def format_plan_table(plan) -> str:
     return "\n".join(lines)
 
 
+def sweep_label(identity: dict) -> str:
+    """What a sweep's figures show, by its config identity (``SweepConfig.identity``):
+    'unrotated clone' or 'best of N rotations' for the grid planner, else the planner with
+    its settings and the grid of rotations that brackets it."""
+    from rotclone_sim.sweep.config import identity_value
+
+    planner, rotations = identity_value(identity, "planner"), identity["rotations"]
+    if planner == "grid":
+        return "unrotated clone" if rotations == 1 else f"best of {rotations} rotations"
+    if planner == "tube":
+        eps, delta = identity_value(identity, "eps_m"), identity_value(identity, "delta_deg")
+        planner = f"tube (eps {eps:g} m, delta {delta:g} deg)"
+    return f"{planner} planner, {rotations}-rotation grid"
+
+
 def caption(rotation_rad: float, cost: float, tomato: str, result) -> str:
     """The video caption of a pickup: rotation [rad, shown in deg], cost [rad], preset,
     outcome with the carried fraction of the weight (a ``PickupResult``), and what the
@@ -62,7 +79,8 @@ def caption(rotation_rad: float, cost: float, tomato: str, result) -> str:
 
 
 def format_comparison(outcomes) -> str:
-    """One line per rotation run in physics: cost against outcome."""
+    """One line per rotation run in physics: cost against outcome; a non-grid plan's own
+    path is marked and counted apart."""
     lines = [
         f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'outcome':>8} "
         f"{'carried':>8} {'height [cm]':>11}"
@@ -72,9 +90,14 @@ def format_comparison(outcomes) -> str:
         lines.append(
             f"{np.degrees(o.rotation_rad):9.1f} {o.start_index:>5} {o.cost:10.4f} "
             f"{r.outcome:>8} {100 * r.carried_fraction:7.0f}% {100 * r.slice_height_m:11.1f}"
+            + ("" if o.planner == "grid" else f"  <- {o.planner} plan")
         )
-    ok = sum(o.result.success for o in outcomes)
-    lines.append(f"{ok}/{len(outcomes)} feasible rotations held the slice")
+    grid = [o for o in outcomes if o.planner == "grid"]
+    ok = sum(o.result.success for o in grid)
+    lines.append(f"{ok}/{len(grid)} feasible rotations held the slice")
+    for o in outcomes:
+        if o.planner != "grid":
+            lines.append(f"the {o.planner} plan: {o.result.outcome}")
     return "\n".join(lines)
 
 
@@ -98,6 +121,7 @@ def comparison_doc(target_xy: tuple[float, float], tomato: str, outcomes) -> dic
                 "slips": o.result.slips,
                 "tears": o.result.tears,
                 "warnings": o.result.warnings,
+                "planner": o.planner,
             }
             for o in outcomes
         ],

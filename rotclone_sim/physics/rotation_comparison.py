@@ -1,6 +1,8 @@
 """The runner's comparison: the best plan of every feasible rotation, run in physics.
 
-The point of the benchmark: rotations change the cost, not the outcome of the pickup.
+The point of the benchmark: rotations change the cost, not the outcome of the pickup. A
+planner other than ``grid`` plans beyond the grid rotations (its plan's candidates are the
+grid's); its own chosen path runs too, as ``pickup`` runs it.
 """
 
 from __future__ import annotations
@@ -10,21 +12,30 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
 from rotclone_sim.physics.pool import ordered_map
 from rotclone_sim.physics.regression import wilson_interval
 
+if TYPE_CHECKING:
+    from rotclone_sim.planning.plan import Plan
+
 
 @dataclass(frozen=True)
 class RotationOutcome:
-    """One rotation: its best candidate and what the physics made of it."""
+    """One rotation: its best candidate and what the physics made of it.
+
+    ``planner`` is 'grid' for a grid rotation's best candidate, or the name of the planner
+    whose chosen path ran (``Plan.planner_name``; its rotation may lie between the grid's).
+    """
 
     rotation_index: int
     rotation_rad: float
     start_index: int
     cost: float
     result: PickupResult
+    planner: str = "grid"
 
 
 def _run(args) -> PickupResult:
@@ -41,20 +52,27 @@ def compare_rotations(
     workers: int = 2,
     on_outcome: Callable[[RotationOutcome, int], None] | None = None,
     rotation_indices: Sequence[int] | None = None,
+    plan: Plan | None = None,
+    with_plan_path: bool = True,
 ) -> list[RotationOutcome]:
-    """Plan at ``target_xy``; run each feasible rotation's cheapest candidate in physics.
+    """Plan at ``target_xy``; run each feasible rotation's cheapest candidate in physics,
+    then, for a planner other than ``grid``, its plan's own path (``plan.path_q``).
 
     Args:
-        planner: a ``rotclone_sim.planning.planner.Planner``.
+        planner: a planner of ``rotclone_sim.planning.PLANNERS``.
         target_xy: slice location (x, y) [m].
         tomato: preset name.
         seed, slice_error_m: the slice's position error (``pickup.perturbed_slice_xy``).
         workers: processes for the physics runs (1: in this process).
-        on_outcome: called with each outcome, in rotation order, as soon as it and the
-            ones before it are done, and the number of runs (for progress).
-        rotation_indices: run only these rotations (those of them that are feasible).
+        on_outcome: called with each outcome, in order, as soon as it and the ones before
+            it are done, and the number of runs (for progress).
+        rotation_indices: run only these rotations (those of them that are feasible; the
+            plan's path when its ``rotation_index`` is one of them).
+        plan: ``planner.plan(target_xy)`` when already made (not planned again).
+        with_plan_path: also run a non-grid plan's chosen path (the last outcome, its
+            ``planner`` the plan's name).
     """
-    plan = planner.plan(target_xy)
+    plan = planner.plan(target_xy) if plan is None else plan
     by_key = {(v.rotation_index, v.start_index): v for v in plan.candidates}
     verdicts = [
         by_key[(s.rotation_index, s.start_index)]
@@ -63,12 +81,25 @@ def compare_rotations(
     ]
     slice_xy = perturbed_slice_xy(plan.target_xy, seed, slice_error_m)
     tasks = []
+    runs = [(v, "grid") for v in verdicts]
     for v in verdicts:
         t, q = planner.dense_path(plan.target_xy, v)
         tasks.append((q, t, slice_xy, tomato))
+    best = plan.best
+    if (
+        with_plan_path
+        and plan.planner_name != "grid"
+        and best is not None
+        and (rotation_indices is None or best.rotation_index in rotation_indices)
+    ):
+        runs.append((best, plan.planner_name))
+        tasks.append((plan.path_q, plan.path_t, slice_xy, tomato))
     outcomes = []
-    for v, r in zip(verdicts, ordered_map(_run, tasks, workers), strict=True):
-        outcome = RotationOutcome(v.rotation_index, v.rotation_rad, v.start_index, v.cost, r)
+    for (v, name), r in zip(runs, ordered_map(_run, tasks, workers), strict=True):
+        assert v.cost is not None  # feasible candidates have a cost
+        outcome = RotationOutcome(
+            v.rotation_index, v.rotation_rad, v.start_index, v.cost, r, planner=name
+        )
         outcomes.append(outcome)
         if on_outcome is not None:
             on_outcome(outcome, len(tasks))
@@ -86,7 +117,9 @@ def run_rotation_set(
 ) -> list[dict]:
     """Every feasible rotation of every cell on every preset, one row each (cell, preset,
     rotation, outcome). With ``path``, rows already in it (one JSON line each) are kept
-    and the new ones appended as each (cell, preset) finishes: a cut run resumes."""
+    and the new ones appended as each (cell, preset) finishes: a cut run resumes. Only the
+    grid rotations run (``compare_rotations(with_plan_path=False)``), whatever the
+    planner."""
     done: dict[tuple, dict] = {}
     if path is not None and Path(path).exists():
         for line in Path(path).read_text().splitlines():
@@ -116,7 +149,12 @@ def run_rotation_set(
                     "carried_fraction": o.result.carried_fraction,
                 }
                 for o in compare_rotations(
-                    planner, xy, tomato, workers=workers, rotation_indices=rotation_indices
+                    planner,
+                    xy,
+                    tomato,
+                    workers=workers,
+                    rotation_indices=rotation_indices,
+                    with_plan_path=False,
                 )
             ]
             if path is not None:

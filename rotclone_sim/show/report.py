@@ -223,18 +223,25 @@ def _compare_sections(folder: Path) -> list[str]:
             100 * r["slice_to_tip_m"],
             r["slips"],
             r["tears"],
+            r.get("planner", "grid"),
         ]
         for r in rotations
     ]
-    ok = sum(r["success"] for r in rotations)
+    grid = [r for r in rotations if r.get("planner", "grid") == "grid"]
+    ok = sum(r["success"] for r in grid)
+    own = "".join(
+        f"; the {escape(str(r['planner']))} plan's path: {escape(str(r.get('outcome')))}"
+        for r in rotations
+        if r not in grid
+    )
     x, y = doc.get("target_xy", [None, None])
     header = ["rotation [deg]", "start", "cost [rad]", "success", "height [cm]", "to tip [cm]"]
     sections = [
         _section(
             "Rotations run in physics",
             f"<p>slice at ({x}, {y}) m, tomato {escape(str(doc.get('tomato')))}: "
-            f"{ok}/{len(rotations)} feasible rotations picked the slice up</p>"
-            + _table([*header, "slips", "tears"], rows),
+            f"{ok}/{len(grid)} feasible rotations picked the slice up{own}</p>"
+            + _table([*header, "slips", "tears", "planner"], rows),
         )
     ]
     plan_path = folder / "plan.json"
@@ -245,6 +252,7 @@ def _compare_sections(folder: Path) -> list[str]:
         if best:
             body = _key_values(
                 {
+                    "planner": plan.get("planner", "grid"),
                     "rotation [deg]": float(np.degrees(best["rotation_rad"])),
                     "start branch": best["start_index"],
                     "cost [rad]": best["cost"],
