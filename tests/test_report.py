@@ -76,6 +76,17 @@ def test_regress_and_compare_pages(tmp_path):
     assert "<td class='num'>22.5</td>" in compare
 
 
+def test_compare_page_counts_a_planners_own_path_apart(tmp_path):
+    folder = _compare_dir(tmp_path / "compare")
+    doc = json.loads((folder / "compare.json").read_text())
+    own = dict(doc["rotations"][0], rotation_rad=2.26, cost=2.72, outcome="held")
+    doc["rotations"].append(dict(own, planner="refined"))
+    (folder / "compare.json").write_text(json.dumps(doc))
+    page = build_report(folder)
+    assert "1/1 feasible rotations picked the slice up; the refined plan's path: held" in page
+    assert "<th>planner</th>" in page
+
+
 def test_cli_writes_the_page_and_refuses_other_folders(sweep_dir, tmp_path, capsys):
     out = tmp_path / "page.html"
     assert main(["report", str(sweep_dir), "--out", str(out)]) == 0
