@@ -232,15 +232,17 @@ def _cmd_sweep(args: argparse.Namespace) -> None:
         )
     lines = []
     if args.baseline:
-        from rotclone_sim.sweep.summary import summarize, sweep_name
+        from rotclone_sim.sweep.summary import saved_by, summarize, sweep_name
 
         base_config = json.loads((Path(args.baseline) / "manifest.json").read_text())["config"]
         base_map = cost_map(base, base_config, limits)
         print(f"wrote {plots.save(base_map, Path(args.baseline) / 'cost_map.png')}")
         summary = summarize(base, cells, config.step)
-        names = (sweep_name(base_config), sweep_name(identity))
-        lines += summary.lines(*names)
-        figures.append((plots.plot_difference_map(base, cells, names), "difference_map.png"))
+        before, after = sweep_name(base_config), sweep_name(identity)
+        lines += summary.lines(before, after)
+        by = saved_by(before, after)
+        only = "with rotation" if by == "rotating" else f"with {after}"
+        figures.append((plots.plot_difference_map(base, cells, by, only), "difference_map.png"))
         write_text(out / "summary.json", json.dumps(summary.__dict__, indent=1))
     if args.symmetry:
         from rotclone_sim.sweep.summary import symmetry_rings
@@ -565,6 +567,12 @@ def _cmd_robustness(args: argparse.Namespace) -> None:
     )
 
 
+def _cmd_planners(args: argparse.Namespace) -> None:
+    from rotclone_sim.cli.planners import cmd_planners
+
+    cmd_planners(args)
+
+
 def _cmd_strategies(args: argparse.Namespace) -> None:
     from rotclone_sim.physics import strategies as st
     from rotclone_sim.progress import Progress
@@ -643,6 +651,7 @@ def build_parser() -> argparse.ArgumentParser:
         "demo": (_cmd_demo, "the main job: plan, compare rotations in physics, video"),
         "strip": (_cmd_strip, "a pickup as one picture: N moments, close view above side view"),
         "strategies": (_cmd_strategies, "VS / TV / TA / pierce-tilt-lift against Feng et al."),
+        "planners": (_cmd_planners, "every planner on the same cells: maps, series, physics"),
         "report": (_cmd_report, "one self-contained HTML page of a sweep/regress/demo folder"),
     }
     for name, (func, help_text) in commands.items():
@@ -718,6 +727,13 @@ def build_parser() -> argparse.ArgumentParser:
                 help="hold after the motion [s] (the study: 5 s on the fork after lift-off)",
             )
             p.add_argument("--workers", type=POSITIVE_INT, default=1, help="processes")
+        elif name == "planners":
+            p.add_argument("--out", type=_path, default="results/planners", help="folder")
+            p.add_argument(
+                "--quick", action="store_true", help="CI size: maps at 0.5 m, 6 series cells"
+            )
+            p.add_argument("--no-physics", action="store_true", help="plans and maps only")
+            p.add_argument("--workers", type=POSITIVE_INT, default=2, help="processes")
         elif name == "report":
             p.add_argument(
                 "dir", type=_path, help="a sweep, regress, compare or demo output folder"
@@ -757,6 +773,7 @@ OUTPUTS: dict[str, tuple[tuple[str, str, tuple[str, ...]], ...]] = {
     "regress": (("--out", "folder", ()),),
     "robustness": (("--out", "folder", ()),),
     "strategies": (("--out", "folder", ()),),
+    "planners": (("--out", "folder", ()),),
 }
 """Each command's output flags: kind ('file' or 'folder') and accepted suffixes."""
 

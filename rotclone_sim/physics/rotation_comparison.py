@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
-from rotclone_sim.physics.pool import ordered_map
 from rotclone_sim.physics.regression import wilson_interval
+from rotclone_sim.pool import ordered_map
 
 if TYPE_CHECKING:
     from rotclone_sim.planning.plan import Plan

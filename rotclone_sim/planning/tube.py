@@ -18,11 +18,16 @@ lazily on the executed path. Then SLSQP (``scipy.optimize.minimize``) polishes a
 offsets of every waypoint jointly, inside the tube, on the DP path's branch; its result
 replaces the DP's only if it passes every check and is cheaper.
 
-Phases (a rule on the trajectory): a waypoint whose tip is at or below the slice top
-(slice-frame z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets
-min(eps, ``pierce_eps_m``) and no tilt, every later waypoint (the lift, the slice on the
-tines) no tilt. Offsets are interpolated linearly in time along the executed path, and
-the executed path is what is checked.
+Phases: where the trajectory has phases (the demo file's optional ``phases`` field,
+``rotclone_sim.motion.phases``), each waypoint's radii are min(eps, max_eps_m) and
+min(delta, max_delta_deg) with the tightest caps of every phase the path next to it passes
+through (``Phases.caps_at``); the shipped demos cap the pierce and the tilt at 2 mm and
+no tilt, the lift at no tilt. Without phases (older or user files) a rule on the
+trajectory stands in: a waypoint whose tip is at or below the slice top (slice-frame
+z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets min(eps, ``pierce_eps_m``) and no
+tilt, every later waypoint (the lift, the slice on the tines) no tilt. Offsets are
+interpolated linearly in time along the executed path, and the executed path is what is
+checked.
 """
 
 from __future__ import annotations
@@ -189,7 +194,12 @@ class TubePlanner(RefinedPlanner):
 
     def tube_radii(self) -> tuple[np.ndarray, np.ndarray]:
         """Per waypoint, the position [m] and tilt [rad] radii of its tube (phases: module
-        docstring); (T,), (T,)."""
+        docstring; the z rule where the trajectory has none); (T,), (T,)."""
+        phases = self.waypoints.phases
+        if phases is not None:
+            max_eps, max_delta = phases.caps_at(self.waypoints.t)
+            eps = np.minimum(self.tube.eps_m, max_eps)
+            return eps, np.radians(np.minimum(self.tube.delta_deg, max_delta))
         z = self.waypoints.T_slice_tip[:, 2, 3]
         pierce = z <= SLICE_THICKNESS / 2
         after = np.arange(len(z)) > (np.argmax(pierce) if pierce.any() else len(z))
@@ -301,43 +311,48 @@ class TubePlanner(RefinedPlanner):
         q0 = verdict.q[0]
         h = 1e-6
 
+        def paths(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            """Unwrapped paths (..., T, 6) of branch b through offsets x (..., T, 5), and
+            (...) whether the branch reaches every pose."""
+            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
+            a = a[..., b, :]
+            q = np.empty_like(a)
+            d0 = a[..., 0, :] - q0
+            q[..., 0, :] = q0 + (d0 - 2 * np.pi * np.round(d0 / (2 * np.pi)))
+            steps = np.diff(a, axis=-2)
+            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
+            q[..., 1:, :] = q[..., :1, :] + np.cumsum(steps, axis=-2)
+            return q, ok[..., b].all(axis=-1)
+
         def joints(x: np.ndarray) -> np.ndarray | None:
             """(T, 6) unwrapped path of branch b through offsets x (T, 5), None if lost."""
-            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
-            if not ok[:, b].all():
-                return None
-            a = a[:, b]
-            q = np.empty_like(a)
-            q[0] = q0 + (a[0] - q0 - 2 * np.pi * np.round((a[0] - q0) / (2 * np.pi)))
-            steps = np.diff(a, axis=0)
-            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
-            q[1:] = q[0] + np.cumsum(steps, axis=0)
-            return q
+            q, ok = paths(x)
+            return q if ok else None
 
         def unpack(z):
             x = np.zeros_like(offsets)
             x[free] = z
             return x
 
+        steps5 = h * np.eye(5)[:, None, :]  # (5, 1, 5): one coordinate moved by h
+
         def fun(z):
-            q = joints(unpack(z))
-            if q is None:
+            """Path length [rad] and its gradient by forward differences, the five
+            perturbed paths solved in one batch with the unperturbed one."""
+            x = unpack(z)
+            Q, ok = paths(np.concatenate([x[None], x[None] + steps5]))  # (6, T, 6), (6,)
+            if not ok[0]:
                 return _PENALTY, np.zeros_like(z)
+            q = Q[0]
             step = np.diff(q, axis=0)
             n = np.linalg.norm(step, axis=1, keepdims=True)
+            if not ok[1:].all():
+                return float(n.sum()), np.zeros_like(z)
             u = step / np.maximum(n, 1e-12)
             dL_dq = np.zeros_like(q)
             dL_dq[1:] += u
             dL_dq[:-1] -= u
-            grad = np.zeros_like(offsets)
-            x = unpack(z)
-            for c in range(5):
-                xc = x.copy()
-                xc[:, c] += h
-                qc = joints(xc)
-                if qc is None:
-                    return float(n.sum()), np.zeros_like(z)
-                grad[:, c] = ((qc - q) / h * dL_dq).sum(axis=1)
+            grad = ((Q[1:] - q) / h * dL_dq).sum(axis=2).T  # (T, 5)
             return float(n.sum()), grad[free]
 
         rows = np.flatnonzero(free.any(axis=1))
@@ -351,12 +366,23 @@ class TubePlanner(RefinedPlanner):
                 ]
             )
 
+        R = len(rows)
+        pos_part = np.arange(5) < 3  # (5,): the position coordinates of an offset
+
+        def cons_jac(z):
+            """(2 R, free) the exact Jacobian of ``cons``: -2 x of the row's coordinates."""
+            x = unpack(z)
+            J = np.zeros((2, R, *x.shape))
+            J[0, np.arange(R), rows] = -2 * x[rows] * pos_part
+            J[1, np.arange(R), rows] = -2 * x[rows] * ~pos_part
+            return J.reshape(2 * R, *x.shape)[:, free]
+
         result = minimize(
             fun,
             offsets[free],
             jac=True,
             method="SLSQP",
-            constraints=[{"type": "ineq", "fun": cons}],
+            constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
             options={"maxiter": 30, "ftol": 1e-6},
         )
         x = unpack(result.x)

@@ -215,11 +215,15 @@ def plot_cost_map(
 
 
 def plot_difference_map(
-    unrotated: list[Cell], rotated: list[Cell], names: tuple[str, str] = ("unrotated", "rotated")
+    unrotated: list[Cell],
+    rotated: list[Cell],
+    by: str = "rotating",
+    only: str = "with rotation",
+    vmax: float | None = None,
 ):
     """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey.
-    ``names``: the baseline's and the sweep's (``sweep.summary.sweep_name``), where they
-    are not the unrotated and the rotated grid."""
+    ``by``, ``only``: the change named in the title and colour bar (another planner against
+    the grid: ``by='tube eps 5 mm'``, ``only='with it'``); ``vmax``: colour limit [rad]."""
     a = {(round(c.x, 9), round(c.y, 9)): c for c in unrotated}
 
     def before(c: Cell) -> Cell | None:
@@ -235,15 +239,12 @@ def plot_difference_map(
         u = before(c)
         return 1.0 if c.feasible and not (u is not None and u.feasible) else None
 
-    plain = names == ("unrotated", "rotated")
-    by = "rotating" if plain else f"{names[1]} over {names[0]}"
-    only = "rotation" if plain else names[1]
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(rotated, saved)
-    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [rad]", 0, None, fig)
+    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [rad]", 0, vmax, fig)
     _, _, G = _grid(rotated, gained)
     _map_axes(ax, xs, ys, G, "Greys", "", 0, 2)
-    ax.set_title(f"cost saved by {by} (grey: feasible only with {only})")
+    ax.set_title(f"cost saved by {by} (grey: feasible only {only})")
     return fig
 
 

@@ -11,7 +11,6 @@ from typing import TypeVar
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.plan import RotationSummary
 from rotclone_sim.planning.planner import Planner
-from rotclone_sim.planning.registry import build_planner
 from rotclone_sim.sweep.config import SweepConfig
 from rotclone_sim.sweep.records import SweepRow, plan_summary
 
@@ -34,9 +33,7 @@ def sweep_planner(config: SweepConfig) -> Planner:
     """The planner of a sweep config, built once per process."""
     global _WORKER_PLANNER
     if _WORKER_PLANNER is None or _WORKER_PLANNER[0] != config:
-        planner = build_planner(
-            config.demo, config.planner_config(), config.planner, **config.planner_settings()
-        )
+        planner = config.planner_spec().build(config.demo, config.planner_config())
         _WORKER_PLANNER = (config, planner)
     return _WORKER_PLANNER[1]
 

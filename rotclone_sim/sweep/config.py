@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from rotclone_sim.constants import DATA_DIR, DEFAULT_DEMO
+from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.planner import PlannerConfig
-from rotclone_sim.planning.registry import PLANNERS
-from rotclone_sim.planning.tube import TubeSettings
+from rotclone_sim.planning.registry import PLANNERS, PlannerSpec
+from rotclone_sim.runfolder import demo_identity
 
 PLANNER_FIELDS: dict[str, object] = {"planner": "grid", "eps_m": None, "delta_deg": None}
 """The planner fields of a config and the value at which ``identity`` leaves each out: a
@@ -64,36 +63,28 @@ class SweepConfig:
         if not Path(self.demo).is_file():
             raise ConfigError(f"demo: {self.demo} does not exist; give a recording CSV")
         self.planner_config()
-        if self.planner not in PLANNERS:
-            raise ConfigError(f"planner: unknown {self.planner!r}; use one of {sorted(PLANNERS)}")
-        tube = {"eps_m": self.eps_m, "delta_deg": self.delta_deg}
-        if self.planner != "tube":
-            for (name, value), flag in zip(tube.items(), ("--eps", "--delta"), strict=True):
+        if self.planner in PLANNERS and self.planner != "tube":
+            for name, flag in (("eps_m", "--eps"), ("delta_deg", "--delta")):
+                value = getattr(self, name)
                 if value is not None:
                     raise ConfigError(
                         f"{name}: {value!r} is a setting of planner 'tube', not "
                         f"{self.planner!r}; leave it out ({flag}) or use planner tube"
                     )
-            return
-        default = TubeSettings()
-        settings = TubeSettings(
-            eps_m=default.eps_m if self.eps_m is None else self.eps_m,
-            delta_deg=default.delta_deg if self.delta_deg is None else self.delta_deg,
-        )
-        for name in tube:  # the identity names the tube it ran, defaults included
-            object.__setattr__(self, name, float(getattr(settings, name)))
+        spec = self.planner_spec()  # an unknown planner, a bad tube
+        if spec.name == "tube":  # the identity names the tube it runs, defaults included
+            tube = spec.tube_settings()
+            object.__setattr__(self, "eps_m", float(tube.eps_m))
+            object.__setattr__(self, "delta_deg", float(tube.delta_deg))
 
     @property
     def rows_per_cell(self) -> int:
         """Rows a cell stores: one per rotation for ``grid``, else one (the plan's best)."""
         return rows_per_cell({"planner": self.planner, "rotations": self.rotations})
 
-    def planner_settings(self) -> dict:
-        """The planner's own settings objects by keyword, for ``build_planner``."""
-        if self.planner == "tube":
-            assert self.eps_m is not None and self.delta_deg is not None  # __post_init__
-            return {"tube": TubeSettings(eps_m=self.eps_m, delta_deg=self.delta_deg)}
-        return {}
+    def planner_spec(self) -> PlannerSpec:
+        """The planner of this sweep with its own settings (``PlannerSpec``)."""
+        return PlannerSpec(self.planner, self.eps_m, self.delta_deg)
 
     def planner_config(self) -> PlannerConfig:
         """The planner settings of this sweep."""
@@ -122,13 +113,7 @@ class SweepConfig:
         for name, omitted in PLANNER_FIELDS.items():
             if doc[name] == omitted:
                 del doc[name]
-        demo = Path(self.demo).resolve()
-        doc["demo"] = str(
-            demo.relative_to(DATA_DIR.resolve())
-            if demo.is_relative_to(DATA_DIR.resolve())
-            else demo
-        )
-        doc["demo_sha256"] = _demo_hash(Path(self.demo))
+        doc["demo"], doc["demo_sha256"] = demo_identity(Path(self.demo))
         return doc
 
 
@@ -141,11 +126,3 @@ def identity_value(identity: dict, name: str) -> object:
 def rows_per_cell(identity: dict) -> int:
     """Rows a cell of this config (``SweepConfig`` fields or a stored identity) stores."""
     return identity["rotations"] if identity_value(identity, "planner") == "grid" else 1
-
-
-def _demo_hash(path: Path) -> str:
-    h = hashlib.sha256(path.read_bytes())
-    sidecar = path.with_suffix(".json")
-    if sidecar.exists():
-        h.update(sidecar.read_bytes())
-    return h.hexdigest()

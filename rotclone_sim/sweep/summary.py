@@ -41,8 +41,7 @@ class SweepSummary:
     def lines(self, before: str = "unrotated", after: str = "rotated") -> list[str]:
         """The summary as text; ``before`` and ``after`` name the baseline and the sweep
         (``sweep_name``)."""
-        plain = (before, after) == ("unrotated", "rotated")
-        saved = "rotating" if plain else f"{after} over {before}"
+        saved = saved_by(before, after)
         return [
             f"feasible area: {before} {self.area_unrotated:.4f} m^2, {after} "
             f"{self.area_rotated:.4f} m^2 ({self.rotated_only_cells} cells gained, "
@@ -55,13 +54,23 @@ class SweepSummary:
         ]
 
 
+GRID_NAMES = ("unrotated", "rotated")
+"""``sweep_name`` of grid sweeps."""
+
+
+def saved_by(before: str, after: str) -> str:
+    """What saves the cost from sweep ``before`` to ``after`` (``sweep_name``): 'rotating'
+    between grid sweeps, else e.g. 'refined over rotated'."""
+    return "rotating" if {before, after} <= set(GRID_NAMES) else f"{after} over {before}"
+
+
 def sweep_name(identity: dict) -> str:
     """A short name of a sweep by its config identity: 'unrotated' or 'rotated' for the
     grid planner at 1 or more rotations, else the planner's name."""
     planner = identity_value(identity, "planner")
     if planner != "grid":
         return str(planner)
-    return "unrotated" if identity["rotations"] == 1 else "rotated"
+    return GRID_NAMES[0] if identity["rotations"] == 1 else GRID_NAMES[1]
 
 
 def _by_xy(cells: list[Cell]) -> dict[tuple[float, float], Cell]:
