@@ -248,12 +248,13 @@ def plot_difference_map(
     return fig
 
 
-def plot_rotation_map(cells: list[Cell], rotations: int):
-    """The chosen rotation [deg] per cell (cyclic colour map)."""
+def plot_rotation_map(cells: list[Cell], rotations: int, title: str | None = None):
+    """The chosen rotation [deg] per cell (cyclic colour map); ``title`` defaults to the
+    grid planner's ('best of N')."""
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(cells, lambda c: c.best_rotation_rad)
     _map_axes(ax, xs, ys, np.degrees(Z), "twilight", "chosen rotation [deg]", 0, 360, fig)
-    ax.set_title(f"chosen rotation (best of {rotations})")
+    ax.set_title(title or f"chosen rotation (best of {rotations})")
     return fig
 
 
