@@ -241,3 +241,11 @@ def test_every_plan_json_names_its_planner_settings_and_path(pickup_trajectory, 
     doc = plan.to_json()
     assert doc["planner"] == name and doc["config"]["rotations"] == 4 and "settings" in doc
     assert len(doc["path"]["t"]) == len(doc["path"]["q"]) == len(pickup_trajectory.t)
+
+
+def test_freeyaw_reports_the_circularly_nearest_grid_rotation(freeyaw):
+    plan = freeyaw.plan((0.3, 0.1))
+    theta = np.degrees(plan.best.rotation_rad)
+    apart = np.abs(np.degrees(freeyaw.thetas) - theta)
+    nearest = int(np.argmin(np.minimum(apart, 360 - apart)))
+    assert plan.best.rotation_index == nearest

@@ -150,7 +150,8 @@ class FreeYawPlanner(Planner):
         yaws, dense = dense_of[id(path)]
         if dense is None:
             raise RuntimeError("free yaw: the clean ladder path has no executed joint path")
-        k = int(np.argmin(np.abs(self.thetas - yaws[0] % TWO_PI)))
+        apart = np.abs(self.thetas - yaws[0] % TWO_PI)
+        k = int(np.argmin(np.minimum(apart, TWO_PI - apart)))  # nearest grid rotation, circular
         verdict = ladder_verdict(path, k, float(yaws[0] % TWO_PI))
         return FreeYawPlan(
             **{

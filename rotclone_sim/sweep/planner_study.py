@@ -36,6 +36,7 @@ from rotclone_sim.planning.plan import selection_key, summarize_rotations
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec
 from rotclone_sim.runfolder import demo_identity, run_jobs
+from rotclone_sim.sweep.records import plan_summary
 
 SERIES_RADII = (0.25, 0.85)
 """The series' cells are drawn uniformly over this annulus about the base [m]: the UR5's
@@ -202,14 +203,6 @@ def plan_job(config: StudyConfig, job: Job) -> PlanRow:
         key=lambda v: selection_key(v.reason, v.cost, v.rotation_index),
         default=None,
     )
-    if plan.best is None:
-        top = min(
-            summarize_rotations(plan.candidates),
-            key=lambda s: selection_key(s.reason, s.cost, s.rotation_index),
-        )
-        reason = top.reason
-    else:
-        reason = ""
     best = plan.best
     return PlanRow(
         part=job.part,
@@ -217,7 +210,7 @@ def plan_job(config: StudyConfig, job: Job) -> PlanRow:
         x=job.x,
         y=job.y,
         feasible=best is not None,
-        reason=reason,
+        reason=plan_summary(plan).reason,
         cost=None if best is None else best.cost,
         rotation_deg=None if best is None else round(math.degrees(best.rotation_rad), 3),
         grid_cost=None if grid_best is None else grid_best.cost,
