@@ -19,7 +19,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from rotclone_sim.constants import DATA_DIR, VERSION
 from rotclone_sim.errors import ConfigError
@@ -215,9 +215,10 @@ def run_jobs(
     progress: str | None = None,
     describe: Callable[[R], str] = str,
     session_extra: dict | None = None,
-) -> list[R]:
-    """Run (or resume) ``work`` on every job into ``out_dir`` holding its lock; the rows
-    (dataclasses, stored as JSON lines tagged with the hash of ``identity``) in job order.
+) -> JobRun[R]:
+    """Run (or resume) ``work`` on every job into ``out_dir`` holding its lock: the rows
+    (dataclasses, stored as JSON lines tagged with the hash of ``identity``) in job order,
+    with the jobs computed this session and its wall time.
 
     ``identity`` must hold a ``kind`` (e.g. 'planners'); a manifest of another kind or a
     folder holding rows of another identity raises ConfigError. ``row_of`` parses a stored
@@ -281,6 +282,27 @@ def run_jobs(
         finally:
             if bar is not None:
                 bar.close()
-        session.update(finished=now(), wall_s=time.perf_counter() - t0, computed=len(todo))
+        wall = time.perf_counter() - t0
+        session.update(finished=now(), wall_s=wall, computed=len(todo))
         manifest_path.write_text(json.dumps(manifest, indent=1))
-    return [by_job[j] for j in jobs]
+    return JobRun([by_job[j] for j in jobs], len(todo), wall)
+
+
+@dataclasses.dataclass(frozen=True)
+class JobRun(Generic[R]):
+    """What ``run_jobs`` returns: every job's row in job order, the jobs computed this
+    session (the others were stored) and its wall time [s]."""
+
+    rows: list[R]
+    computed: int
+    wall_s: float
+
+
+def row_from_json(cls: type[R], doc: object) -> R:
+    """A dataclass row back from its stored JSON object; ValueError names the fields when
+    they are not exactly the class's (for ``read_tagged_lines``)."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    if not isinstance(doc, dict) or set(doc) != names:
+        found = sorted(doc) if isinstance(doc, dict) else type(doc).__name__
+        raise ValueError(f"fields {found}, expected {sorted(names)}")
+    return cls(**doc)

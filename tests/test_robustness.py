@@ -41,7 +41,7 @@ def test_tiny_sweep_resumes_without_losing_or_repeating_rows(tmp_path):
     assert {json.loads(x)["spec"]["toughness"] for x in resumed} == {130, 400}
     assert [r.successes for r in again.rates] == [r.successes for r in first.rates]
     manifest = json.loads((out / "manifest.json").read_text())
-    assert len(manifest["sessions"]) == 2 and manifest["sessions"][1]["computed_runs"] == 1
+    assert len(manifest["sessions"]) == 2 and manifest["sessions"][1]["computed"] == 1
     assert (out / "rates.csv").is_file()
     from rotclone_sim.show.plots import plot_robustness  # the CLI draws the figures
 

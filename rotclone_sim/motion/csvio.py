@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 from pathlib import Path
 
@@ -103,3 +104,19 @@ def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) ->
                 "(sort the rows or drop duplicates)"
             )
     return data
+
+
+def read_json_object(sidecar: Path, expected: str) -> dict:
+    """The JSON object in ``sidecar``; DemoError names the file and the fix when it is not
+    JSON or not an object (``expected``: what to write instead, e.g. 'one with the keys
+    ...')."""
+    try:
+        meta = json.loads(read_text_file(sidecar))
+    except json.JSONDecodeError as err:
+        raise DemoError(
+            f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
+            "fix the syntax"
+        ) from None
+    if not isinstance(meta, dict):
+        raise DemoError(f"{sidecar}: not a JSON object; write {expected}")
+    return meta

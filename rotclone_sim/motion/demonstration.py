@@ -21,7 +21,7 @@ import numpy as np
 
 from rotclone_sim.errors import DemoError
 from rotclone_sim.models.robots import ROBOTS, get_robot
-from rotclone_sim.motion.csvio import read_numeric_csv, read_text_file
+from rotclone_sim.motion.csvio import read_json_object, read_numeric_csv
 from rotclone_sim.motion.phases import PHASES_KEY, Phases
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
@@ -161,17 +161,7 @@ def _read_sidecar(path: Path) -> dict:
             f"{sidecar}: sidecar of {path.name} not found; write it next to the CSV with the "
             f"keys {', '.join(SIDECAR_KEYS)}"
         )
-    try:
-        meta = json.loads(read_text_file(sidecar))
-    except json.JSONDecodeError as err:
-        raise DemoError(
-            f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
-            "fix the syntax"
-        ) from None
-    if not isinstance(meta, dict):
-        raise DemoError(
-            f"{sidecar}: not a JSON object; write one with the keys {', '.join(SIDECAR_KEYS)}"
-        )
+    meta = read_json_object(sidecar, f"one with the keys {', '.join(SIDECAR_KEYS)}")
     for key in SIDECAR_KEYS:
         if key not in meta:
             raise DemoError(

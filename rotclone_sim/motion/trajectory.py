@@ -15,7 +15,6 @@ them to waypoint times.
 from __future__ import annotations
 
 import csv
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,7 +24,7 @@ import numpy as np
 
 from rotclone_sim.constants import SLICE_DIAMETER
 from rotclone_sim.errors import DemoError
-from rotclone_sim.motion.csvio import read_numeric_csv, read_text_file
+from rotclone_sim.motion.csvio import read_json_object, read_numeric_csv
 from rotclone_sim.motion.phases import PHASES_KEY, Phases
 from rotclone_sim.transforms import make_transform, rot_z, rotation_angle_between
 
@@ -168,15 +167,7 @@ def _pose_phases(path: Path, t: np.ndarray) -> Phases | None:
     sidecar = path.with_suffix(".json")
     if not sidecar.is_file():
         return None
-    try:
-        meta = json.loads(read_text_file(sidecar))
-    except json.JSONDecodeError as err:
-        raise DemoError(
-            f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
-            "fix the syntax"
-        ) from None
-    if not isinstance(meta, dict):
-        raise DemoError(f'{sidecar}: not a JSON object; write one such as {{"phases": [...]}}')
+    meta = read_json_object(sidecar, 'one such as {"phases": [...]}')
     if PHASES_KEY not in meta:
         return None
     phases = Phases.from_json(meta[PHASES_KEY], sidecar)

@@ -23,9 +23,8 @@ from pathlib import Path
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.physics.regression import LOCATIONS as REGRESSION_LOCATIONS
 from rotclone_sim.physics.regression import PRESETS, wilson_interval
-from rotclone_sim.planning.planner import PlannerConfig
-from rotclone_sim.planning.registry import PlannerSpec
-from rotclone_sim.runfolder import demo_identity, run_jobs
+from rotclone_sim.planning.registry import PlannerSpec, cached_planner
+from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
 
 LOCATIONS = REGRESSION_LOCATIONS[::2]
 """20 slice locations [m]: every second one of the regression set (4 on each circle)."""
@@ -60,20 +59,6 @@ class PlannerPickupRow:
     def job(self) -> PickupJob:
         return PickupJob(self.spec, self.index, self.tomato)
 
-    @classmethod
-    def from_json(cls, doc: dict) -> PlannerPickupRow:
-        """A row back from its JSON object; ValueError names what is wrong."""
-        names = {f.name for f in dataclasses.fields(cls)}
-        if not isinstance(doc, dict) or set(doc) != names:
-            raise ValueError(f"fields {sorted(doc) if isinstance(doc, dict) else doc!r}")
-        return cls(**doc)
-
-
-@functools.cache
-def _planner(spec: PlannerSpec, demo: str, rotations: int):
-    """The planner of a spec, built once per worker process."""
-    return spec.build(demo, PlannerConfig(rotations=rotations))
-
 
 def run_job(specs: tuple[PlannerSpec, ...], demo: str, rotations: int, job: PickupJob):
     """Plan the job's location with its planner and run the plan on the drawn slice."""
@@ -83,9 +68,9 @@ def run_job(specs: tuple[PlannerSpec, ...], demo: str, rotations: int, job: Pick
     (spec,) = (s for s in specs if s.key == job.spec)
     x, y = LOCATIONS[job.index]
     sample = draw(job.tomato, 2 * job.index, POPULATION)  # the regression set's draw
-    plan = _planner(spec, demo, rotations).plan((x, y))
+    plan = cached_planner(spec, demo, rotations).plan((x, y))
     row = functools.partial(PlannerPickupRow, job.spec, job.index, job.tomato, x, y)
-    if plan.best is None:
+    if plan.best is None or plan.path_q is None or plan.path_t is None:
         return row("unplanned", 0.0, None, sample.to_json())
     dx, dy = sample.offset_m
     result = run_pickup(plan.path_q, plan.path_t, "ur5", (x + dx, y + dy), sample.preset)
@@ -131,12 +116,12 @@ def run_planner_pickups(
         identity,
         jobs,
         functools.partial(run_job, tuple(specs), demo, rotations),
-        PlannerPickupRow.from_json,
+        functools.partial(row_from_json, PlannerPickupRow),
         lambda row: row.job,
         workers=workers,
         progress="planner pickups" if progress else None,
         describe=describe,
-    )
+    ).rows
 
 
 @dataclass(frozen=True)

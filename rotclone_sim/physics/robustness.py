@@ -21,9 +21,7 @@ import dataclasses
 import functools
 import json
 import math
-import time
 from dataclasses import dataclass
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -34,14 +32,7 @@ from rotclone_sim.models.tomato import get_preset
 from rotclone_sim.models.ur5_visuals import visual_source
 from rotclone_sim.physics.population import position_offset
 from rotclone_sim.physics.regression import LOCATIONS, wilson_interval
-from rotclone_sim.runfolder import (
-    append_tagged,
-    config_hash,
-    environment,
-    folder_lock,
-    read_manifest,
-    read_tagged_lines,
-)
+from rotclone_sim.runfolder import run_jobs
 
 DEMO_DEPTH_M = 0.0055
 """Depth of the shipped demo's tips below the slice's top at the end of the pierce [m]."""
@@ -356,76 +347,33 @@ class RobustnessResult:
     computed: int
 
 
-def _now() -> str:
-    return datetime.now(UTC).isoformat(timespec="seconds")
-
-
-def _robustness_config_problem(config: dict) -> str:
-    return "" if config.get("kind") == "robustness" else "not a robustness manifest"
-
-
 def run_robustness(
     config: RobustnessConfig, out_dir: Path, workers: int = 2, progress: bool = True
 ) -> RobustnessResult:
-    """Run (or resume) the sweep into ``out_dir`` holding its lock; then write the rates and
-    figures. A folder holding runs of another config raises ConfigError. On Ctrl-C the
-    session is recorded as interrupted (the finished runs stay) and KeyboardInterrupt
-    propagates."""
-    from rotclone_sim.pool import ordered_map
+    """Run (or resume) the sweep into ``out_dir`` (``runfolder.run_jobs``: its lock,
+    manifest and resuming; a folder of another config raises ConfigError, Ctrl-C keeps the
+    finished runs); then write the rates and figures."""
+
+    def describe(row: RobustRow) -> str:
+        s = row.key
+        return f"{s.preset} run {s.index} {_diff(s)}: {row.outcome}"
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    identity = config.identity()
-    key = config_hash(identity)
-    manifest_path, rows_path = out_dir / "manifest.json", out_dir / "rows.jsonl"
-    with folder_lock(out_dir):
-        previous = read_manifest(manifest_path, _robustness_config_problem)
-        sessions = []
-        if previous is not None and previous["config"] == identity:
-            sessions = previous["sessions"]
-        elif rows_path.exists() and rows_path.stat().st_size:
-            raise ConfigError(
-                f"{out_dir}: holds runs of another robustness config; use another --out "
-                "folder or delete it"
-            )
-        rows = _load(rows_path, key)
-        session = {
-            "started": _now(),
-            "workers": workers,
-            "environment": environment(ur5_visuals=visual_source("ur5")),
-        }
-        manifest = {"config": identity, "sessions": [*sessions, session]}
-        manifest_path.write_text(json.dumps(manifest, indent=1))
-        done = {r.key for r in rows}
-        todo = [s for s in config.runs() if s not in done]
-        t0 = time.perf_counter()
-        bar = None
-        if progress:
-            from rotclone_sim.progress import Progress
-
-            bar = Progress("robustness", len(config.runs()), unit="run", initial=len(done))
-        try:
-            with rows_path.open("a") as f:
-                task = functools.partial(run_one, hold_s=config.hold_s)
-                for row in ordered_map(task, todo, workers):
-                    append_tagged(f, [dataclasses.asdict(row)], key)
-                    rows.append(row)
-                    if bar is not None:
-                        s = row.key
-                        bar.advance(f"{s.preset} run {s.index} {_diff(s)}: {row.outcome}")
-        except KeyboardInterrupt:
-            session.update(interrupted=_now(), wall_s=time.perf_counter() - t0)
-            manifest_path.write_text(json.dumps(manifest, indent=1))
-            raise
-        finally:
-            if bar is not None:
-                bar.close()
-        wall = time.perf_counter() - t0
-        session.update(finished=_now(), wall_s=wall, computed_runs=len(todo))
-        manifest_path.write_text(json.dumps(manifest, indent=1))
-        table = rates(config, rows)
-        write_rates(out_dir, table)
-    return RobustnessResult(out_dir, table, wall, len(todo))
+    run = run_jobs(
+        out_dir,
+        config.identity(),
+        config.runs(),
+        functools.partial(run_one, hold_s=config.hold_s),
+        RobustRow.from_json,
+        lambda row: row.key,
+        workers=workers,
+        progress="robustness" if progress else None,
+        describe=describe,
+        session_extra={"ur5_visuals": visual_source("ur5")},
+    )
+    table = rates(config, run.rows)
+    write_rates(out_dir, table)
+    return RobustnessResult(out_dir, table, run.wall_s, run.computed)
 
 
 def _diff(spec: RunSpec) -> str:
@@ -436,17 +384,6 @@ def _diff(spec: RunSpec) -> str:
         if getattr(spec, f.name) != f.nominal
     ]
     return ", ".join(off) or "nominal"
-
-
-def _load(path: Path, key: str) -> list[RobustRow]:
-    """The finished runs stored in ``path``, each once; the file is rewritten without a
-    torn last line or repeated runs."""
-    rows, torn = read_tagged_lines(path, key, RobustRow.from_json, "robustness")
-    unique = list({r.key: r for r in reversed(rows)}.values())[::-1]
-    if torn or len(unique) != len(rows):
-        with path.open("w") as f:
-            append_tagged(f, [dataclasses.asdict(r) for r in unique], key)
-    return unique
 
 
 def rates(config: RobustnessConfig, rows: list[RobustRow]) -> list[LevelRate]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -82,3 +83,10 @@ class PlannerSpec:
         """This planner for the demo file ``demo`` (``build_planner``)."""
         settings = {"tube": self.tube_settings()} if self.name == "tube" else {}
         return build_planner(demo, config, self.name, **settings)
+
+
+@functools.cache
+def cached_planner(spec: PlannerSpec, demo: str, rotations: int) -> Planner:
+    """The planner of ``spec`` for ``demo`` at N = ``rotations``, built once per process (a
+    worker of a long run plans many cells with it)."""
+    return spec.build(demo, PlannerConfig(rotations=rotations))

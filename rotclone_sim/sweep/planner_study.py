@@ -34,8 +34,8 @@ from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.plan import selection_key, summarize_rotations
 from rotclone_sim.planning.planner import PlannerConfig
-from rotclone_sim.planning.registry import PlannerSpec
-from rotclone_sim.runfolder import demo_identity, run_jobs
+from rotclone_sim.planning.registry import PlannerSpec, cached_planner
+from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
 from rotclone_sim.sweep.records import plan_summary
 
 SERIES_RADII = (0.25, 0.85)
@@ -176,25 +176,11 @@ class PlanRow:
     def job(self) -> Job:
         return Job(self.part, self.spec, self.x, self.y)
 
-    @classmethod
-    def from_json(cls, doc: dict) -> PlanRow:
-        """A row back from its JSON object; ValueError names what is wrong."""
-        names = {f.name for f in dataclasses.fields(cls)}
-        if not isinstance(doc, dict) or set(doc) != names:
-            raise ValueError(f"fields {sorted(doc) if isinstance(doc, dict) else doc!r}")
-        return cls(**doc)
-
-
-@functools.cache
-def _planner(spec: PlannerSpec, demo: str, rotations: int):
-    """The planner of a spec, built once per worker process."""
-    return spec.build(demo, PlannerConfig(rotations=rotations))
-
 
 def plan_job(config: StudyConfig, job: Job) -> PlanRow:
     """Plan one job and time it (a worker task)."""
     spec = config.spec(job.spec)
-    planner = _planner(spec, config.demo, config.rotations)
+    planner = cached_planner(spec, config.demo, config.rotations)
     c0, w0 = time.process_time(), time.perf_counter()
     plan = planner.plan((job.x, job.y))
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
@@ -235,12 +221,12 @@ def run_plans(
         config.identity(),
         config.jobs(),
         functools.partial(plan_job, config),
-        PlanRow.from_json,
+        functools.partial(row_from_json, PlanRow),
         lambda row: row.job,
         workers=workers,
         progress="planners" if progress else None,
         describe=describe,
-    )
+    ).rows
 
 
 @dataclass(frozen=True)
@@ -357,7 +343,7 @@ def cost_curve(
     """The rigid clone's best cost against its rotation at one cell: theta [deg] every
     ``step_deg`` and the cheapest feasible cost there [rad] (None: infeasible), every
     candidate fully checked (``Planner.evaluate_thetas``)."""
-    planner = _planner(PlannerSpec("grid"), config.demo, config.rotations)
+    planner = cached_planner(PlannerSpec("grid"), config.demo, config.rotations)
     thetas = np.radians(np.arange(0.0, 360.0, step_deg))
     summaries = summarize_rotations(planner.evaluate_thetas(xy, thetas, exhaustive=False))
     return {
