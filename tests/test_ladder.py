@@ -135,6 +135,7 @@ def test_tube_plan_is_checked_and_inside_the_tube(pickup_trajectory):
     assert (np.linalg.norm(plan.offsets[:, 3:], axis=1) <= delta + 1e-9).all()
     doc = json.loads(json.dumps(plan.to_json()))
     assert doc["planner"] == "tube" and doc["settings"]["tube"]["eps_m"] == 0.01
+    assert doc["settings"]["tube"]["radii_from"] == "phases"  # the shipped demo has them
     assert doc["graph"]["layers"] == len(tube.waypoints.t) and doc["graph"]["edges"] > 0
     assert len(doc["path"]["q"]) == len(tube.trajectory.t)
     assert tube.plan(CELLS[0]).to_json() == plan.to_json()  # deterministic

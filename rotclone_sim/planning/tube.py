@@ -69,7 +69,9 @@ class TubeSettings:
     Attributes:
         eps_m: largest tip position offset [m].
         delta_deg: largest tilt of the fork axis [deg].
-        pierce_eps_m: position offset cap at the waypoints at or below the slice top [m].
+        pierce_eps_m: position offset cap at the waypoints at or below the slice top [m],
+            for a demo without phases (the z rule); the shipped takes write it as their
+            pierce and tilt phases' cap.
         polish: run the SLSQP polish.
         max_solves: DP solves per rotation before the lazy contact loop gives up.
     """
@@ -100,6 +102,8 @@ class TubePlan(RefinedPlan):
         refined_best_cost: the rigid clone's best cost [rad] (``refined``), None if none.
         dp_cost: the tube DP's best clean cost [rad] before the polish, None if none.
         graph: the DP graph sizes: layers, samples per layer, nodes, edges, solves.
+        radii_from: where the per-waypoint radii came from: 'phases' (the demo file's) or
+            'z rule' (a demo without phases).
     """
 
     tube: TubeSettings = field(default_factory=TubeSettings)
@@ -107,6 +111,7 @@ class TubePlan(RefinedPlan):
     refined_best_cost: float | None = None
     dp_cost: float | None = None
     graph: dict = field(default_factory=dict)
+    radii_from: str = "z rule"
     planner_name = "tube"
 
     def to_json(self) -> dict:
@@ -119,6 +124,7 @@ class TubePlan(RefinedPlan):
             "max_solves": self.tube.max_solves,
             "lattice_m": LATTICE_M,
             "lattice_deg": LATTICE_DEG,
+            "radii_from": self.radii_from,
         }
         doc["refined_best_cost"] = self.refined_best_cost
         doc["dp_cost"] = self.dp_cost
@@ -228,6 +234,7 @@ class TubePlanner(RefinedPlanner):
             refined_best_cost=None if base.best is None else base.best.cost,
             dp_cost=dp_cost,
             graph=graph,
+            radii_from="z rule" if self.waypoints.phases is None else "phases",
         )
         rigid = base.best
         if best is None or (rigid is not None and cost_key(rigid.cost) <= cost_key(best[0].cost)):
