@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from rotclone_sim.cli.planners import planners_markdown
@@ -151,3 +152,16 @@ def test_the_grid_run_is_the_regression_set_run(tmp_path):
     )
     assert ripe.cost == reference.cost and ripe.draw == reference.draw
     assert firm.tomato == "firm" and firm.draw != ripe.draw
+
+
+def test_cost_curve_meets_the_grid_at_its_rotations_and_refined_below_it(tmp_path):
+    xy = (0.45, 0.10)
+    curve = ps.cost_curve(TINY, xy, step_deg=30.0)
+    grid = GRID.build(TINY.demo, PlannerConfig(rotations=4)).best_per_rotation(xy)
+    at = dict(zip(curve["theta_deg"], curve["cost"], strict=True))
+    assert sorted(at) == sorted({*range(0, 360, 30), 0.0, 90.0, 180.0, 270.0})
+    for s in grid:
+        assert at[round(float(np.degrees(s.rotation_rad)), 6)] == s.cost
+    # refined never costs more than the grid (the curve at the grid's angles)
+    assert curve["refined"]["cost"] <= min(s.cost for s in grid if s.feasible) + 1e-9
+    assert pp.plot_cost_curves(tmp_path, [curve], 4) == [tmp_path / "cost_curves.png"]

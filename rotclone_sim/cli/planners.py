@@ -62,10 +62,9 @@ def cmd_planners(args) -> None:
     rates = planner_rates(config.map_specs, pickups)
     _write_csv(out / "table.csv", table)
     _write_csv(out / "pickups.csv", rates)
-    refined = [r for r in rows if r.part == "map" and r.spec == "refined"]
     pp.plot_maps(out, config, rows)
     pp.plot_eps_series(out, table)
-    pp.plot_cost_curves(out, curves, config.rotations, refined)
+    pp.plot_cost_curves(out, curves, config.rotations)
     pp.plot_grid_gap(out, rows)
     pp.plot_cost_success(out, rates)
     doc = planners_markdown(config, rows, table, rates)
@@ -79,7 +78,7 @@ def cmd_planners(args) -> None:
 
 def _curves(path: Path, config: StudyConfig, step_deg: float) -> list[dict]:
     """The cost(theta) curves at ``CURVE_CELLS``, computed once and kept in ``path``."""
-    key = {"config": config.identity(), "step_deg": step_deg}
+    key = {"config": config.identity(), "step_deg": step_deg, "format": 3}
     if path.exists():
         doc = json.loads(path.read_text())
         if doc.get("key") == key:

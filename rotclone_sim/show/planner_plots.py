@@ -119,23 +119,21 @@ def _delta(line: StudyLine) -> float:
     return float(line.spec.split("-d")[1])
 
 
-def plot_cost_curves(
-    out_dir: Path, curves: list[dict], rotations: int, refined: list[PlanRow]
-) -> list[Path]:
-    """``cost_curves.png``: the rigid clone's cost against its rotation at a few cells, the
-    grid's rotations marked, refined's choice starred."""
+def plot_cost_curves(out_dir: Path, curves: list[dict], rotations: int) -> list[Path]:
+    """``cost_curves.png``: the rigid clone's cost against its rotation at a few cells
+    (``planner_study.cost_curve``), the grid's rotations marked, refined's choice starred."""
     if not curves:
         return []
     fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 3.4), squeeze=False)
     for ax, curve in zip(axes[0], curves, strict=True):
         theta = np.array(curve["theta_deg"])
         cost = np.array([np.nan if c is None else c for c in curve["cost"]], float)
-        ax.plot(theta, cost, "-", lw=1, label="every 1 deg")
+        ax.plot(theta, cost, "-", lw=1, label="continuous rotation")
         on_grid = np.isin(np.round(theta, 6), np.round(360 * np.arange(rotations) / rotations, 6))
         ax.plot(theta[on_grid], cost[on_grid], "o", ms=5, label=f"grid ({rotations})")
-        for r in refined:
-            if (r.x, r.y) == (curve["x"], curve["y"]) and r.cost is not None:
-                ax.plot([r.rotation_deg], [r.cost], "*", ms=12, color="C3", label="refined")
+        if curve.get("refined"):
+            r = curve["refined"]
+            ax.plot([r["rotation_deg"]], [r["cost"]], "*", ms=12, color="C3", label="refined")
         ax.set(
             xlabel="rotation [deg]",
             ylabel="best joint path length [rad]",

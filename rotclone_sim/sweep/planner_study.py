@@ -341,14 +341,21 @@ def cost_curve(
     config: StudyConfig, xy: tuple[float, float], step_deg: float = 1.0
 ) -> dict[str, Any]:
     """The rigid clone's best cost against its rotation at one cell: theta [deg] every
-    ``step_deg`` and the cheapest feasible cost there [rad] (None: infeasible), every
-    candidate fully checked (``Planner.evaluate_thetas``)."""
+    ``step_deg`` and at the grid's rotations, and the cheapest feasible cost there [rad]
+    (None: infeasible), every
+    candidate fully checked (``Planner.evaluate_thetas``); with refined's plan there
+    (``refined``: rotation [deg] and cost [rad], None without one)."""
     planner = cached_planner(PlannerSpec("grid"), config.demo, config.rotations)
-    thetas = np.radians(np.arange(0.0, 360.0, step_deg))
+    grid_deg = 360.0 * np.arange(config.rotations) / config.rotations
+    thetas = np.radians(np.union1d(np.arange(0.0, 360.0, step_deg), grid_deg))
     summaries = summarize_rotations(planner.evaluate_thetas(xy, thetas, exhaustive=False))
+    best = cached_planner(PlannerSpec("refined"), config.demo, config.rotations).plan(xy).best
     return {
         "x": xy[0],
         "y": xy[1],
         "theta_deg": [round(float(math.degrees(t)), 6) for t in thetas],
         "cost": [s.cost if s.feasible else None for s in summaries],
+        "refined": None
+        if best is None
+        else {"rotation_deg": math.degrees(best.rotation_rad), "cost": best.cost},
     }
