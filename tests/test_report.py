@@ -128,3 +128,15 @@ def test_page_renders_in_headless_chromium(sweep_dir):
     _chromium(f"--screenshot={shot}", "--window-size=1200,2600", page.as_uri())
     assert shot.stat().st_size > 10_000
     print(f"report screenshot: {shot}")
+
+
+def test_planners_page_has_both_tables(tmp_path):
+    folder = tmp_path / "planners"
+    (folder / "plans").mkdir(parents=True)
+    (folder / "plans" / "manifest.json").write_text("{}")
+    (folder / "table.csv").write_text("part,spec,feasible,median_cost\nmap,grid,216,2.596\n")
+    (folder / "pickups.csv").write_text("spec,tomato,successes,n\ngrid,firm,19,20\n")
+    assert folder_kind(folder) == "planners"
+    page = build_report(folder)
+    assert "Planners: maps and series" in page and "<td class='num'>2.596</td>" in page
+    assert "Pickup success per planner" in page and "<td class='num'>19</td>" in page

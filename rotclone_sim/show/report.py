@@ -1,4 +1,4 @@
-"""One self-contained HTML page of a sweep, regression, compare or demo folder.
+"""One self-contained HTML page of a sweep, regression, compare, demo or planners folder.
 
 ``build_report(folder)`` returns the page as a string: the figures inlined as base64 data
 URIs, inline CSS, no external resources, so the file can be mailed or attached to a CI run
@@ -20,7 +20,7 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 
-KINDS = ("sweep", "regress", "demo", "compare")
+KINDS = ("sweep", "regress", "demo", "compare", "planners")
 """What a folder can hold, in the order they are recognised."""
 
 _CSS = """
@@ -62,8 +62,11 @@ def folder_kind(folder: Path) -> str:
         return "regress"
     if (folder / "compare.json").exists():
         return "demo" if (folder / "plan.json").exists() else "compare"
+    if (folder / "table.csv").exists() and (folder / "plans" / "manifest.json").exists():
+        return "planners"
     raise ConfigError(
-        f"{folder}: no sweep (manifest.json + cells.csv), regress.json or compare.json here"
+        f"{folder}: no sweep (manifest.json + cells.csv), regress.json, compare.json or "
+        "planners benchmark (table.csv + plans/) here"
     )
 
 
@@ -71,9 +74,11 @@ def build_report(folder: Path) -> str:
     """The HTML page of an output folder (see ``folder_kind``)."""
     folder = Path(folder)
     kind = folder_kind(folder)
-    sections = {"sweep": _sweep_sections, "regress": _regress_sections}.get(
-        kind, _compare_sections
-    )(folder)
+    sections = {
+        "sweep": _sweep_sections,
+        "regress": _regress_sections,
+        "planners": _planners_sections,
+    }.get(kind, _compare_sections)(folder)
     summary_txt = folder / "summary.txt"
     if summary_txt.exists():
         sections.append(_section("Summary", f"<pre>{escape(summary_txt.read_text())}</pre>"))
@@ -261,4 +266,30 @@ def _compare_sections(folder: Path) -> list[str]:
                 }
             )
         sections.append(_section("Plan (best candidate)", body))
+    return sections
+
+
+def _csv_table(path: Path) -> str:
+    """A CSV file as an HTML table (numbers right-aligned), or a note when it is empty."""
+    import csv
+
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return "<p>none</p>"
+
+    def value(text: str):
+        try:
+            return float(text) if "." in text or "e" in text else int(text)
+        except ValueError:
+            return text
+
+    return _table(rows[0], [[value(v) for v in row] for row in rows[1:]])
+
+
+def _planners_sections(folder: Path) -> list[str]:
+    """The planners benchmark: its table per part and planner, and the pickup rates."""
+    sections = [_section("Planners: maps and series", _csv_table(folder / "table.csv"))]
+    if (folder / "pickups.csv").exists():
+        sections.append(_section("Pickup success per planner", _csv_table(folder / "pickups.csv")))
     return sections
