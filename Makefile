@@ -86,7 +86,7 @@ strategies: $(STAMP) sysdeps
 planners: $(STAMP) sysdeps
 	$(ROTCLONE) planners --out results/planners
 
-# The same at CI size (maps at 0.5 m, 6 series cells, 2 physics locations): about 5 min.
+# The same at CI size (maps at 0.5 m, 6 series cells, 2 physics locations): about 3 min.
 planners-quick: $(STAMP) sysdeps
 	$(ROTCLONE) planners --quick --out results/planners-quick
 
