@@ -81,7 +81,6 @@ def _row(spec, x, cost, part="series"):
         "" if cost else "unreachable",
         cost,
         None if cost is None else 0.0,
-        None,
         0.1 * x,
         0.1 * x,
         {},

@@ -41,8 +41,8 @@ class Compression:
         modulus_pa: the modulus it stands for, ``stiffness * t / A`` [Pa].
         young_pa: the flex's numerical ``young`` [Pa].
         confined_factor: (1 - nu) / ((1 + nu) (1 - 2 nu)), the fully confined slab's factor.
-        compression_m: the slice's compression under the larger load [m].
-        force_n: that load [N].
+        compression_m: the slice's compression under the larger load [m]
+            (``LOADS_N[1]``).
     """
 
     stiffness_n_per_m: float
@@ -50,7 +50,6 @@ class Compression:
     young_pa: float
     confined_factor: float
     compression_m: float
-    force_n: float
 
 
 def compress(preset: TomatoPreset) -> Compression:
@@ -97,5 +96,4 @@ def compress(preset: TomatoPreset) -> Compression:
         young_pa=preset.young,
         confined_factor=(1 - nu) / ((1 + nu) * (1 - 2 * nu)),
         compression_m=squeeze[1],
-        force_n=LOADS_N[1],
     )

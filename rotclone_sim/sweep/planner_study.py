@@ -32,7 +32,7 @@ import numpy as np
 
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.planning.plan import selection_key, summarize_rotations
+from rotclone_sim.planning.plan import summarize_rotations
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
 from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
@@ -153,7 +153,6 @@ class PlanRow:
         reason: '' or the furthest failure's reason (``selection_key``).
         cost: the best cost [rad] (path length), None when infeasible.
         rotation_deg: the best candidate's rotation [deg], None when infeasible.
-        grid_cost: the grid's best cost at this cell as the planner saw it [rad] or None.
         cpu_s, wall_s: time of ``plan`` [s]: CPU of the worker process, and wall clock.
         graph: the DP graph sizes of tube and freeyaw (layers, samples, nodes, edges,
             solves), {} for grid and refined.
@@ -167,7 +166,6 @@ class PlanRow:
     reason: str
     cost: float | None
     rotation_deg: float | None
-    grid_cost: float | None
     cpu_s: float
     wall_s: float
     graph: dict = field(default_factory=dict)
@@ -184,11 +182,6 @@ def plan_job(config: StudyConfig, job: Job) -> PlanRow:
     c0, w0 = time.process_time(), time.perf_counter()
     plan = planner.plan((job.x, job.y))
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-    grid_best = min(
-        (v for v in plan.candidates if v.feasible),
-        key=lambda v: selection_key(v.reason, v.cost, v.rotation_index),
-        default=None,
-    )
     best = plan.best
     return PlanRow(
         part=job.part,
@@ -199,7 +192,6 @@ def plan_job(config: StudyConfig, job: Job) -> PlanRow:
         reason=plan_summary(plan).reason,
         cost=None if best is None else best.cost,
         rotation_deg=None if best is None else round(math.degrees(best.rotation_rad), 3),
-        grid_cost=None if grid_best is None else grid_best.cost,
         cpu_s=round(cpu, 4),
         wall_s=round(wall, 4),
         graph=dict(getattr(plan, "graph", {})),
@@ -314,7 +306,7 @@ def nesting(
     tube (both radii at least the narrower's) costs more, the largest excess [rad], cells a
     wider tube lost). The DP's samples nest; the SLSQP polish is local, so its final cost
     need not."""
-    cost = {(r.spec, r.x, r.y): r for r in rows if r.part == "series"}
+    row = {(r.spec, r.x, r.y): r for r in rows if r.part == "series"}
     tubes = [s for s in specs if s.name == "tube"]
     pairs = worse = lost = 0
     excess = 0.0
@@ -323,7 +315,7 @@ def nesting(
         if not (sb.eps_m >= sa.eps_m and sb.delta_deg >= sa.delta_deg):
             continue
         for x, y in cells:
-            narrow, wide = cost.get((a.key, x, y)), cost.get((b.key, x, y))
+            narrow, wide = row.get((a.key, x, y)), row.get((b.key, x, y))
             if narrow is None or wide is None or not narrow.feasible:
                 continue
             pairs += 1
