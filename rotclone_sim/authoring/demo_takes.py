@@ -26,11 +26,13 @@ from rotclone_sim.motion.takes import (
     APPROACH_HEIGHT,
     DEMO_RATE_HZ,
     LIFT_HEIGHT,
+    PEEL_HEIGHT,
     PIERCE_HEIGHT,
     R_TINES_DOWN,
     START_HEIGHT,
     START_X,
     min_jerk,
+    tilt_rise,
 )
 from rotclone_sim.planning.tube import TubeSettings
 from rotclone_sim.transforms import make_transform, rot_y
@@ -56,7 +58,8 @@ KINDS = ("tilt", "vertical")
 """Scripted takes: the paper's pierce-tilt-lift, and a pierce-lift with tines vertical."""
 _DESCRIPTIONS = {
     "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
-    "(+90 deg about world Y through the tip), lift 0.15 m.",
+    "(+90 deg about world Y through the tip, the tips rising 10 mm at the end), "
+    "peel 3 cm slowly, lift to 0.15 m.",
     "vertical": "Scripted Niryo One fork pickup: approach, pierce, lift 0.15 m with the "
     "tines vertical.",
 }
@@ -67,10 +70,11 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     top, near, low, lift = START_HEIGHT, APPROACH_HEIGHT, PIERCE_HEIGHT, LIFT_HEIGHT
     flat = np.pi / 2
     if kind == "tilt":
-        # hold, approach, pierce, tilt, lift, hold
-        durations = [0.5, 1.2, 1.0, 2.0, 1.5, 0.5]
-        heights = [top, top, near, low, low, low + lift, low + lift]
-        angles = [0.0, 0.0, 0.0, 0.0, flat, flat, flat]
+        # hold, approach, pierce, tilt (rising at its end: tilt_rise), pause, peel, lift, hold
+        durations = [0.5, 1.2, 1.0, 2.0, 0.5, 2.0, 1.5, 0.5]
+        peel = low + PEEL_HEIGHT
+        heights = [top, top, near, low, low, low, peel, low + lift, low + lift]
+        angles = [0.0, 0.0, 0.0, 0.0, flat, flat, flat, flat, flat]
     elif kind == "vertical":
         # hold, approach, pierce, hold, lift, hold
         durations = [0.5, 1.2, 1.0, 0.5, 1.5, 0.5]
@@ -84,8 +88,9 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def take_phases(kind: str = "tilt") -> Phases:
     """The phases of a scripted take, ended at its own segment ends (``_keyframes``).
 
-    tilt: approach (the first hold and the approach), pierce, tilt, lift (with the last
-    hold); vertical: approach, pierce (with the hold at depth), lift. The tines are in the
+    tilt: approach (the first hold and the approach), pierce, tilt (with the pause), lift
+    (the peel, the lift and the last hold); vertical: approach, pierce (with the hold at
+    depth), lift. The tines are in the
     slice during the pierce and the tilt: position offsets there are capped at the tube's
     default pierce cap (``TubeSettings.pierce_eps_m``, 2 mm) and tilt offsets at 0; the lift
     (the slice on the tines) caps the tilt at 0.
@@ -93,8 +98,8 @@ def take_phases(kind: str = "tilt") -> Phases:
     times = _keyframes(kind)[0]
     pierce = {"max_eps_m": TubeSettings().pierce_eps_m, "max_delta_deg": 0.0}
     ends = {  # phase: (index of its last segment end in times, caps)
-        "tilt": [("approach", 2, {}), ("pierce", 3, pierce), ("tilt", 4, pierce)]
-        + [("lift", 6, {"max_delta_deg": 0.0})],
+        "tilt": [("approach", 2, {}), ("pierce", 3, pierce), ("tilt", 5, pierce)]
+        + [("lift", 8, {"max_delta_deg": 0.0})],
         "vertical": [("approach", 2, {}), ("pierce", 4, pierce)]
         + [("lift", 6, {"max_delta_deg": 0.0})],
     }[kind]
@@ -108,7 +113,8 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     """Fork tip motion of a scripted take, in the slice frame, sampled at ``DEMO_RATE_HZ``.
 
     The tip stays at x = ``START_X``, y = 0; its height and the tilt angle phi follow
-    minimum-jerk segments. Orientation R = Ry(phi) @ ``R_TINES_DOWN`` (tilt about the
+    minimum-jerk segments, and the tilt take's tips rise with the angle as the tines come
+    flat (``takes.tilt_rise``). Orientation R = Ry(phi) @ ``R_TINES_DOWN`` (tilt about the
     slice frame's Y axis through the tip: at phi = pi/2 the tines point -X, face up).
 
     Args:
@@ -123,6 +129,7 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     s = min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
     z = heights[seg] + s * (heights[seg + 1] - heights[seg])
     phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
+    z = z + tilt_rise(phi)
     p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)
     return t, make_transform(rot_y(phi) @ R_TINES_DOWN, p)
 

@@ -20,8 +20,26 @@ PIERCE_HEIGHT = -SLICE_THICKNESS / 2 + 0.0025
 """Tip height at the end of the pierce: 2.5 mm above the board [m]."""
 LIFT_HEIGHT = 0.15
 """Lift at the end [m]."""
+TILT_RISE = 0.010
+"""How far the tips rise as the tines come flat in the tilt take [m]. The rise starts at
+``TILT_RISE_FROM_DEG`` and grows with the square of the angle beyond it, so that at the end
+of the tilt the palm (1.5 mm half thick, at the tines' roots, over the slice) passes above
+the slice's top for pierces up to 7 mm; while the tines are steeper a rise would pull them
+out of their channels."""
+TILT_RISE_FROM_DEG = 60.0
+"""Tilt angle at which the tips begin to rise [deg]."""
+PEEL_HEIGHT = 0.030
+"""The first, slow part of the lift in the tilt take [m]: the slice peels off the board and
+comes to hang from the tines without swinging (a 15 cm lift in 1.5 s swung it and slid
+shallow channels off the tips, measured)."""
 R_TINES_DOWN = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T
 """Start tip orientation (columns x, y, z): tines straight down, face normal -X."""
+
+
+def tilt_rise(phi: np.ndarray) -> np.ndarray:
+    """Rise of the tips at tilt angle ``phi`` [rad] (``TILT_RISE``, ``TILT_RISE_FROM_DEG``)."""
+    start = np.radians(TILT_RISE_FROM_DEG)
+    return TILT_RISE * np.clip((phi - start) / (np.pi / 2 - start), 0.0, 1.0) ** 2
 
 
 def min_jerk(s: np.ndarray) -> np.ndarray:

@@ -1,18 +1,10 @@
 """Pickup in physics: the arm follows a joint path through its actuators, the fork skewers
-the soft slice (``rotclone_sim.physics.skewer``), and the forces say whether it came up.
+the soft slice (``rotclone_sim.physics.skewer``), and the forces say whether it came up
+(``rotclone_sim.physics.outcome``).
 
 The arm starts at rest at the path's first configuration; the slice settles on the board
 for ``settle_s``; then the position actuators track the path (velocity feedforward,
 ``rotclone_sim.physics.servo``) and hold its last configuration for ``hold_s``.
-
-The outcome is measured: the fork's carried fraction of the slice's weight is the upward
-force of the fork on the slice (a MuJoCo contact sensor between the fork's subtree and the
-slice's wrapper body, ``reduce="netforce"``) plus the skewer's capture forces (the
-``efc_force`` rows of its connects), over the weight, averaged over the last
-``AVERAGE_S`` of the hold. Outcomes (``OUTCOMES``): ``held`` (at least ``HELD_FRACTION``
-carried and the centre of mass over the tines' footprint), ``hanging`` (carried, but off
-the footprint), ``dropped`` (it left the board but the fork does not carry it), ``missed``
-(it never left the board), ``unstable`` (MuJoCo warned or diverged). Success is ``held``.
 """
 
 from __future__ import annotations
@@ -20,134 +12,30 @@ from __future__ import annotations
 import bisect
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import BOARD_TOP_Z, TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
+from rotclone_sim.physics.outcome import (
+    FORK_SENSOR,
+    Measurements,
+    PickupResult,
+)
 from rotclone_sim.physics.servo import feedforward_ctrl
-from rotclone_sim.physics.skewer import Skewer, SkewerEvent, add_skewer_constraints
+from rotclone_sim.physics.skewer import Skewer, add_skewer
 
-PHYSICS_MODEL_VERSION = 2
+PHYSICS_MODEL_VERSION = 3
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
-limits, success by geometry. 2: hold and tear per embedded length, outcome from forces."""
-HELD_FRACTION = 0.9
-"""Carried fraction of the weight that counts as held (the benchmark's definition). A
-slice on the fork measures 0.97-1.03 and one on the board 0.00 (tests/test_pickup.py), so
-the rule separates the two by a wide margin."""
-AVERAGE_S = 0.5
-"""Window at the end of the hold over which the carried fraction is averaged [s]."""
-LEFT_BOARD_M = 0.002
-"""Rise of the slice's lowest vertex above the board that counts as having left it [m]
-(the vertices rest 0.25 mm into the board, measured)."""
-OUTCOMES = ("held", "hanging", "dropped", "missed", "unstable")
-BEND_EVERY = 10
-"""Steps between two measurements of the slice's bend (it changes slowly)."""
-
+limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
+3: channels in the slice's material coordinates (only flesh a tine was driven into along
+itself), compliant links capped by the grip and cut laws, the fork body kept out of the
+flesh, the take re-authored (the tips rise as the tines come flat, a slower lift)."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
-
-
-@dataclass(frozen=True)
-class PickupResult:
-    """What happened to the slice.
-
-    Attributes:
-        outcome: one of ``OUTCOMES`` (see the module docstring).
-        success: the outcome is ``held``.
-        carried_fraction: upward force of the fork on the slice over its weight, averaged
-            over the last ``AVERAGE_S`` of the hold.
-        over_footprint: the centre of mass lies over the tines' footprint at the end.
-        max_embedded_m: largest total embedded tine length over the run [m].
-        slice_height_m: slice centre of mass above the board top after the hold [m].
-        slice_to_tip_m: slice centre of mass to the fork tip after the hold [m].
-        captured_at_end: slice nodes held by the tines at the end.
-        stayed_captured: some node was held at every step of the hold.
-        left_board_s: time the slice's lowest vertex rose 2 mm above the board [s], or None.
-        peak_bend_m: largest deviation of a slice vertex from the plane fitted through all
-            of them, over the run [m] (0 for a flat slice).
-        slips, tears, captures: skewer events of each kind.
-        max_contact_force_n: largest normal force of a contact on the slice [N].
-        max_tracking_error_rad: largest |q - q_ref| of the arm while tracking [rad].
-        warnings: MuJoCo warnings raised, by name (a warning fails the run).
-        sim_time_s: simulated time [s]; wall_s: wall time of the physics [s].
-        slice_xy: where the slice centre lay at the start (x, y) [m].
-        events: every skewer event.
-    """
-
-    outcome: str
-    success: bool
-    carried_fraction: float
-    over_footprint: bool
-    max_embedded_m: float
-    slice_height_m: float
-    slice_to_tip_m: float
-    captured_at_end: int
-    stayed_captured: bool
-    left_board_s: float | None
-    peak_bend_m: float
-    slips: int
-    tears: int
-    captures: int
-    max_contact_force_n: float
-    max_tracking_error_rad: float
-    warnings: dict[str, int]
-    sim_time_s: float
-    wall_s: float
-    slice_xy: tuple[float, float]
-    events: tuple[SkewerEvent, ...] = field(repr=False)
-
-    @property
-    def real_time_factor(self) -> float:
-        return self.sim_time_s / self.wall_s if self.wall_s > 0 else float("nan")
-
-    def to_json(self) -> dict:
-        doc = {
-            k: getattr(self, k)
-            for k in (
-                "outcome",
-                "success",
-                "carried_fraction",
-                "over_footprint",
-                "max_embedded_m",
-                "slice_height_m",
-                "slice_to_tip_m",
-                "captured_at_end",
-                "stayed_captured",
-                "left_board_s",
-                "peak_bend_m",
-                "slips",
-                "tears",
-                "captures",
-                "max_contact_force_n",
-                "max_tracking_error_rad",
-                "warnings",
-                "sim_time_s",
-                "wall_s",
-            )
-        }
-        doc["slice_xy"] = list(self.slice_xy)
-        doc["real_time_factor"] = self.real_time_factor
-        doc["events"] = [
-            {
-                "time_s": e.time,
-                "kind": e.kind,
-                "node": list(e.node),
-                "tine": e.tine,
-                "force_n": e.force,
-            }
-            for e in self.events
-        ]
-        return doc
-
-
-FORK_SENSOR = "fork_on_slice"
-"""Contact sensor: net force of the fork's subtree on the slice's wrapper, world frame."""
 
 
 def build_pickup_model(
@@ -156,7 +44,7 @@ def build_pickup_model(
     """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
     contact sensor added."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
-    add_skewer_constraints(root, resolve_preset(tomato))
+    add_skewer(root)
     root.sensor.add(
         "contact",
         name=FORK_SENSOR,
@@ -168,49 +56,23 @@ def build_pickup_model(
     return compile_scene(root)
 
 
-def over_footprint(com: np.ndarray, tip: np.ndarray, R_tip: np.ndarray) -> bool:
-    """Whether a point projects onto the tines' rectangle in their plane: across within the
-    outer tines' edges, along between the roots and the tips (tip frame: z along the tines,
-    y the face normal)."""
-    x, _, z = R_tip.T @ (com - tip)
-    half_width = max(abs(o) for o in TINE_OFFSETS) + TINE_RADIUS
-    return bool(abs(x) <= half_width and -TINE_LENGTH <= z <= 0.0)
+class _Reference:
+    """The arm's reference along its path: joint angles and rates at a time into it,
+    linearly interpolated (rates from ``np.gradient`` of the path)."""
 
+    def __init__(self, q_ref: np.ndarray, t_ref: np.ndarray) -> None:
+        self.q, self.t = q_ref, t_ref
+        self.qdot = np.gradient(q_ref, t_ref, axis=0)
+        self._times = t_ref.tolist()  # bisect on a list: a tenth of np.searchsorted's time
 
-class _SliceProbe:
-    """Reads the slice's state: centre of mass, vertices, contact forces."""
-
-    def __init__(self, model: mujoco.MjModel):
-        flex = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_FLEX, "slice")
-        self.vert = slice(
-            model.flex_vertadr[flex], model.flex_vertadr[flex] + model.flex_vertnum[flex]
-        )
-        self.flex = flex
-        first = model.flex_nodeadr[flex]
-        self.nodes = model.flex_nodebodyid[first : first + model.flex_nodenum[flex]]
-        self.node_mass = model.body_mass[self.nodes]
-        self._force = np.zeros(6)
-
-    def com(self, data: mujoco.MjData) -> np.ndarray:
-        return self.node_mass @ data.xpos[self.nodes] / self.node_mass.sum()
-
-    def vertices(self, data: mujoco.MjData) -> np.ndarray:
-        return data.flexvert_xpos[self.vert]
-
-    def bend(self, data: mujoco.MjData) -> float:
-        """Largest vertex distance from the least-squares plane through the vertices [m]."""
-        v = self.vertices(data)
-        centred = v - v.mean(axis=0)
-        normal = np.linalg.svd(centred, full_matrices=False)[2][2]
-        return float(np.abs(centred @ normal).max())
-
-    def max_contact_force(self, model: mujoco.MjModel, data: mujoco.MjData) -> float:
-        worst = 0.0
-        for i in range(data.ncon):
-            if self.flex in data.contact.flex[i]:
-                mujoco.mj_contactForce(model, data, i, self._force)
-                worst = max(worst, abs(self._force[0]))
-        return worst
+    def at(self, tau: float) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(q, qdot, on the path) at ``tau`` [s] after the path's start; its ends outside."""
+        if not 0.0 <= tau <= self.t[-1]:
+            return (self.q[0] if tau < 0 else self.q[-1]), np.zeros(self.q.shape[1]), False
+        k = min(bisect.bisect_right(self._times, tau), len(self.t) - 1)
+        w = (tau - self.t[k - 1]) / (self.t[k] - self.t[k - 1])
+        q = (1 - w) * self.q[k - 1] + w * self.q[k]
+        return q, (1 - w) * self.qdot[k - 1] + w * self.qdot[k], True
 
 
 def run_pickup(
@@ -256,93 +118,26 @@ def run_pickup(
     data.ctrl[act] = q_ref[0]
     mujoco.mj_forward(model, data)
     skewer = Skewer(model, data, preset)
-    probe = _SliceProbe(model)
-    sensor = model.sensor(FORK_SENSOR)
-    sensor_rows = slice(sensor.adr[0], sensor.adr[0] + 3)
-    qdot_ref = np.gradient(q_ref, t_ref, axis=0)
-    times = t_ref.tolist()  # bisect on a list: np.searchsorted's index, a tenth of its time
+    reference = _Reference(q_ref, t_ref)
     gain = feedforward_ctrl(model, np.zeros(6), np.ones(6), act)  # kv / kp of each actuator
-    vertex_z = probe.vertices(data)[:, 2]  # a view: follows the data every step
-    t_track = settle_s
     t_end = settle_s + t_ref[-1] + hold_s
-    dt = model.opt.timestep
-    n_steps = int(round(t_end / dt))
-    hold_start = settle_s + t_ref[-1]
-    stayed, left_board, peak_bend, max_force, max_err = True, None, 0.0, 0.0, 0.0
-    max_embedded, carried_sum, carried_n = 0.0, 0.0, 0
-    average_from = t_end - min(AVERAGE_S, hold_s)
-    next_frame = 0.0
+    measure = Measurements(model, data, skewer, t_end, settle_s + t_ref[-1])
+    max_err, next_frame = 0.0, 0.0
     wall0 = time.perf_counter()
-    for step in range(n_steps):
-        tau = data.time - t_track
-        if 0.0 <= tau <= t_ref[-1]:
-            k = min(bisect.bisect_right(times, tau), len(t_ref) - 1)
-            w = (tau - t_ref[k - 1]) / (t_ref[k] - t_ref[k - 1])
-            q_now = (1 - w) * q_ref[k - 1] + w * q_ref[k]
-            v_now = (1 - w) * qdot_ref[k - 1] + w * qdot_ref[k]
+    for _ in range(int(round(t_end / model.opt.timestep))):
+        q_now, v_now, tracking = reference.at(data.time - settle_s)
+        if tracking:
             max_err = max(max_err, float(np.abs(data.qpos[qadr] - q_now).max()))
-        else:
-            q_now = q_ref[0] if tau < 0 else q_ref[-1]
-            v_now = np.zeros(6)
         data.ctrl[act] = q_now + gain * v_now  # feedforward_ctrl, gains taken once
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
-        max_embedded = max(max_embedded, float(skewer.embedded.sum()))
-        if data.time >= hold_start and skewer.captured_count == 0:
-            stayed = False
-        if data.time >= average_from - 1e-9:
-            # sensors and constraint forces of the step just taken (its start state)
-            lift = data.sensordata[sensor_rows][2] + skewer.node_forces(data)[:, 2].sum()
-            carried_sum += lift / preset.weight
-            carried_n += 1
-        if left_board is None and vertex_z.min() > BOARD_TOP_Z + LEFT_BOARD_M:
-            left_board = float(data.time)
-        if step % BEND_EVERY == 0:
-            peak_bend = max(peak_bend, probe.bend(data))
-            max_force = max(max_force, probe.max_contact_force(model, data))
+        measure.after_step(model, data)
         if on_frame is not None and data.time >= next_frame:
             on_frame(model, data)
             next_frame += frame_dt
         if not np.isfinite(data.qpos).all():
             break
-    wall = time.perf_counter() - wall0
-    com = probe.com(data)
-    tip, R_tip = skewer.tip_frame(data)
-    height = float(com[2] - BOARD_TOP_Z)
-    to_tip = float(np.linalg.norm(com - tip))
-    warnings = {mujoco.mjtWarning(i).name: int(n) for i, n in enumerate(data.warning.number) if n}
-    carried = carried_sum / carried_n if carried_n else 0.0
-    footprint = over_footprint(com, tip, R_tip)
-    if warnings or not np.isfinite(data.qpos).all():
-        outcome = "unstable"
-    elif carried >= HELD_FRACTION:
-        outcome = "held" if footprint else "hanging"
-    else:
-        outcome = "dropped" if left_board is not None else "missed"
-    events = tuple(skewer.events)
-    return PickupResult(
-        outcome=outcome,
-        success=outcome == "held",
-        carried_fraction=float(carried),
-        over_footprint=footprint,
-        max_embedded_m=max_embedded,
-        slice_height_m=height,
-        slice_to_tip_m=to_tip,
-        captured_at_end=skewer.captured_count,
-        stayed_captured=stayed,
-        left_board_s=left_board,
-        peak_bend_m=peak_bend,
-        slips=sum(e.kind == "slip" for e in events),
-        tears=sum(e.kind == "tear" for e in events),
-        captures=sum(e.kind == "capture" for e in events),
-        max_contact_force_n=max_force,
-        max_tracking_error_rad=max_err,
-        warnings=warnings,
-        sim_time_s=float(data.time),
-        wall_s=wall,
-        slice_xy=(float(slice_xy[0]), float(slice_xy[1])),
-        events=events,
-    )
+    return measure.result(data, slice_xy, time.perf_counter() - wall0, max_err)
 
 
 def perturbed_slice_xy(

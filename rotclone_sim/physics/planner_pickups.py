@@ -4,7 +4,7 @@ Each planner (``PlannerSpec``) plans every location of ``LOCATIONS`` (every seco
 the regression set: 20 locations on its five circles); at location ``i`` the slice is the
 regression set's draw ``i`` of the slice population (its figures and position error), the
 same slice for every planner, so the planners are compared on the same runs. The outcome is
-the pickup's (``pickup.OUTCOMES``); success is ``held``. Rates carry 95 % Wilson
+the pickup's (``outcome.OUTCOMES``); success is ``held``. Rates carry 95 % Wilson
 intervals, beside the mean cost of the plans: the cost-success trade-off of leaving the
 demonstration.
 
@@ -41,7 +41,7 @@ class PickupJob:
 
 @dataclass(frozen=True)
 class PlannerPickupRow:
-    """One run (a line of ``rows.jsonl``): the job, the outcome (``pickup.OUTCOMES`` or
+    """One run (a line of ``rows.jsonl``): the job, the outcome (``outcome.OUTCOMES`` or
     'unplanned'), the carried fraction of the weight, the plan's cost [rad] (None: no
     plan) and the slice's population draw (``SliceDraw.to_json``)."""
 

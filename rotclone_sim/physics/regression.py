@@ -50,7 +50,7 @@ def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, flo
 
 @dataclass(frozen=True)
 class RegressionRow:
-    """One run of the set: where, which preset, the outcome (``pickup.OUTCOMES``) with the
+    """One run of the set: where, which preset, the outcome (``outcome.OUTCOMES``) with the
     carried fraction of the weight, the plan's rotation [rad] and cost [rad], and the
     population draw (``SliceDraw.to_json``: the slice's figures and position error)."""
 

@@ -184,7 +184,7 @@ class RobustRow:
     Attributes:
         spec: the run's settings (``RunSpec`` fields, as a dict).
         location_index: its location in ``regression.LOCATIONS``.
-        outcome: a ``pickup.OUTCOMES`` name, or 'unplanned' (no feasible plan).
+        outcome: a ``outcome.OUTCOMES`` name, or 'unplanned' (no feasible plan).
         carried_fraction: carried fraction of the weight (``PickupResult``).
         warnings: MuJoCo warnings by name (a warning makes the run ``unstable``).
         commanded_lift_accel_mps2: peak vertical acceleration of the planned tip path over

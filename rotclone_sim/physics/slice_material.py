@@ -1,0 +1,178 @@
+"""The slice's material coordinates: the trilinear map of its node grid, both ways.
+
+A MuJoCo trilinear flex places every point of its body by trilinear interpolation of the
+node bodies of the grid cell it lies in. A material point is named by its normalised grid
+coordinates ``u`` in [0, 1]^3 (x, y, z of the slice's node grid, the wrapper body's axes);
+at rest it sits at ``lo + u * size``. ``SliceMaterial`` maps material points to where they
+are now (``positions``, with the node weights kept for applying forces) and world points
+back to the material they lie in (``locate``, Newton's method inside the cells), so a depth,
+a channel or a cut can be kept in the flesh itself, resolved inside a cell, however the
+slice bends or turns.
+
+The rest shape is the cylinder inscribed in the grid: ``|xi_xy| <= R`` and ``|xi_z| <= t/2``
+with ``xi = (u - 1/2) size``. Lengths in metres.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numba
+import numpy as np
+
+from rotclone_sim.errors import SceneError
+
+_CORNERS = np.array([(a, b, c) for a in (0, 1) for b in (0, 1) for c in (0, 1)])
+"""The 8 corners of a cell, (8, 3), in the order of the weights."""
+NEWTON_STEPS = 8
+"""Newton iterations of ``locate`` (it stops earlier once a step moves less than 1e-12 of
+the grid): from the rigid-fit guess the trilinear map converges in 2-4 for the strains of a
+pickup (tested against ``positions``)."""
+
+
+class SliceMaterial:
+    """Material coordinates of one trilinear flex (``tomato.add_slice``).
+
+    Args:
+        model: the compiled model.
+        data: its data after ``mj_forward`` with the slice at rest.
+        flex_name: the flexcomp's name.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, flex_name: str = "slice"):
+        flex = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_FLEX, flex_name)
+        if flex < 0 or model.flex_interp[flex] != 1:
+            raise SceneError(
+                f"SliceMaterial: no trilinear flex {flex_name!r}; add the slice with "
+                "tomato.add_slice"
+            )
+        first = model.flex_nodeadr[flex]
+        self.nodes = model.flex_nodebodyid[first : first + model.flex_nodenum[flex]].copy()
+        """(n_nodes,) body ids of the nodes, x-major (i, j, k) order."""
+        self.cells = np.array(model.flex_cellnum[flex])
+        self.shape = self.cells + 1
+        wrapper = model.body_parentid[self.nodes[0]]
+        self.R_rest = data.xmat[wrapper].reshape(3, 3).copy()
+        """(3, 3) the grid's axes in the world at rest (the wrapper's)."""
+        rest = (data.xpos[self.nodes] - data.xpos[wrapper]) @ self.R_rest
+        self.lo = rest.min(axis=0)
+        self.size = rest.max(axis=0) - self.lo
+        self.rest = rest
+        """(n_nodes, 3) node positions at rest in the grid frame [m]."""
+        self.radius = float(min(self.size[0], self.size[1]) / 2)
+        """Rest radius of the slice [m]: the grid is the cylinder's bounding box."""
+        self.half_thickness = float(self.size[2] / 2)
+        self._strides = np.array([self.shape[1] * self.shape[2], self.shape[2], 1])
+        self._rest_centred_t = (rest - rest.mean(axis=0)).T
+        self._rest_mean = rest.mean(axis=0)
+        dof = model.body_dofadr[self.nodes]
+        if np.any(model.body_dofnum[self.nodes] != 3):
+            raise SceneError("SliceMaterial: slice nodes must have x, y, z slide joints")
+        self._dofs = dof[:, None] + np.arange(3)
+
+    def node_positions(self, data: mujoco.MjData) -> np.ndarray:
+        """(n_nodes, 3) world positions of the nodes now [m]."""
+        return data.xpos[self.nodes]
+
+    def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
+        """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run
+        along the grid axes)."""
+        return data.qvel[self._dofs] @ self.R_rest.T
+
+    def weights(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Cell corners and trilinear weights of material points.
+
+        Args:
+            u: (n, 3) material coordinates (outside [0, 1] extrapolates from the edge cell).
+
+        Returns:
+            idx (n, 8) node indices and w (n, 8) weights (rows sum to 1).
+        """
+        s = np.asarray(u, float) * self.cells
+        cell = np.clip(np.floor(s).astype(int), 0, self.cells - 1)
+        f = s - cell
+        fw = np.where(_CORNERS[None], f[:, None, :], 1.0 - f[:, None, :])  # (n, 8, 3)
+        idx = (cell[:, None, :] + _CORNERS[None]) @ self._strides
+        return idx, fw.prod(axis=2)
+
+    def positions(self, u: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """(n, 3) world positions of material points for node positions (n_nodes, 3)."""
+        idx, w = self.weights(u)
+        return np.einsum("nk,nkj->nj", w, nodes[idx])
+
+    def rigid_fit(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The rigid motion carrying the rest grid closest to the nodes (Kabsch): R (3, 3)
+        and t (3,) with ``world ~ R @ rest + t``."""
+        mean = nodes.mean(axis=0)
+        U, _, Vt = np.linalg.svd(self._rest_centred_t @ (nodes - mean))
+        D = np.eye(3)
+        D[2, 2] = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
+        R = Vt.T @ D @ U.T
+        return R, mean - R @ self._rest_mean
+
+    def locate(self, points: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """Material coordinates (n, 3) of world points (n, 3) for node positions (n_nodes,
+        3): Newton on the trilinear map from the rigid-fit guess, extrapolated outside the
+        grid. Rows that do not converge (a point far outside a strongly sheared edge cell)
+        are NaN: no material lies there."""
+        points = np.atleast_2d(np.asarray(points, float))
+        R, t = self.rigid_fit(nodes)
+        guess = ((points - t) @ R - self.lo) / self.size
+        return _locate(points, nodes, guess, self.cells, self._strides, NEWTON_STEPS)
+
+    def rest_point(self, u: np.ndarray) -> np.ndarray:
+        """(n, 3) rest positions in the slice frame, origin at its centre [m]."""
+        return (np.asarray(u) - 0.5) * self.size
+
+    def depth(self, u: np.ndarray) -> np.ndarray:
+        """(n,) how far inside the rest cylinder material points lie [m]: the smaller of
+        the distances to the rim and to the nearer face; negative outside."""
+        xi = self.rest_point(u)
+        return np.minimum(
+            self.radius - np.hypot(xi[:, 0], xi[:, 1]), self.half_thickness - np.abs(xi[:, 2])
+        )
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _locate(points, nodes, guess, cells, strides, steps):
+    """Newton on the trilinear map, one point at a time (see ``SliceMaterial.locate``)."""
+    n = points.shape[0]
+    out = np.empty((n, 3))
+    x = np.empty((8, 3))
+    for p in range(n):
+        u = guess[p].copy()
+        step = np.inf
+        for _ in range(steps):
+            base = 0
+            f = np.empty(3)
+            for a in range(3):
+                s = u[a] * cells[a]
+                c = min(max(int(np.floor(s)), 0), cells[a] - 1)
+                f[a] = s - c
+                base += c * strides[a]
+            for k in range(8):
+                i, j, h = k >> 2, (k >> 1) & 1, k & 1
+                x[k] = nodes[base + i * strides[0] + j * strides[1] + h * strides[2]]
+            r = -points[p]
+            J = np.zeros((3, 3))
+            for k in range(8):
+                i, j, h = k >> 2, (k >> 1) & 1, k & 1
+                wx = f[0] if i else 1.0 - f[0]
+                wy = f[1] if j else 1.0 - f[1]
+                wz = f[2] if h else 1.0 - f[2]
+                sx = 1.0 if i else -1.0
+                sy = 1.0 if j else -1.0
+                sz = 1.0 if h else -1.0
+                r = r + wx * wy * wz * x[k]
+                J[:, 0] += sx * wy * wz * cells[0] * x[k]
+                J[:, 1] += wx * sy * wz * cells[1] * x[k]
+                J[:, 2] += wx * wy * sz * cells[2] * x[k]
+            du = np.linalg.solve(J, r)
+            u = u - du
+            step = np.abs(du).max()
+            if step < 1e-12:
+                break
+        if step < 1e-9:
+            out[p] = u
+        else:
+            out[p] = np.nan
+    return out

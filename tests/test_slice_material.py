@@ -1,0 +1,66 @@
+"""Material coordinates of the slice against MuJoCo's own trilinear interpolation."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotclone_sim.errors import SceneError
+from rotclone_sim.models import tomato
+from rotclone_sim.physics.slice_material import SliceMaterial
+from tests.conftest import board_and_slice_root
+
+
+@pytest.fixture(scope="module")
+def deformed():
+    """The slice with every node moved by 1.5 mm (sd): strains beyond a pickup's."""
+    preset = tomato.get_preset("firm")
+    root = board_and_slice_root(preset, slice_yaw=0.3)
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string())
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    material = SliceMaterial(model, data)
+    rng = np.random.default_rng(0)
+    for body in material.nodes:
+        adr = model.jnt_qposadr[model.body_jntadr[body]]
+        data.qpos[adr : adr + 3] += rng.normal(0.0, 0.0015, 3)
+    mujoco.mj_forward(model, data)
+    return model, data, material
+
+
+def test_positions_are_mujocos_vertices(deformed):
+    """The flex's vertices are material points: ``positions`` of their rest coordinates
+    is MuJoCo's ``flexvert_xpos``."""
+    model, data, material = deformed
+    got = material.positions(model.flex_vert0, material.node_positions(data))
+    np.testing.assert_allclose(got, data.flexvert_xpos, atol=1e-12)
+
+
+def test_locate_inverts_positions_inside_the_slice(deformed):
+    model, data, material = deformed
+    u = np.random.default_rng(1).uniform(0.0, 1.0, (300, 3))
+    nodes = material.node_positions(data)
+    np.testing.assert_allclose(material.locate(material.positions(u, nodes), nodes), u, atol=1e-9)
+
+
+def test_depth_of_the_rest_cylinder():
+    """Inside: the nearer of rim and face; the centre lies half a thickness deep."""
+    root = board_and_slice_root(tomato.get_preset("ripe"))
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string())
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    m = SliceMaterial(model, data)
+    centre, rim, corner = [0.5, 0.5, 0.5], [1.0, 0.5, 0.5], [1.0, 1.0, 0.5]
+    depth = m.depth(np.array([centre, rim, corner]))
+    assert depth[0] == pytest.approx(m.half_thickness)
+    assert depth[1] == pytest.approx(0.0, abs=1e-12)
+    assert depth[2] < 0  # the grid's corner is outside the disc
+
+
+def test_needs_a_trilinear_flex():
+    root = board_and_slice_root(tomato.get_preset("firm"))
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string())
+    data = mujoco.MjData(model)
+    with pytest.raises(SceneError, match="add_slice"):
+        SliceMaterial(model, data, "no_such_flex")
