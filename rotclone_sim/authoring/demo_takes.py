@@ -27,6 +27,8 @@ from rotclone_sim.motion.takes import (
     DEMO_RATE_HZ,
     LIFT_HEIGHT,
     PEEL_HEIGHT,
+    PEEL_S,
+    PEEL_SHIFT,
     PIERCE_HEIGHT,
     R_TINES_DOWN,
     START_HEIGHT,
@@ -59,7 +61,7 @@ KINDS = ("tilt", "vertical")
 _DESCRIPTIONS = {
     "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
     "(+90 deg about world Y through the tip, the tips rising 10 mm at the end), "
-    "peel 3 cm slowly, lift to 0.15 m.",
+    "peel 6 cm slowly, lift to 0.15 m.",
     "vertical": "Scripted Niryo One fork pickup: approach, pierce, lift 0.15 m with the "
     "tines vertical.",
 }
@@ -71,7 +73,7 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     flat = np.pi / 2
     if kind == "tilt":
         # hold, approach, pierce, tilt (rising at its end: tilt_rise), pause, peel, lift, hold
-        durations = [0.5, 1.2, 1.0, 2.0, 0.5, 2.0, 1.5, 0.5]
+        durations = [0.5, 1.2, 1.0, 2.0, 0.5, PEEL_S, 1.5, 0.5]
         peel = low + PEEL_HEIGHT
         heights = [top, top, near, low, low, low, peel, low + lift, low + lift]
         angles = [0.0, 0.0, 0.0, 0.0, flat, flat, flat, flat, flat]
@@ -83,6 +85,16 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     else:
         raise ConfigError(f"demo kind: unknown {kind!r}; use one of {list(KINDS)}")
     return np.concatenate([[0.0], np.cumsum(durations)]), np.array(heights), np.array(angles)
+
+
+def _peel_shift(kind: str, t: np.ndarray) -> np.ndarray:
+    """(T,) the tilt take's tip shift along x during its peel [m] (``PEEL_SHIFT``,
+    minimum jerk over the peel, kept after it); zero for the vertical take."""
+    if kind != "tilt":
+        return np.zeros_like(t)
+    times = _keyframes(kind)[0]
+    start, end = times[5], times[6]  # the peel: the sixth segment
+    return PEEL_SHIFT * min_jerk(np.clip((t - start) / (end - start), 0.0, 1.0))
 
 
 def take_phases(kind: str = "tilt") -> Phases:
@@ -130,7 +142,8 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     z = heights[seg] + s * (heights[seg + 1] - heights[seg])
     phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
     z = z + tilt_rise(phi)
-    p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)
+    x = START_X + _peel_shift(kind, t)
+    p = np.stack([x, np.zeros_like(t), z], axis=-1)
     return t, make_transform(rot_y(phi) @ R_TINES_DOWN, p)
 
 

@@ -145,7 +145,12 @@ def resolve_preset(tomato: str | TomatoPreset) -> TomatoPreset:
 
 
 def add_slice(
-    root, center_xyz, preset: TomatoPreset, name: str = "slice", yaw: float = 0.0
+    root,
+    center_xyz,
+    preset: TomatoPreset,
+    name: str = "slice",
+    yaw: float = 0.0,
+    cells: tuple[int, int, int] = SLICE_CELLS,
 ) -> None:
     """Add the slice flexcomp to a dm_control ``mjcf.RootElement``, under its worldbody.
 
@@ -162,6 +167,8 @@ def add_slice(
         name: flexcomp name; the node bodies are ``{name}_{i}_{j}_{k}``.
         yaw: turn of the slice's node grid about the vertical through its centre [rad]
             (the wrapper is turned; the grid stays centred on ``center_xyz``).
+        cells: trilinear cells along x, y, z (``SLICE_CELLS``; a refined grid checks that
+            the physics converges).
     """
     center = np.asarray(center_xyz, dtype=float)
     if center.shape != (3,) or not np.all(np.isfinite(center)):
@@ -179,7 +186,7 @@ def add_slice(
         dof="trilinear",
         count=SLICE_VERTEX_COUNT,
         spacing=spacing,
-        cellcount=SLICE_CELLS,
+        cellcount=cells,
         pos=local,
         mass=preset.mass,
         radius=FLEX_RADIUS,

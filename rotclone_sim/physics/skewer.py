@@ -46,17 +46,17 @@ conaffinity (for example 3)."""
 LINK_SPACING = 0.00025
 """Channel points along a tine [m]: 32 over the slice's 8 mm, so depth resolves to 0.25 mm
 (a cell of the flex is 8 mm thick)."""
-LINK_STIFFNESS = 2.0e4
-"""Stiffness of the links per metre of channel [N/m / m]: a 5.5 mm channel joins flesh to
-tine with 110 N/m. A numerical choice, not a flesh figure: soft enough for the explicit
-forces to stay stable at the 2 ms step on the slice's 0.1-0.6 g nodes (measured), stiff
-enough that the slice's weight moves it under 1 mm on four such channels. Outcomes do not
-depend on it (tests/test_skewer.py halves it)."""
-DRIVE_SPEED = 5.0e-4
+STABLE_STIFFNESS = 1.0
+"""The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but,
+together on any node of the slice, no stiffer than this times ``m_node / dt^2``: the
+explicit forces then stay stable at the step (at 3x a node rang at 5 mm/s at rest,
+measured). So a short channel is as stiff as the flesh, a long one on light nodes softer."""
+DRIVE_SPEED = 2.0e-3
 """A channel opens only where the fork drives a tine forward along itself faster than this
 [m/s]. Opening flesh takes a crack as wide as the tine at the tip, ``G_c D`` (0.39 N a tine
 for tomato): the arm pierces that hard, the slice's own relaxation onto a tine at rest does
-not. (A min-jerk pierce covers all but the last 0.01 mm of its depth above this speed.)"""
+not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
+0.05 mm above this speed.)"""
 LINK_DAMPING_RATIO = 0.3
 """Damping of each link as a fraction of critical on the node mass it acts on."""
 EventKind = Literal["capture", "slip", "tear"]
@@ -107,7 +107,9 @@ class Skewer:
             trilinear flex slice (``tomato.add_slice``).
         data: its data after ``mj_forward``, the slice at rest.
         preset: the slice's flesh (modulus, steel friction, toughness).
-        link_stiffness: ``LINK_STIFFNESS`` unless a test varies it [N/m / m].
+        link_stiffness: stiffness of the flesh around a tine per metre of channel
+            [N/m / m]; None: the flesh modulus ``E`` (a rod held in an elastic medium meets
+            a force per length and displacement of the order of E).
     """
 
     def __init__(
@@ -115,21 +117,25 @@ class Skewer:
         model: mujoco.MjModel,
         data: mujoco.MjData,
         preset: TomatoPreset,
-        link_stiffness: float = LINK_STIFFNESS,
+        link_stiffness: float | None = None,
     ) -> None:
         self.preset = preset
         self.grip_per_length = friction_per_length(preset.tissue_modulus, preset.steel_friction)
         """Most axial force one metre of channel takes before the flesh slides [N/m]."""
         self.cut_per_length = cut_per_length(preset.toughness)
         """Most across force one metre of channel takes before the tine cuts it [N/m]."""
-        self.link_stiffness = float(link_stiffness)
+        self.link_stiffness = float(
+            preset.tissue_modulus if link_stiffness is None else link_stiffness
+        )
         self.material = SliceMaterial(model, data)
         self._fork = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "fork/fork")
         self._tip_site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "fork/tip")
         if self._fork < 0 or self._tip_site < 0:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
-        self._node_mass = model.body_mass[self.material.nodes]
+        self._node_mass = model.body_mass[self.material.nodes].copy()
+        self._stable = STABLE_STIFFNESS * self._node_mass / model.opt.timestep**2
+        """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
             np.hypot(TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS))
         )
@@ -150,6 +156,7 @@ class Skewer:
         """(n_links,) channel length each point stands for [m]."""
         self._idx = np.zeros((0, 8), int)
         self._w = np.zeros((0, 8))
+        self._k = np.zeros(0)
         self._cut = [np.zeros((0, 3)) for _ in range(n)]
         self._entry: list[np.ndarray | None] = [None] * n
         """Per tine: where its channel would start (the tip's last material point outside
@@ -160,6 +167,7 @@ class Skewer:
         """(n_nodes, 3) skewer force on each node of the slice, world frame [N]."""
         data.xfrc_applied[self.material.nodes] = 0.0
         data.xfrc_applied[self._fork] = 0.0
+        self._frame_before: tuple[np.ndarray, np.ndarray, float] | None = None
 
     @property
     def embedded(self) -> np.ndarray:
@@ -201,14 +209,29 @@ class Skewer:
             self._entry = [None] * len(TINE_OFFSETS)
             self._write(data, tips, R_tip, np.zeros((0, 3)))
             return new
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, self._tip_site, vel, 0)
-        new += self._apply_laws(data, tips, R_tip, nodes, vel)
-        new += self._grow(data, tips, R_tip, nodes, vel)
+        motion = self._tine_motion(data, tip, R_tip)
+        new += self._apply_laws(data, tips, R_tip, nodes, motion)
+        new += self._grow(data, tips, R_tip, nodes, motion)
         self.events.extend(new)
         return new
 
-    def _apply_laws(self, data, tips, R_tip, nodes, vel) -> list[SkewerEvent]:
+    def _tine_motion(self, data, tip, R_tip):
+        """The tines' rigid motion over the last step: a function giving the velocity
+        (n, 3) [m/s] of points (n, 3) fixed to the fork (finite differences of the tip
+        frame: the same for a fork on an arm or driven kinematically)."""
+        before, self._frame_before = self._frame_before, (tip.copy(), R_tip.copy(), data.time)
+        if before is None or data.time <= before[2]:
+            return lambda points: np.zeros_like(points)
+        tip0, R0, t0 = before
+        R_step = R_tip @ R0.T
+
+        def velocity(points: np.ndarray) -> np.ndarray:
+            start = (points - tip) @ R_step + tip0  # where they were a step ago
+            return (points - start) / (data.time - t0)
+
+        return velocity
+
+    def _apply_laws(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
         """Trial spring forces, then the caps: slide along, cut across, slip off the tip."""
         if not len(self.tine):
             self._write(data, tips, R_tip, np.zeros((0, 3)))
@@ -216,7 +239,7 @@ class Skewer:
         axis = R_tip[:, 2]
         p = np.einsum("nk,nkj->nj", self._w, nodes[self._idx])  # flesh points now
         r = tips[self.tine] + self.anchor @ R_tip.T - p  # from the flesh to its place
-        k = self.link_stiffness * self.length
+        k = self._k
         r_along = r @ axis
         r_across = r - r_along[:, None] * axis
         cap_along = self.grip_per_length * self.length
@@ -225,30 +248,27 @@ class Skewer:
         stretch = np.clip(r_along, -cap_along / k, cap_along / k)
         self.anchor[:, 2] = np.clip(self.anchor[:, 2] - (r_along - stretch), -TINE_LENGTH, 0.0)
         r_along = (tips[self.tine] - p) @ axis + self.anchor[:, 2]
-        across_per_m = self.link_stiffness * np.linalg.norm(r_across, axis=1)
+        across_per_m = k * np.linalg.norm(r_across, axis=1) / self.length
         torn = across_per_m > self.cut_per_length
         slipped = (tips[self.tine] - p) @ axis < 0.0  # the flesh has slid past the tip
         events = self._remove(data, torn, slipped, across_per_m)
         keep = ~(torn | slipped)
         force = k[keep, None] * (r_along[keep, None] * axis + r_across[keep])
-        force += self._damping(data, tips, R_tip, vel)
+        force += self._damping(data, tips, R_tip, motion)
         force = self._clip(force, axis, cap_along[keep], cap_across[keep])
         self._write(data, tips, R_tip, force)
         return events
 
-    def _damping(self, data, tips, R_tip, vel) -> np.ndarray:
+    def _damping(self, data, tips, R_tip, motion) -> np.ndarray:
         """Link damping forces (n_kept, 3): a fraction of critical on the mass the link
         moves (its cell's nodes, by weight), on the flesh's velocity relative to the tine.
         Call after ``_remove`` (the links are already the kept ones)."""
         w, idx = self._w, self._idx
         v_nodes = self.material.node_velocities(data)
         v_flesh = np.einsum("nk,nkj->nj", w, v_nodes[idx])
-        tip = data.site_xpos[self._tip_site]
-        anchor = tips[self.tine] + self.anchor @ R_tip.T
-        v_tine = vel[3:] + np.cross(vel[:3], anchor - tip)
+        v_tine = motion(tips[self.tine] + self.anchor @ R_tip.T)
         mass = 1.0 / np.einsum("nk,nk->n", w**2, 1.0 / self._node_mass[idx])
-        k = self.link_stiffness * self.length
-        c = 2.0 * LINK_DAMPING_RATIO * np.sqrt(k * mass)
+        c = 2.0 * LINK_DAMPING_RATIO * np.sqrt(self._k * mass)
         return c[:, None] * (v_tine - v_flesh)
 
     @staticmethod
@@ -276,12 +296,26 @@ class Skewer:
         keep = ~(torn | slipped)
         if not keep.all():
             self._select(keep)
+            for i in range(len(TINE_OFFSETS)):
+                if not (self.tine == i).any():
+                    self._entry[i] = None  # a new channel starts where the tip is next
         return events
 
     def _select(self, keep: np.ndarray) -> None:
         """Keep only the links ``keep`` (n_links,) bool."""
         self.tine, self.u, self.anchor = self.tine[keep], self.u[keep], self.anchor[keep]
         self.length, self._idx, self._w = self.length[keep], self._idx[keep], self._w[keep]
+        self._stiffen()
+
+    def _stiffen(self) -> None:
+        """Each link's stiffness [N/m]: the flesh's per metre times its length, scaled down
+        where the links on one node together would pass ``STABLE_STIFFNESS``."""
+        k = self.link_stiffness * self.length
+        load = np.zeros(len(self._stable))
+        np.add.at(load, self._idx, self._w * k[:, None])
+        scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
+        touched = np.where(self._w > 0.1, scale[self._idx], 1.0)
+        self._k = k * touched.min(axis=1) if len(k) else k
 
     def _write(self, data, tips, R_tip, force) -> None:
         """Forces of the links (n, 3) on the flesh's nodes; the opposite on the fork."""
@@ -296,11 +330,10 @@ class Skewer:
         data.xfrc_applied[self._fork, :3] = -force.sum(axis=0)
         data.xfrc_applied[self._fork, 3:] = -np.cross(anchor - com, force).sum(axis=0)
 
-    def _grow(self, data, tips, R_tip, nodes, vel) -> list[SkewerEvent]:
+    def _grow(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
         """Add channel points where the fork drives a tip along its tine into uncut flesh."""
         tip_u = self.material.locate(tips, nodes)
-        site = data.site_xpos[self._tip_site]
-        driven = (vel[3:] + np.cross(vel[:3], tips - site)) @ R_tip[:, 2] > DRIVE_SPEED
+        driven = motion(tips) @ R_tip[:, 2] > DRIVE_SPEED
         events = []
         for i in range(len(TINE_OFFSETS)):
             now = tip_u[i]
@@ -351,4 +384,5 @@ class Skewer:
         self.anchor = np.vstack([self.anchor, (p - tip) @ R_tip])  # in the tip frame
         self.length = np.concatenate([self.length, np.full(len(u), advance / n)])
         self._idx, self._w = np.vstack([self._idx, idx]), np.vstack([self._w, w])
+        self._stiffen()
         return float(len(u) * advance / n)

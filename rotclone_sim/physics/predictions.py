@@ -1,0 +1,279 @@
+"""The static model's predictions beside the rig's measurements (``rotclone predictions``).
+
+Series, each on the fork rig (``physics.rig``) with the shipped takes:
+
+- **depth**: the tilt take and the vertical take, both presets, pierced 0.25-7 mm deep
+  (``DEPTHS_MM``): the shallowest depth that holds against ``d_tilt`` and ``d_vert``;
+- **load**: the tilt take at the demo depth with the slice's mass raised, while it hangs
+  at the end of the peel, to 0.5 and 2 times the predicted ``m*``;
+- **other constants**: the same depth series around the thresholds with the toughness
+  doubled, the mass 1.5 times, and a 12 mm slice (``VARIANTS``), so no depth is fitted;
+- **convergence**: the depth series around the thresholds at half the step and on a flex
+  with twice the cells across the slice.
+
+A resumable study (``runfolder.run_jobs``): ``rows.jsonl`` (a line per run), ``manifest.json``,
+then ``predictions.json`` (the thresholds, predicted and measured) and ``predictions.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, get_preset
+from rotclone_sim.motion.takes import PEEL_S
+from rotclone_sim.physics.rig import (
+    LOAD_RAMP_S,
+    RigRun,
+    run_rig,
+    take_lift_acceleration,
+    take_time,
+    with_mass,
+)
+from rotclone_sim.physics.statics import predict
+from rotclone_sim.runfolder import row_from_json, run_jobs
+
+DEPTHS_MM = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5)
+"""Pierce depths of the depth series [mm] (the demo's is 5.5)."""
+DEMO_DEPTH_MM = 5.5
+LOADS = (0.5, 2.0)
+"""The load series: the slice's mass over the predicted m*."""
+VARIANTS = ("nominal", "toughness x2", "mass x1.5", "slice 12 mm", "step / 2", "cells x2")
+"""The slices and numerics of the series (``variant_run``)."""
+THICK_SLICE = (0.012, 0.033)
+"""The 12 mm slice: thickness [m] and mass [kg] (facts.md: 27-35 g at 12 mm)."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run of the study (a job)."""
+
+    variant: str
+    preset: str
+    take: str
+    depth_mm: float
+    load: float = 1.0
+
+
+@dataclass(frozen=True)
+class Row:
+    """One finished run (a line of ``rows.jsonl``)."""
+
+    variant: str
+    preset: str
+    take: str
+    depth_mm: float
+    load: float
+    outcome: str
+    carried: float
+    channel_mm: float
+    net_ratio: float
+    contact_down_n: float
+    penetration_mm: float
+    tears: int
+    slips: int
+    wall_s: float
+
+    @property
+    def case(self) -> Case:
+        return Case(self.variant, self.preset, self.take, self.depth_mm, self.load)
+
+
+def variant_preset(variant: str, preset: TomatoPreset) -> TomatoPreset:
+    """The slice of a variant: the preset, or with doubled toughness, 1.5 times the mass,
+    or 12 mm thick (and its mass, ``THICK_SLICE``)."""
+    if variant == "toughness x2":
+        return dataclasses.replace(preset, toughness=2 * preset.toughness)
+    if variant == "mass x1.5":
+        return with_mass(preset, 1.5 * preset.mass)
+    if variant == "slice 12 mm":
+        return dataclasses.replace(preset, thickness=THICK_SLICE[0], mass=THICK_SLICE[1])
+    return preset
+
+
+def variant_run(case: Case) -> RigRun:
+    """The rig run of a case (the load test ramps the mass up at the end of the peel)."""
+    preset = variant_preset(case.variant, get_preset(case.preset))
+    timestep = 0.001 if case.variant == "step / 2" else 0.002
+    cells = (
+        (2 * SLICE_CELLS[0], 2 * SLICE_CELLS[1], 1) if case.variant == "cells x2" else SLICE_CELLS
+    )
+    factor, load_at = 1.0, None
+    if case.load != 1.0:  # to case.load times m*, at the end of the peel
+        factor = case.load * failing_mass(case.preset) / preset.mass
+        load_at = take_time("tilt", "tilt") + PEEL_S - LOAD_RAMP_S
+    return RigRun(preset, case.take, case.depth_mm / 1e3, timestep, cells, factor, load_at)
+
+
+def predicted(case_variant: str, preset: str, take: str) -> float:
+    """The predicted threshold depth of a series [mm]: d_tilt or d_vert."""
+    p = predict(variant_preset(case_variant, get_preset(preset)), take_lift_acceleration(take))
+    return 1e3 * (p.d_tilt_m if take == "tilt" else p.d_vert_m)
+
+
+def failing_mass(preset: str) -> float:
+    """m* of a preset at the demo depth [kg]."""
+    p = predict(get_preset(preset), take_lift_acceleration("tilt"))
+    return p.failing_mass(DEMO_DEPTH_MM / 1e3)
+
+
+def cases(quick: bool = False) -> list[Case]:
+    """Every run: the depth series (nominal), the load series, and each other variant's
+    runs at the depths either side of its predicted threshold and one past it."""
+    out = []
+    for preset in ("firm", "ripe"):
+        for take in ("tilt", "vertical"):
+            depths = DEPTHS_MM if not quick else (0.25, 1.0, 5.5, 7.0)
+            out += [Case("nominal", preset, take, d) for d in depths]
+        out += [Case("nominal", preset, "tilt", DEMO_DEPTH_MM, load) for load in LOADS]
+        for variant in VARIANTS[1:] if not quick else ():
+            for take in ("tilt", "vertical"):
+                out += [Case(variant, preset, take, d) for d in _around(variant, preset, take)]
+    return out
+
+
+def _around(variant: str, preset: str, take: str) -> tuple[float, ...]:
+    """Series depths either side of a variant's predicted threshold and one well past it
+    (only depths inside the slice)."""
+    d = predicted(variant, preset, take)
+    thickness = 1e3 * variant_preset(variant, get_preset(preset)).thickness
+    inside = [x for x in DEPTHS_MM if x <= thickness - 0.5]
+    below = [x for x in inside if x < d]
+    above = [x for x in inside if x >= d]
+    return tuple(below[-1:] + above[:1] + above[2:3]) if above else tuple(below[-2:])
+
+
+def run_case(case: Case) -> Row:
+    """Run one case on the rig."""
+    r = run_rig(variant_run(case))
+    return Row(
+        variant=case.variant,
+        preset=case.preset,
+        take=case.take,
+        depth_mm=case.depth_mm,
+        load=case.load,
+        outcome=r.outcome,
+        carried=r.carried_fraction,
+        channel_mm=1e3 * r.max_embedded_m / 4,
+        net_ratio=r.balance.net_ratio,
+        contact_down_n=r.balance.contact_down_n,
+        penetration_mm=1e3 * r.fork_penetration_m,
+        tears=r.tears,
+        slips=r.slips,
+        wall_s=r.wall_s,
+    )
+
+
+def thresholds(rows: list[Row]) -> list[dict]:
+    """Per variant, preset and take: the predicted threshold and the measured one (the
+    shallowest depth held, the deepest not held, whether every deeper run held)."""
+    out = []
+    series = sorted({(r.variant, r.preset, r.take) for r in rows if r.load == 1.0})
+    for variant, preset, take in series:
+        runs = sorted(
+            (
+                r
+                for r in rows
+                if (r.variant, r.preset, r.take) == (variant, preset, take) and r.load == 1.0
+            ),
+            key=lambda r: r.depth_mm,
+        )
+        held = [r.depth_mm for r in runs if r.outcome == "held"]
+        first = held[0] if held else None
+        not_held = [
+            r.depth_mm
+            for r in runs
+            if r.outcome != "held" and (first is None or r.depth_mm < first)
+        ]
+        out.append(
+            {
+                "variant": variant,
+                "preset": preset,
+                "take": take,
+                "predicted_mm": predicted(variant, preset, take),
+                "shallowest_held_mm": first,
+                "deepest_not_held_mm": not_held[-1] if not_held else None,
+                "monotone": first is not None
+                and all(r.outcome == "held" for r in runs if r.depth_mm >= first),
+                "runs": {str(r.depth_mm): r.outcome for r in runs},
+            }
+        )
+    return out
+
+
+def run_predictions(out_dir: Path, quick: bool = False, workers: int = 2, progress: bool = True):
+    """Run (or resume) the study into ``out_dir``; returns the rows and writes the tables."""
+    identity = {
+        "kind": "predictions",
+        "quick": quick,
+        "cases": [dataclasses.asdict(c) for c in cases(quick)],
+    }
+    run = run_jobs(
+        Path(out_dir),
+        identity,
+        cases(quick),
+        run_case,
+        lambda doc: row_from_json(Row, doc),
+        lambda row: row.case,
+        workers=workers,
+        progress="predictions" if progress else None,
+        describe=lambda r: (
+            f"{r.variant} {r.preset} {r.take} {r.depth_mm} mm x{r.load}: {r.outcome}"
+        ),
+    )
+    doc = {
+        "thresholds": thresholds(run.rows),
+        "failing_mass_kg": {p: failing_mass(p) for p in ("firm", "ripe")},
+        "loads": [dataclasses.asdict(r) for r in run.rows if r.load != 1.0],
+        "held_balance": _balance(run.rows),
+    }
+    (Path(out_dir) / "predictions.json").write_text(json.dumps(doc, indent=1))
+    (Path(out_dir) / "predictions.md").write_text(markdown(doc))
+    return run.rows
+
+
+def _balance(rows: list[Row]) -> dict:
+    """The worst force balance and penetration over the held runs."""
+    held = [r for r in rows if r.outcome == "held"]
+    return {
+        "held_runs": len(held),
+        "worst_net_ratio_error": max((abs(r.net_ratio - 1.0) for r in held), default=None),
+        "worst_contact_down_n": max((r.contact_down_n for r in held), default=None),
+        "deepest_penetration_mm": max((r.penetration_mm for r in rows), default=None),
+    }
+
+
+def markdown(doc: dict) -> str:
+    """The study's tables as Markdown."""
+    lines = [
+        "| series | preset | take | predicted [mm] | shallowest held [mm] | deepest not held [mm] | within 1 mm | runs |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for t in doc["thresholds"]:
+        held = t["shallowest_held_mm"]
+        within = "-" if held is None else ("yes" if abs(held - t["predicted_mm"]) <= 1.0 else "no")
+        runs = ", ".join(f"{d}: {o}" for d, o in t["runs"].items())
+        lines.append(
+            f"| {t['variant']} | {t['preset']} | {t['take']} | {t['predicted_mm']:.2f} | {held} | "
+            f"{t['deepest_not_held_mm']} | {within} | {runs} |"
+        )
+    lines += [
+        "",
+        "| preset | m* [g] | load | mass [g] | outcome | carried |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in doc["loads"]:
+        m = doc["failing_mass_kg"][r["preset"]]
+        lines.append(
+            f"| {r['preset']} | {1e3 * m:.0f} | {r['load']} m* | {1e3 * r['load'] * m:.0f} | {r['outcome']} | {r['carried']:.2f} |"
+        )
+    b = doc["held_balance"]
+    lines += [
+        "",
+        f"Held runs: {b['held_runs']}; worst |net / m(g + a_z) - 1|: {b['worst_net_ratio_error']}; "
+        f"worst downward push of the fork body: {b['worst_contact_down_n']} N; deepest fork body "
+        f"penetration over all runs: {b['deepest_penetration_mm']} mm.",
+    ]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,189 @@
+"""The fork rig: the skewer physics without an arm, for the static model's predictions.
+
+A board, the flex slice on it and the fork as a mocap body (driven kinematically, as stiff as
+an arm that does not yield) that follows a take's tip path (``TaskTrajectory`` of a shipped
+recording, in the slice frame). The path can be moved up or down so that the tips end at
+any depth below the slice's top, the slice can be another preset (mass, thickness,
+toughness), the step and the flex's cells can change (the convergence check), and the
+slice's mass can be raised while it hangs from the tines (``RigRun.load``: the load test of
+the hang). The measurements and the outcome are the pickup's (``physics.outcome``).
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass, replace
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.constants import MESH_DIR, SHIPPED_DEMOS
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
+from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
+from rotclone_sim.motion.takes import PIERCE_HEIGHT
+from rotclone_sim.physics.outcome import FORK_SENSOR, Measurements, PickupResult
+from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.transforms import invert, make_transform, quat_wxyz
+
+BOARD_TOP = 0.012
+"""The board's top above the rig's floor [m] (the pickup scene's figure)."""
+SETTLE_S = 0.3
+"""The slice settles on the board before the take starts [s]."""
+HOLD_S = 1.0
+"""The fork holds the take's last pose this long [s]."""
+LOAD_RAMP_S = 0.5
+"""A load test raises the slice's mass over this long [s] (slowly: a static load)."""
+TAKE_DEPTH = PIERCE_HEIGHT
+"""The shipped takes' lowest tip height in the slice frame [m]: 1.5 mm below the centre
+of the 8 mm slice, 5.5 mm below its top."""
+
+
+@dataclass(frozen=True)
+class RigRun:
+    """One run of the rig.
+
+    Attributes:
+        preset: the slice.
+        take: 'tilt' or 'vertical' (``SHIPPED_DEMOS``).
+        depth_m: where the tips end below the slice's top [m] (the path moved up or down).
+        timestep: the physics step [s].
+        cells: the flex's trilinear cells.
+        load: factor on the slice's mass, raised over ``LOAD_RAMP_S`` from ``load_at_s``.
+        load_at_s: when the load starts, in the take's time [s] (None: no load).
+        link_stiffness: the flesh around a tine per metre [N/m / m] (None: its modulus).
+    """
+
+    preset: TomatoPreset
+    take: str = "tilt"
+    depth_m: float = 0.0055
+    timestep: float = float(PHYSICS_OPTIONS["timestep"])  # type: ignore[arg-type]
+    cells: tuple[int, int, int] = SLICE_CELLS
+    load: float = 1.0
+    load_at_s: float | None = None
+    link_stiffness: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.take not in SHIPPED_DEMOS:
+            raise ConfigError(f"RigRun.take: {self.take!r}; use one of {sorted(SHIPPED_DEMOS)}")
+        if not (np.isfinite(self.depth_m) and -0.05 < self.depth_m < self.preset.thickness):
+            raise ConfigError(
+                f"RigRun.depth_m: {self.depth_m!r}; give a depth below the slice's top inside "
+                f"it, under {self.preset.thickness} m"
+            )
+        if not (np.isfinite(self.load) and self.load > 0):
+            raise ConfigError(f"RigRun.load: {self.load!r}; give a factor > 0")
+
+
+@functools.cache
+def _take_path(take: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """Times (T,) [s], tip poses T_slice_tip (T, 4, 4) of a shipped take and when its
+    last phase, the lift, starts [s]."""
+    from rotclone_sim.motion.trajectory import TaskTrajectory
+
+    trajectory = TaskTrajectory.from_file(SHIPPED_DEMOS[take])
+    t0 = trajectory.t[0]
+    lift_from = float(trajectory.phases.until_s[-2]) - t0 if trajectory.phases else 0.0
+    return trajectory.t - t0, trajectory.T_slice_tip, lift_from
+
+
+def take_lift_acceleration(take: str) -> float:
+    """Peak upward acceleration of the tips in a shipped take's lift [m/s^2]."""
+    from rotclone_sim.physics.statics import lift_acceleration
+
+    t, poses, lift_from = _take_path(take)
+    after = t >= lift_from
+    return lift_acceleration(t[after], poses[after, 2, 3])
+
+
+def take_time(take: str, phase: str) -> float:
+    """When a shipped take's phase ends, in its own time [s]."""
+    from rotclone_sim.motion.trajectory import TaskTrajectory
+
+    trajectory = TaskTrajectory.from_file(SHIPPED_DEMOS[take])
+    index = trajectory.phases.names.index(phase)
+    return float(trajectory.phases.until_s[index] - trajectory.t[0])
+
+
+def build_rig_model(preset: TomatoPreset, timestep: float, cells: tuple[int, int, int]):
+    """Board, slice (its centre at the origin's x, y) and the fork, a mocap body; the
+    skewer's collision bits and the fork-slice contact sensor added."""
+    from dm_control import mjcf
+
+    root = mjcf.RootElement(model="fork_rig")
+    root.compiler.angle = "radian"
+    root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
+    root.worldbody.add(
+        "geom",
+        name="board",
+        type="box",
+        size=(0.1, 0.1, BOARD_TOP / 2),
+        pos=(0, 0, BOARD_TOP / 2),
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=3,
+    )
+    add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset, cells=cells)
+    root.worldbody.attach(build_fork_mjcf(str(MESH_DIR))).mocap = "true"
+    add_skewer(root)
+    root.sensor.add(
+        "contact",
+        name=FORK_SENSOR,
+        subtree1="fork/fork",
+        subtree2="slice_wrapper",
+        data="force",
+        reduce="netforce",
+    )
+    return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+
+
+def run_rig(run: RigRun) -> PickupResult:
+    """Drive the fork along the take and measure what happens to the slice."""
+    t_path, poses, _ = _take_path(run.take)
+    model = build_rig_model(run.preset, run.timestep, run.cells)
+    data = mujoco.MjData(model)
+    centre = np.array([0.0, 0.0, BOARD_TOP + run.preset.thickness / 2])
+    shift = (run.preset.thickness / 2 - TAKE_DEPTH) - run.depth_m  # move the path up
+    positions = poses[:, :3, 3] + centre + np.array([0.0, 0.0, shift])  # the tip's
+    quats = np.array([quat_wxyz(T[:3, :3]) for T in poses])
+    T_tip_fork = invert(T_MOUNT_TIP)
+    quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
+    mocap = model.body_mocapid[model.body("fork/").id]
+
+    def drive(t: float) -> None:
+        """Move the fork to the take at time t: the tip's pose linear between the samples
+        (so a tip at rest in the take is at rest here)."""
+        tau = np.clip(t - SETTLE_S, 0.0, t_path[-1])
+        k = int(np.clip(np.searchsorted(t_path, tau, side="right"), 1, len(t_path) - 1))
+        w = (tau - t_path[k - 1]) / (t_path[k] - t_path[k - 1])
+        q = (1 - w) * quats[k - 1] + w * quats[k]
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, q / np.linalg.norm(q))
+        T_fork = make_transform(R.reshape(3, 3), (1 - w) * positions[k - 1] + w * positions[k])
+        T_fork = T_fork @ T_tip_fork
+        data.mocap_pos[mocap], data.mocap_quat[mocap] = T_fork[:3, 3], quat_wxyz(T_fork[:3, :3])
+
+    drive(0.0)
+    mujoco.mj_forward(model, data)
+    skewer = Skewer(model, data, run.preset, run.link_stiffness)
+    end = SETTLE_S + t_path[-1] + HOLD_S
+    measure = Measurements(model, data, skewer, end, SETTLE_S + t_path[-1])
+    nodes = skewer.material.nodes
+    base_mass = model.body_mass[nodes].copy()
+    wall0 = time.perf_counter()
+    for _ in range(int(round(end / run.timestep))):
+        drive(data.time)
+        if run.load_at_s is not None:
+            ramp = np.clip((data.time - SETTLE_S - run.load_at_s) / LOAD_RAMP_S, 0.0, 1.0)
+            model.body_mass[nodes] = base_mass * (1.0 + (run.load - 1.0) * ramp)
+        mujoco.mj_step(model, data)
+        skewer.step_update(model, data)
+        measure.after_step(model, data)
+        if not np.isfinite(data.qpos).all():
+            break
+    return measure.result(data, (0.0, 0.0), time.perf_counter() - wall0)
+
+
+def with_mass(preset: TomatoPreset, mass: float) -> TomatoPreset:
+    """The preset with another mass [kg] (the flex and the laws otherwise the same)."""
+    return replace(preset, mass=float(mass))
