@@ -59,3 +59,13 @@ def planner1(pickup_trajectory):
     from rotclone_sim.planning.planner import Planner, PlannerConfig
 
     return Planner(pickup_trajectory, PlannerConfig(rotations=1))
+
+
+@pytest.fixture(scope="session")
+def rig():
+    """``physics.rig.run_rig``, cached for the session: each rig run happens once."""
+    import functools
+
+    from rotclone_sim.physics.rig import run_rig
+
+    return functools.cache(run_rig)

@@ -46,7 +46,8 @@ def test_shipped_demos_carry_their_takes_phases() -> None:
         assert phases is not None and phases.to_json() == take_phases(kind).to_json()
     tilt = take_phases("tilt")
     assert tilt.names == ("approach", "pierce", "tilt", "lift")
-    np.testing.assert_array_equal(tilt.until_s, [1.7, 2.7, 4.7, 6.7])
+    # the tilt ends after its pause; the lift takes the slow peel, the lift and the hold
+    np.testing.assert_array_equal(tilt.until_s, [1.7, 2.7, 5.2, 9.2])
     np.testing.assert_array_equal(tilt.max_eps_m, [math.inf, 0.002, 0.002, math.inf])
     np.testing.assert_array_equal(tilt.max_delta_deg, [math.inf, 0, 0, 0])
     assert take_phases("vertical").names == ("approach", "pierce", "lift")

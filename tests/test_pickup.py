@@ -41,8 +41,12 @@ def test_tilt_demo_picks_up_at_ten_locations(spread_plans, tomato):
     ]
     assert not failed
     for r in results:
-        # force balance: the fork carries the slice's whole weight, within 3 %
-        assert 0.97 <= r.carried_fraction <= 1.03 and r.over_footprint and r.success
+        # force balance: the fork carries the slice's whole weight, within 3 %, all of it on
+        # the channels: no contact of the fork body pushes it down
+        assert 0.97 <= r.carried_fraction <= 1.03 and r.success
+        assert r.balance.net_ratio == pytest.approx(1.0, abs=0.05)
+        assert r.balance.contact_down_n <= 0.2 * 0.025 * 9.81
+        assert r.fork_penetration_m <= 0.001  # the fork body stays outside the flesh
         assert r.slice_height_m > 0.05 and r.stayed_captured
         assert r.warnings == {} and r.max_tracking_error_rad < 0.02
         assert r.left_board_s is not None and r.peak_bend_m > 0.001

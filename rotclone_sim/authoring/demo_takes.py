@@ -28,7 +28,6 @@ from rotclone_sim.motion.takes import (
     LIFT_HEIGHT,
     PEEL_HEIGHT,
     PEEL_S,
-    PEEL_SHIFT,
     PIERCE_HEIGHT,
     R_TINES_DOWN,
     START_HEIGHT,
@@ -62,8 +61,8 @@ _DESCRIPTIONS = {
     "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
     "(+90 deg about world Y through the tip, the tips rising 10 mm at the end), "
     "peel 6 cm slowly, lift to 0.15 m.",
-    "vertical": "Scripted Niryo One fork pickup: approach, pierce, lift 0.15 m with the "
-    "tines vertical.",
+    "vertical": "Scripted Niryo One fork pickup: approach, pierce, peel 6 cm slowly and "
+    "lift to 0.15 m with the tines vertical.",
 }
 
 
@@ -78,23 +77,13 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         heights = [top, top, near, low, low, low, peel, low + lift, low + lift]
         angles = [0.0, 0.0, 0.0, 0.0, flat, flat, flat, flat, flat]
     elif kind == "vertical":
-        # hold, approach, pierce, hold, lift, hold
-        durations = [0.5, 1.2, 1.0, 0.5, 1.5, 0.5]
-        heights = [top, top, near, low, low, low + lift, low + lift]
-        angles = [0.0] * 7
+        # hold, approach, pierce, hold, peel, lift, hold (the tilt take's lift)
+        durations = [0.5, 1.2, 1.0, 0.5, PEEL_S, 1.5, 0.5]
+        heights = [top, top, near, low, low, low + PEEL_HEIGHT, low + lift, low + lift]
+        angles = [0.0] * 8
     else:
         raise ConfigError(f"demo kind: unknown {kind!r}; use one of {list(KINDS)}")
     return np.concatenate([[0.0], np.cumsum(durations)]), np.array(heights), np.array(angles)
-
-
-def _peel_shift(kind: str, t: np.ndarray) -> np.ndarray:
-    """(T,) the tilt take's tip shift along x during its peel [m] (``PEEL_SHIFT``,
-    minimum jerk over the peel, kept after it); zero for the vertical take."""
-    if kind != "tilt":
-        return np.zeros_like(t)
-    times = _keyframes(kind)[0]
-    start, end = times[5], times[6]  # the peel: the sixth segment
-    return PEEL_SHIFT * min_jerk(np.clip((t - start) / (end - start), 0.0, 1.0))
 
 
 def take_phases(kind: str = "tilt") -> Phases:
@@ -113,7 +102,7 @@ def take_phases(kind: str = "tilt") -> Phases:
         "tilt": [("approach", 2, {}), ("pierce", 3, pierce), ("tilt", 5, pierce)]
         + [("lift", 8, {"max_delta_deg": 0.0})],
         "vertical": [("approach", 2, {}), ("pierce", 4, pierce)]
-        + [("lift", 6, {"max_delta_deg": 0.0})],
+        + [("lift", 7, {"max_delta_deg": 0.0})],
     }[kind]
     return Phases.from_json(
         [{"name": name, "until_s": float(times[i]), **caps} for name, i, caps in ends],
@@ -142,8 +131,7 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     z = heights[seg] + s * (heights[seg + 1] - heights[seg])
     phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
     z = z + tilt_rise(phi)
-    x = START_X + _peel_shift(kind, t)
-    p = np.stack([x, np.zeros_like(t), z], axis=-1)
+    p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)
     return t, make_transform(rot_y(phi) @ R_TINES_DOWN, p)
 
 

@@ -26,17 +26,12 @@ TILT_RISE = 0.010
 of the tilt the palm (1.5 mm half thick, at the tines' roots, over the slice) passes above
 the slice's top for pierces up to 7 mm; while the tines are steeper a rise would pull them
 out of their channels."""
-PEEL_SHIFT = 0.006
-"""How far the tips move towards the tines' roots during the peel [m] (over the slice's
-bulk, which lies under the flat tines): the slice leaves the board hanging below the
-tines instead of swinging under them from the board (a straight peel swung the slice
-past the tips and slid channels under 3 mm off them, measured)."""
 PEEL_S = 2.0
 """Duration of the slow peel [s] (``PEEL_HEIGHT``)."""
 TILT_RISE_FROM_DEG = 60.0
 """Tilt angle at which the tips begin to rise [deg]."""
 PEEL_HEIGHT = 0.060
-"""The first, slow part of the lift in the tilt take [m]: the slice peels off the board and
+"""The first, slow part of the lift in both takes [m]: the slice peels off the board and
 comes to hang from the tines without swinging (a 15 cm lift in 1.5 s swung it and slid
 shallow channels off the tips, measured). 6 cm: the slice, pierced 13 mm from its rim,
 hangs up to 53 mm below the tines, so it is clear of the board before the faster lift."""

@@ -77,6 +77,8 @@ class PickupResult:
             (a slice lying on the tines; one hanging below them from its channels need not).
         max_embedded_m: largest total channel length of the four tines over the run [m].
         embedded_at_end_m: total channel length at the end [m].
+        embedded_at_lift_m: total channel length when the slice left the board [m] (what
+            then carries it), or None.
         slice_height_m: slice centre of mass above the board top at the end [m].
         slice_to_tip_m: slice centre of mass to the fork tip at the end [m].
         captured_at_end: channel points engaged at the end.
@@ -103,6 +105,7 @@ class PickupResult:
     over_footprint: bool
     max_embedded_m: float
     embedded_at_end_m: float
+    embedded_at_lift_m: float | None
     slice_height_m: float
     slice_to_tip_m: float
     captured_at_end: int
@@ -178,7 +181,7 @@ class Measurements:
         self.weight = mass * STANDARD_GRAVITY
         self._sums = np.zeros(5)  # steps, links, contact, contact down, m (g + a_z)
         self._v_before: float | None = None
-        self.stayed, self.left_board = True, None
+        self.stayed, self.left_board, self.at_lift = True, None, None
         self.peak_bend = self.max_force = self.deepest = self.max_embedded = 0.0
 
     def after_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -190,6 +193,7 @@ class Measurements:
             self._average(model, data)
         if self.left_board is None and self._vertex_z.min() > BOARD_TOP_Z + LEFT_BOARD_M:
             self.left_board = float(data.time)
+            self.at_lift = float(self.skewer.length.sum())
         if self._step % EVERY == 0:
             self.peak_bend = max(self.peak_bend, self.probe.bend(data))
             self.max_force = max(self.max_force, self.probe.contact_forces(model, data)[1])
@@ -241,6 +245,7 @@ class Measurements:
             over_footprint=over_footprint(com, tip, R_tip),
             max_embedded_m=self.max_embedded,
             embedded_at_end_m=float(self.skewer.length.sum()),
+            embedded_at_lift_m=self.at_lift,
             slice_height_m=float(com[2] - BOARD_TOP_Z),
             slice_to_tip_m=float(np.linalg.norm(com - tip)),
             captured_at_end=self.skewer.captured_count,

@@ -35,13 +35,22 @@ from rotclone_sim.physics.rig import (
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.runfolder import row_from_json, run_jobs
 
-DEPTHS_MM = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5)
-"""Pierce depths of the depth series [mm] (the demo's is 5.5)."""
+DEPTHS_MM = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5, 9, 10, 11)
+"""Pierce depths of the depth series [mm] (the demo's is 5.5), those inside a slice with the
+tips at least 0.5 mm above the board."""
 DEMO_DEPTH_MM = 5.5
 LOADS = (0.5, 2.0)
 """The load series: the slice's mass over the predicted m*."""
 VARIANTS = ("nominal", "toughness x2", "mass x1.5", "slice 12 mm", "step / 2", "cells x2")
+"""``step / 2`` halves the physics step (the links as at 2 ms); ``cells x2`` doubles the
+flex's cells across the slice and halves the step with them (its nodes are 3.4x lighter:
+the links' stability limit m / h^2 stays where it was)."""
 """The slices and numerics of the series (``variant_run``)."""
+CONVERGENCE_DEPTHS = {
+    "tilt": (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0),
+    "vertical": (5.5, 6.5, 7.0, 7.5),
+}
+"""Depths of the convergence variants [mm]: both sides of the nominal series' thresholds."""
 THICK_SLICE = (0.012, 0.033)
 """The 12 mm slice: thickness [m] and mass [kg] (facts.md: 27-35 g at 12 mm)."""
 
@@ -69,6 +78,7 @@ class Row:
     outcome: str
     carried: float
     channel_mm: float
+    channel_at_lift_mm: float | None
     net_ratio: float
     contact_down_n: float
     penetration_mm: float
@@ -96,15 +106,23 @@ def variant_preset(variant: str, preset: TomatoPreset) -> TomatoPreset:
 def variant_run(case: Case) -> RigRun:
     """The rig run of a case (the load test ramps the mass up at the end of the peel)."""
     preset = variant_preset(case.variant, get_preset(case.preset))
-    timestep = 0.001 if case.variant == "step / 2" else 0.002
-    cells = (
-        (2 * SLICE_CELLS[0], 2 * SLICE_CELLS[1], 1) if case.variant == "cells x2" else SLICE_CELLS
-    )
+    refined = case.variant == "cells x2"
+    timestep = 0.001 if case.variant in ("step / 2", "cells x2") else 0.002
+    cells = (2 * SLICE_CELLS[0], 2 * SLICE_CELLS[1], 1) if refined else SLICE_CELLS
     factor, load_at = 1.0, None
     if case.load != 1.0:  # to case.load times m*, at the end of the peel
         factor = case.load * failing_mass(case.preset) / preset.mass
         load_at = take_time("tilt", "tilt") + PEEL_S - LOAD_RAMP_S
-    return RigRun(preset, case.take, case.depth_mm / 1e3, timestep, cells, factor, load_at)
+    return RigRun(
+        preset,
+        case.take,
+        case.depth_mm / 1e3,
+        timestep,
+        cells,
+        factor,
+        load_at,
+        stiffness_step=timestep if refined else 0.002,
+    )
 
 
 def predicted(case_variant: str, preset: str, take: str) -> float:
@@ -120,26 +138,37 @@ def failing_mass(preset: str) -> float:
 
 
 def cases(quick: bool = False) -> list[Case]:
-    """Every run: the depth series (nominal), the load series, and each other variant's
-    runs at the depths either side of its predicted threshold and one past it."""
+    """Every run: the depth series (nominal), the load series, each other slice's runs at
+    the depths either side of its predicted threshold and one past it, and the convergence
+    variants at ``CONVERGENCE_DEPTHS``."""
     out = []
     for preset in ("firm", "ripe"):
         for take in ("tilt", "vertical"):
-            depths = DEPTHS_MM if not quick else (0.25, 1.0, 5.5, 7.0)
+            depths = _inside("nominal", preset) if not quick else (0.25, 1.0, 5.5, 7.0)
             out += [Case("nominal", preset, take, d) for d in depths]
         out += [Case("nominal", preset, "tilt", DEMO_DEPTH_MM, load) for load in LOADS]
         for variant in VARIANTS[1:] if not quick else ():
             for take in ("tilt", "vertical"):
-                out += [Case(variant, preset, take, d) for d in _around(variant, preset, take)]
+                depths = (
+                    CONVERGENCE_DEPTHS[take]
+                    if variant in ("step / 2", "cells x2")
+                    else (_around(variant, preset, take))
+                )
+                out += [Case(variant, preset, take, d) for d in depths]
     return out
+
+
+def _inside(variant: str, preset: str) -> list[float]:
+    """The series depths inside a variant's slice, tips at least 0.5 mm above the board."""
+    thickness = 1e3 * variant_preset(variant, get_preset(preset)).thickness
+    return [x for x in DEPTHS_MM if x <= thickness - 0.5]
 
 
 def _around(variant: str, preset: str, take: str) -> tuple[float, ...]:
     """Series depths either side of a variant's predicted threshold and one well past it
     (only depths inside the slice)."""
     d = predicted(variant, preset, take)
-    thickness = 1e3 * variant_preset(variant, get_preset(preset)).thickness
-    inside = [x for x in DEPTHS_MM if x <= thickness - 0.5]
+    inside = _inside(variant, preset)
     below = [x for x in inside if x < d]
     above = [x for x in inside if x >= d]
     return tuple(below[-1:] + above[:1] + above[2:3]) if above else tuple(below[-2:])
@@ -157,6 +186,7 @@ def run_case(case: Case) -> Row:
         outcome=r.outcome,
         carried=r.carried_fraction,
         channel_mm=1e3 * r.max_embedded_m / 4,
+        channel_at_lift_mm=None if r.embedded_at_lift_m is None else 1e3 * r.embedded_at_lift_m / 4,
         net_ratio=r.balance.net_ratio,
         contact_down_n=r.balance.contact_down_n,
         penetration_mm=1e3 * r.fork_penetration_m,
@@ -248,7 +278,8 @@ def _balance(rows: list[Row]) -> dict:
 def markdown(doc: dict) -> str:
     """The study's tables as Markdown."""
     lines = [
-        "| series | preset | take | predicted [mm] | shallowest held [mm] | deepest not held [mm] | within 1 mm | runs |",
+        "| series | preset | take | predicted [mm] | shallowest held [mm] "
+        "| deepest not held [mm] | within 1 mm | runs |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for t in doc["thresholds"]:
@@ -266,8 +297,10 @@ def markdown(doc: dict) -> str:
     ]
     for r in doc["loads"]:
         m = doc["failing_mass_kg"][r["preset"]]
+        mass = 1e3 * r["load"] * m
         lines.append(
-            f"| {r['preset']} | {1e3 * m:.0f} | {r['load']} m* | {1e3 * r['load'] * m:.0f} | {r['outcome']} | {r['carried']:.2f} |"
+            f"| {r['preset']} | {1e3 * m:.0f} | {r['load']} m* | {mass:.0f} | {r['outcome']} "
+            f"| {r['carried']:.2f} |"
         )
     b = doc["held_balance"]
     lines += [

@@ -22,7 +22,7 @@ from rotclone_sim.constants import MESH_DIR, SHIPPED_DEMOS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
-from rotclone_sim.motion.takes import PIERCE_HEIGHT
+from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
 from rotclone_sim.physics.outcome import FORK_SENSOR, Measurements, PickupResult
 from rotclone_sim.physics.skewer import Skewer, add_skewer
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz
@@ -53,6 +53,13 @@ class RigRun:
         load: factor on the slice's mass, raised over ``LOAD_RAMP_S`` from ``load_at_s``.
         load_at_s: when the load starts, in the take's time [s] (None: no load).
         link_stiffness: the flesh around a tine per metre [N/m / m] (None: its modulus).
+        offset_m: the path moved in the slice's plane (x, y) [m] (a pierce beside it).
+        slice_yaw: the slice's node grid turned about the vertical [rad].
+        rise: False takes the tilt's rise out of the path (model 2's take, whose palm
+            comes down into the slice: a negative control).
+        skewer: the skewer class (a negative control may pass a wrong one).
+        stiffness_step: the step of the links' stability limit [s] (``Skewer``): the
+            model's 2 ms unless the flex is refined.
     """
 
     preset: TomatoPreset
@@ -63,6 +70,11 @@ class RigRun:
     load: float = 1.0
     load_at_s: float | None = None
     link_stiffness: float | None = None
+    offset_m: tuple[float, float] = (0.0, 0.0)
+    slice_yaw: float = 0.0
+    rise: bool = True
+    skewer: type[Skewer] = Skewer
+    stiffness_step: float = float(PHYSICS_OPTIONS["timestep"])  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         if self.take not in SHIPPED_DEMOS:
@@ -106,7 +118,9 @@ def take_time(take: str, phase: str) -> float:
     return float(trajectory.phases.until_s[index] - trajectory.t[0])
 
 
-def build_rig_model(preset: TomatoPreset, timestep: float, cells: tuple[int, int, int]):
+def build_rig_model(
+    preset: TomatoPreset, timestep: float, cells: tuple[int, int, int], slice_yaw: float = 0.0
+):
     """Board, slice (its centre at the origin's x, y) and the fork, a mocap body; the
     skewer's collision bits and the fork-slice contact sensor added."""
     from dm_control import mjcf
@@ -123,7 +137,8 @@ def build_rig_model(preset: TomatoPreset, timestep: float, cells: tuple[int, int
         friction=(0.5, 0.005, 0.0001),
         conaffinity=3,
     )
-    add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset, cells=cells)
+    centre = (0.0, 0.0, BOARD_TOP + preset.thickness / 2)
+    add_slice(root, centre, preset, yaw=slice_yaw, cells=cells)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR))).mocap = "true"
     add_skewer(root)
     root.sensor.add(
@@ -140,11 +155,13 @@ def build_rig_model(preset: TomatoPreset, timestep: float, cells: tuple[int, int
 def run_rig(run: RigRun) -> PickupResult:
     """Drive the fork along the take and measure what happens to the slice."""
     t_path, poses, _ = _take_path(run.take)
-    model = build_rig_model(run.preset, run.timestep, run.cells)
+    model = build_rig_model(run.preset, run.timestep, run.cells, run.slice_yaw)
     data = mujoco.MjData(model)
     centre = np.array([0.0, 0.0, BOARD_TOP + run.preset.thickness / 2])
     shift = (run.preset.thickness / 2 - TAKE_DEPTH) - run.depth_m  # move the path up
-    positions = poses[:, :3, 3] + centre + np.array([0.0, 0.0, shift])  # the tip's
+    positions = poses[:, :3, 3] + centre + np.array([*run.offset_m, shift])  # the tip's
+    if not run.rise:
+        positions[:, 2] -= tilt_rise(np.arccos(np.clip(-poses[:, 2, 2], -1.0, 1.0)))
     quats = np.array([quat_wxyz(T[:3, :3]) for T in poses])
     T_tip_fork = invert(T_MOUNT_TIP)
     quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
@@ -165,7 +182,7 @@ def run_rig(run: RigRun) -> PickupResult:
 
     drive(0.0)
     mujoco.mj_forward(model, data)
-    skewer = Skewer(model, data, run.preset, run.link_stiffness)
+    skewer = run.skewer(model, data, run.preset, run.link_stiffness, run.stiffness_step)
     end = SETTLE_S + t_path[-1] + HOLD_S
     measure = Measurements(model, data, skewer, end, SETTLE_S + t_path[-1])
     nodes = skewer.material.nodes

@@ -48,9 +48,12 @@ LINK_SPACING = 0.00025
 (a cell of the flex is 8 mm thick)."""
 STABLE_STIFFNESS = 1.0
 """The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but,
-together on any node of the slice, no stiffer than this times ``m_node / dt^2``: the
-explicit forces then stay stable at the step (at 3x a node rang at 5 mm/s at rest,
-measured). So a short channel is as stiff as the flesh, a long one on light nodes softer."""
+together on any node of the slice, no stiffer than this times ``m_node / h^2`` with ``h``
+the stiffness step (``Skewer.stiffness_step``, the model's 2 ms step unless a run says
+otherwise): the explicit forces then stay stable (at 3x a node rang at 5 mm/s at rest,
+measured). So a short channel is as stiff as the flesh, a long one on light nodes softer;
+the limit is a property of the model, not of the step a run takes (a run at half the step
+keeps the same links)."""
 DRIVE_SPEED = 2.0e-3
 """A channel opens only where the fork drives a tine forward along itself faster than this
 [m/s]. Opening flesh takes a crack as wide as the tine at the tip, ``G_c D`` (0.39 N a tine
@@ -110,6 +113,8 @@ class Skewer:
         link_stiffness: stiffness of the flesh around a tine per metre of channel
             [N/m / m]; None: the flesh modulus ``E`` (a rod held in an elastic medium meets
             a force per length and displacement of the order of E).
+        stiffness_step: the step ``h`` of the links' stability limit [s] (None: the
+            model's step).
     """
 
     def __init__(
@@ -118,6 +123,7 @@ class Skewer:
         data: mujoco.MjData,
         preset: TomatoPreset,
         link_stiffness: float | None = None,
+        stiffness_step: float | None = None,
     ) -> None:
         self.preset = preset
         self.grip_per_length = friction_per_length(preset.tissue_modulus, preset.steel_friction)
@@ -134,7 +140,8 @@ class Skewer:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
         self._node_mass = model.body_mass[self.material.nodes].copy()
-        self._stable = STABLE_STIFFNESS * self._node_mass / model.opt.timestep**2
+        h = model.opt.timestep if stiffness_step is None else stiffness_step
+        self._stable = STABLE_STIFFNESS * self._node_mass / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
             np.hypot(TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS))
@@ -314,7 +321,7 @@ class Skewer:
         load = np.zeros(len(self._stable))
         np.add.at(load, self._idx, self._w * k[:, None])
         scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
-        touched = np.where(self._w > 0.1, scale[self._idx], 1.0)
+        touched = np.where(self._w > 0.0, scale[self._idx], 1.0)
         self._k = k * touched.min(axis=1) if len(k) else k
 
     def _write(self, data, tips, R_tip, force) -> None:
@@ -384,5 +391,6 @@ class Skewer:
         self.anchor = np.vstack([self.anchor, (p - tip) @ R_tip])  # in the tip frame
         self.length = np.concatenate([self.length, np.full(len(u), advance / n)])
         self._idx, self._w = np.vstack([self._idx, idx]), np.vstack([self._w, w])
+        self.force = np.vstack([self.force, np.zeros((len(u), 3))])  # no force until next step
         self._stiffen()
         return float(len(u) * advance / n)

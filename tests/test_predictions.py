@@ -1,0 +1,203 @@
+"""The static model's predictions against the fork rig (docs/physics.md, "Predictions"):
+each computed before the runs, each with a negative control that a wrong model fails.
+
+1. tilt needs depth: the shallowest tilt that holds lies within 1 mm of ``d_tilt``, runs
+   below the prediction are not held, runs 1 mm past it are;
+2. the vertical take follows its law: a run holds exactly when its channels' grip
+   ``f_l sum(L)`` at the lift beats ``m (g + a_z)``; the shipped vertical take releases;
+3. mass: 0.5 m* holds, 2 m* does not;
+4. balance: every held run carries ``m (g + a_z)`` within 5 %, nothing pushes it down.
+
+The fast tier runs the firm slice; the other slice, the other constants and the
+convergence check are in the slow tier.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from rotclone_sim.models import tomato
+from rotclone_sim.physics import skewer
+from rotclone_sim.physics.predictions import Case, failing_mass, predicted, variant_run
+from rotclone_sim.physics.rig import RigRun, take_lift_acceleration
+from rotclone_sim.physics.statics import predict
+from rotclone_sim.physics.tissue import STANDARD_GRAVITY
+
+
+class AnyDepthSkewer(skewer.Skewer):
+    """Negative control: once a tip is in the flesh its channel is the whole thickness below
+    it (model 2's node boxes: the depth of the pierce does not matter)."""
+
+    def _extend(self, i, now, tip, R_tip, nodes):
+        deep = now.copy()
+        deep[2] = 0.01  # near the bottom face, under the tip (the pierce is vertical)
+        return super()._extend(i, deep, tip, R_tip, nodes)
+
+
+class UncutSkewer(skewer.Skewer):
+    """Negative control: the flesh never cuts (no toughness limit across the tines)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.cut_per_length *= 1e6
+
+
+def _series(rig, variant, preset, take, depths, cls=skewer.Skewer):
+    """Outcomes {depth [mm]: result} of a series on the rig."""
+    out = {}
+    for d in depths:
+        run = dataclasses.replace(variant_run(Case(variant, preset, take, d)), skewer=cls)
+        out[d] = rig(run)
+    return out
+
+
+def tilt_criterion(results: dict, predicted_mm: float) -> bool:
+    """Prediction 1 met: the shallowest held depth is within 1 mm of the prediction, no run
+    shallower than the prediction holds, every run 1 mm or more past it holds."""
+    held = sorted(d for d, r in results.items() if r.outcome == "held")
+    if not held or abs(held[0] - predicted_mm) > 1.0:
+        return False
+    below_ok = all(r.outcome != "held" for d, r in results.items() if d < predicted_mm)
+    above_ok = all(r.outcome == "held" for d, r in results.items() if d >= predicted_mm + 1.0)
+    return below_ok and above_ok
+
+
+TILT_DEPTHS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0)
+
+
+def test_tilt_needs_depth_firm(rig):
+    d = predicted("nominal", "firm", "tilt")
+    assert tilt_criterion(_series(rig, "nominal", "firm", "tilt", TILT_DEPTHS), d)
+
+
+def test_a_model_that_captures_at_any_depth_fails_the_tilt_test(rig):
+    d = predicted("nominal", "firm", "tilt")
+    control = _series(rig, "nominal", "firm", "tilt", (0.25,), AnyDepthSkewer)
+    assert control[0.25].outcome == "held"  # a 0.25 mm prick holds: the criterion rejects it
+    assert not tilt_criterion(
+        {**_series(rig, "nominal", "firm", "tilt", TILT_DEPTHS), **control}, d
+    )
+
+
+def vertical_law(result, preset, lift_accel) -> bool | None:
+    """Prediction 2 for one run: held exactly when the grip of the channels that lift the
+    slice beats its weight and inertia (None: within 10 % of the threshold, undecided)."""
+    p = predict(preset, lift_accel)
+    length = (
+        result.embedded_at_lift_m
+        if result.embedded_at_lift_m is not None
+        else (result.embedded_at_end_m)
+    )
+    ratio = p.grip_n_per_m * length / (preset.mass * (STANDARD_GRAVITY + lift_accel))
+    if abs(ratio - 1.0) < 0.1:
+        return None
+    return (result.outcome == "held") == (ratio > 1.0)
+
+
+def test_the_vertical_take_follows_its_law_firm(rig):
+    preset = tomato.get_preset("firm")
+    a = take_lift_acceleration("vertical")
+    runs = _series(rig, "nominal", "firm", "vertical", (3.0, 5.5, 7.5))
+    assert runs[5.5].outcome != "held"  # the shipped vertical take releases (the paper)
+    verdicts = [vertical_law(r, preset, a) for r in runs.values()]
+    assert all(v in (True, None) for v in verdicts) and any(v for v in verdicts)
+
+
+def test_a_model_that_captures_at_any_depth_breaks_the_vertical_law(rig):
+    """With full-thickness channels a 3 mm pierce holds on the vertical tines, which its
+    own grip could not do."""
+    preset = tomato.get_preset("firm")
+    r = _series(rig, "nominal", "firm", "vertical", (3.0,), AnyDepthSkewer)[3.0]
+    a = take_lift_acceleration("vertical")
+    real_length = 4 * 0.003  # the control's reported channels are longer than the pierce
+    grip = predict(preset, a).grip_n_per_m * real_length
+    assert r.outcome == "held" and grip < preset.mass * (STANDARD_GRAVITY + a)
+
+
+def _load_run(rig, preset, load, cls=skewer.Skewer):
+    run = variant_run(Case("nominal", preset, "tilt", 5.5, load))
+    return rig(dataclasses.replace(run, skewer=cls))
+
+
+def test_half_the_failing_mass_holds_twice_does_not_firm(rig):
+    assert _load_run(rig, "firm", 0.5).outcome == "held"
+    assert _load_run(rig, "firm", 2.0).outcome != "held"
+
+
+def test_a_model_without_the_cut_law_holds_twice_the_failing_mass(rig):
+    """Negative control: with no toughness limit the channels carry 2 m*: the test above
+    would fail it."""
+    assert _load_run(rig, "firm", 2.0, UncutSkewer).outcome == "held"
+
+
+def test_held_runs_balance(rig):
+    """Prediction 4 over the fast tier's held runs: net force within 5 % of m (g + a_z),
+    the fork body's contacts push down at most 0.2 W, the fork body stays out."""
+    runs = list(_series(rig, "nominal", "firm", "tilt", TILT_DEPTHS).values())
+    runs.append(_load_run(rig, "firm", 0.5))
+    held = [r for r in runs if r.outcome == "held"]
+    assert len(held) >= 4
+    for r in held:
+        assert r.balance.net_ratio == pytest.approx(1.0, abs=0.05)
+        assert r.balance.contact_down_n <= 0.2 * r.balance.expected_n
+        assert r.fork_penetration_m <= 0.001
+
+
+def test_the_old_take_drives_the_palm_into_the_slice(rig):
+    """Negative control of the balance test: model 2's take (the tilt without the rise)
+    lays the palm into the slice and presses it down."""
+    r = rig(RigRun(tomato.get_preset("firm"), "tilt", 0.0055, rise=False))
+    assert r.fork_penetration_m > 0.001 or r.balance.contact_down_n > 0.2 * r.balance.expected_n
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["nominal", "toughness x2", "mass x1.5", "slice 12 mm"])
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_tilt_needs_depth_with_other_constants(rig, variant, preset):
+    depths = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+    d = predicted(variant, preset, "tilt")
+    assert tilt_criterion(_series(rig, variant, preset, "tilt", depths), d)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["nominal", "toughness x2", "mass x1.5", "slice 12 mm"])
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_vertical_law_with_other_constants(rig, variant, preset):
+    p = tomato.get_preset(preset)
+    from rotclone_sim.physics.predictions import variant_preset
+
+    slice_ = variant_preset(variant, p)
+    depths = (5.5, 7.5) if slice_.thickness < 0.01 else (7.5, 9.0, 11.0)
+    runs = _series(rig, variant, preset, "vertical", depths)
+    a = take_lift_acceleration("vertical")
+    assert all(vertical_law(r, slice_, a) in (True, None) for r in runs.values())
+
+
+@pytest.mark.slow
+def test_half_the_failing_mass_holds_twice_does_not_ripe(rig):
+    assert _load_run(rig, "ripe", 0.5).outcome == "held"
+    assert _load_run(rig, "ripe", 2.0).outcome != "held"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["step / 2", "cells x2"])
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_outcomes_converge(rig, variant, preset):
+    """Half the step, and a flex with twice the cells: the same outcomes at every depth
+    of the thresholds' neighbourhoods (so the same thresholds)."""
+    for take, depths in (("tilt", (0.5, 0.75, 1.0, 1.5)), ("vertical", (5.5, 7.5))):
+        coarse = _series(rig, "nominal", preset, take, depths)
+        fine = _series(rig, variant, preset, take, depths)
+        assert {d: r.outcome == "held" for d, r in fine.items()} == {
+            d: r.outcome == "held" for d, r in coarse.items()
+        }, take
+
+
+def test_failing_mass_is_the_hangs_capacity():
+    """m* at the demo depth: four channels of 5.5 mm at the cut law against g + a_z."""
+    a = take_lift_acceleration("tilt")
+    assert failing_mass("firm") == pytest.approx(4 * 130.0 * 0.0055 / (STANDARD_GRAVITY + a))
+    assert np.isclose(failing_mass("firm"), failing_mass("ripe"))  # toughness alike

@@ -1,0 +1,57 @@
+"""The static model against hand calculations (docs/physics.md, "The static model")."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from rotclone_sim.models.tomato import get_preset
+from rotclone_sim.physics import statics, tissue
+from rotclone_sim.physics.rig import take_lift_acceleration
+
+G = tissue.STANDARD_GRAVITY
+
+
+@pytest.mark.parametrize("name", ["firm", "ripe"])
+def test_thresholds_by_hand(name):
+    p = get_preset(name)
+    f_l = 0.18 * 2 * math.pi * 0.0015 * tissue.GRIP_STRAIN * p.tissue_modulus
+    got = statics.predict(p, 0.3)
+    assert got.d_vert_m == pytest.approx(p.mass * (G + 0.3) / (4 * f_l))
+    assert got.d_tilt_m == pytest.approx(p.mass * (G + 0.3) / (4 * 130.0))
+    assert got.failing_mass(got.d_tilt_m) == pytest.approx(p.mass)  # m* inverts d_tilt
+
+
+def test_thresholds_follow_the_constants():
+    """No depth is fixed: toughness x2 halves d_tilt and leaves d_vert, mass x1.5 scales
+    both, a stiffer flesh lowers d_vert only."""
+    p = get_preset("firm")
+    base = statics.predict(p, 0.0)
+    tough = statics.predict(dataclasses.replace(p, toughness=2 * p.toughness), 0.0)
+    heavy = statics.predict(dataclasses.replace(p, mass=1.5 * p.mass), 0.0)
+    assert tough.d_tilt_m == pytest.approx(base.d_tilt_m / 2) and tough.d_vert_m == base.d_vert_m
+    assert heavy.d_tilt_m == pytest.approx(1.5 * base.d_tilt_m)
+    assert heavy.d_vert_m == pytest.approx(1.5 * base.d_vert_m)
+    ripe = statics.predict(get_preset("ripe"), 0.0)
+    assert ripe.d_vert_m == pytest.approx(base.d_vert_m * 0.5 / 0.15)
+    assert ripe.d_tilt_m == pytest.approx(base.d_tilt_m)
+
+
+def test_lift_acceleration_of_a_minimum_jerk_move():
+    """The peak of 10 sqrt(3)/3 h / T^2, against the sampled profile."""
+    t = np.linspace(0.0, 1.5, 3001)
+    s = t / 1.5
+    z = 0.15 * s**3 * (10 - 15 * s + 6 * s**2)
+    expected = 10 * math.sqrt(3) / 3 * 0.15 / 1.5**2
+    assert statics.lift_acceleration(t, z) == pytest.approx(expected, rel=1e-3)
+
+
+def test_the_takes_lift_accelerations_are_their_keyframes():
+    """The vertical take lifts 0.15 m in 1.5 s; the tilt take 9 cm in 1.5 s after its peel
+    (recorded at 50 Hz: within 2 %)."""
+    a = 10 * math.sqrt(3) / 3 / 1.5**2
+    assert take_lift_acceleration("vertical") == pytest.approx(0.15 * a, rel=0.02)
+    assert take_lift_acceleration("tilt") == pytest.approx(0.09 * a, rel=0.02)
