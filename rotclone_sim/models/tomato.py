@@ -173,7 +173,7 @@ def add_slice(
     center = np.asarray(center_xyz, dtype=float)
     if center.shape != (3,) or not np.all(np.isfinite(center)):
         raise ConfigError(f"add_slice: center_xyz must be 3 finite numbers [m], got {center_xyz!r}")
-    nx, ny, nz = SLICE_VERTEX_COUNT
+    nx, ny, nz = vertex_count(cells)
     spacing = (preset.diameter / (nx - 1), preset.diameter / (ny - 1), preset.thickness / (nz - 1))
     c, s = np.cos(yaw), np.sin(yaw)
     local = np.array([c * center[0] + s * center[1], -s * center[0] + c * center[1], center[2]])
@@ -184,7 +184,7 @@ def add_slice(
         type="cylinder",
         dim=3,
         dof="trilinear",
-        count=SLICE_VERTEX_COUNT,
+        count=vertex_count(cells),
         spacing=spacing,
         cellcount=cells,
         pos=local,
@@ -199,6 +199,14 @@ def add_slice(
         selfcollide="none", friction=(preset.friction, 0.005, 0.0001), solref=CONTACT_SOLREF
     )
     flex.edge.set_attributes(equality="false")
+
+
+def vertex_count(cells: tuple[int, int, int]) -> tuple[int, int, int]:
+    """Flex vertices of the cylinder grid for trilinear ``cells``: ``SLICE_VERTEX_COUNT``
+    for the model's cells, as many more across as a refined grid has more cells (so that
+    every cell holds vertices and every node moves)."""
+    extra = (cells[0] - SLICE_CELLS[0], cells[1] - SLICE_CELLS[1], 0)
+    return tuple(int(n + e) for n, e in zip(SLICE_VERTEX_COUNT, extra, strict=True))
 
 
 def node_grid_shape() -> tuple[int, int, int]:

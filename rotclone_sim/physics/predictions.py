@@ -2,8 +2,11 @@
 
 Series, each on the fork rig (``physics.rig``) with the shipped takes:
 
-- **depth**: the tilt take and the vertical take, both presets, pierced 0.25-7 mm deep
-  (``DEPTHS_MM``): the shallowest depth that holds against ``d_tilt`` and ``d_vert``;
+- **depth**: the tilt take and the vertical take, both presets, pierced 0.25-7.5 mm deep
+  (``DEPTHS_MM``): the shallowest depth that holds against ``d_tilt`` and ``d_vert``. The
+  vertical series pierces the slice's centre (``VERTICAL_OFFSET``), so that its weight
+  hangs along the tines as the law has it; the shipped vertical take, 20 mm off the centre,
+  releases at 5.5 mm (tests/test_skewer.py);
 - **load**: the tilt take at the demo depth with the slice's mass raised, while it hangs
   at the end of the peel, to 0.5 and 2 times the predicted ``m*``;
 - **other constants**: the same depth series around the thresholds with the toughness
@@ -35,7 +38,8 @@ from rotclone_sim.physics.rig import (
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.runfolder import row_from_json, run_jobs
 
-DEPTHS_MM = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5, 9, 10, 11)
+DEPTHS_MM = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.5, 9.0)
+DEPTHS_MM += (9.5, 10.0, 10.5, 11.0)
 """Pierce depths of the depth series [mm] (the demo's is 5.5), those inside a slice with the
 tips at least 0.5 mm above the board."""
 DEMO_DEPTH_MM = 5.5
@@ -51,6 +55,9 @@ CONVERGENCE_DEPTHS = {
     "vertical": (5.5, 6.5, 7.0, 7.5),
 }
 """Depths of the convergence variants [mm]: both sides of the nominal series' thresholds."""
+VERTICAL_OFFSET = (0.020, 0.0)
+"""The vertical series' path moved onto the slice's centre [m] (the takes pierce 20 mm off
+it, at ``START_X``)."""
 THICK_SLICE = (0.012, 0.033)
 """The 12 mm slice: thickness [m] and mass [kg] (facts.md: 27-35 g at 12 mm)."""
 
@@ -122,6 +129,7 @@ def variant_run(case: Case) -> RigRun:
         factor,
         load_at,
         stiffness_step=timestep if refined else 0.002,
+        offset_m=VERTICAL_OFFSET if case.take == "vertical" else (0.0, 0.0),
     )
 
 
@@ -165,13 +173,14 @@ def _inside(variant: str, preset: str) -> list[float]:
 
 
 def _around(variant: str, preset: str, take: str) -> tuple[float, ...]:
-    """Series depths either side of a variant's predicted threshold and one well past it
-    (only depths inside the slice)."""
+    """Series depths of a variant: the deepest below its predicted threshold, those up to
+    1.5 mm past it, and the first 2 mm or more past it (only depths inside the slice)."""
     d = predicted(variant, preset, take)
     inside = _inside(variant, preset)
-    below = [x for x in inside if x < d]
-    above = [x for x in inside if x >= d]
-    return tuple(below[-1:] + above[:1] + above[2:3]) if above else tuple(below[-2:])
+    below = [x for x in inside if x < d][-1:]
+    near = [x for x in inside if d <= x <= d + 1.5]
+    far = [x for x in inside if x >= d + 2.0][:1]
+    return tuple(below + near + far)
 
 
 def run_case(case: Case) -> Row:

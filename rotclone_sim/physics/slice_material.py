@@ -64,10 +64,12 @@ class SliceMaterial:
         self._strides = np.array([self.shape[1] * self.shape[2], self.shape[2], 1])
         self._rest_centred_t = (rest - rest.mean(axis=0)).T
         self._rest_mean = rest.mean(axis=0)
-        dof = model.body_dofadr[self.nodes]
-        if np.any(model.body_dofnum[self.nodes] != 3):
+        dofs = model.body_dofnum[self.nodes]
+        if np.any((dofs != 3) & (dofs != 0)):
             raise SceneError("SliceMaterial: slice nodes must have x, y, z slide joints")
-        self._dofs = dof[:, None] + np.arange(3)
+        self._moving = np.flatnonzero(dofs == 3)
+        """Nodes with slide joints (a refined grid pins the nodes of cells no vertex is in)."""
+        self._dofs = model.body_dofadr[self.nodes[self._moving]][:, None] + np.arange(3)
 
     def node_positions(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world positions of the nodes now [m]."""
@@ -76,7 +78,9 @@ class SliceMaterial:
     def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run
         along the grid axes)."""
-        return data.qvel[self._dofs] @ self.R_rest.T
+        v = np.zeros((len(self.nodes), 3))
+        v[self._moving] = data.qvel[self._dofs] @ self.R_rest.T
+        return v
 
     def weights(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Cell corners and trilinear weights of material points.
