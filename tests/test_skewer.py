@@ -26,8 +26,8 @@ class RecordingSkewer(skewer.Skewer):
 
     last: RecordingSkewer | None = None
 
-    def __init__(self, model, data, preset, link_stiffness=None):
-        super().__init__(model, data, preset, link_stiffness)
+    def __init__(self, model, data, preset, link_stiffness=None, stiffness_step=None):
+        super().__init__(model, data, preset, link_stiffness, stiffness_step)
         RecordingSkewer.last = self
         self.worst_along = self.worst_across = self.worst_imbalance = 0.0
         self.worst_stiffness = 0.0

@@ -164,6 +164,7 @@ class Skewer:
         self._idx = np.zeros((0, 8), int)
         self._w = np.zeros((0, 8))
         self._k = np.zeros(0)
+        self._scatter = np.zeros((len(self._stable), 0))
         self._cut = [np.zeros((0, 3)) for _ in range(n)]
         self._entry: list[np.ndarray | None] = [None] * n
         """Per tine: where its channel would start (the tip's last material point outside
@@ -323,13 +324,14 @@ class Skewer:
         scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
         touched = np.where(self._w > 0.0, scale[self._idx], 1.0)
         self._k = k * touched.min(axis=1) if len(k) else k
+        self._scatter = np.zeros((len(self._stable), len(k)))
+        """(n_nodes, n_links) the links' weights on the nodes: node forces = this @ forces."""
+        np.add.at(self._scatter, (self._idx, np.arange(len(k))[:, None]), self._w)
 
     def _write(self, data, tips, R_tip, force) -> None:
         """Forces of the links (n, 3) on the flesh's nodes; the opposite on the fork."""
         self.force = force
-        node_force = np.zeros((len(self.material.nodes), 3))
-        if len(force):
-            np.add.at(node_force, self._idx, self._w[..., None] * force[:, None, :])
+        node_force = self._scatter @ force if len(force) else np.zeros((len(self._stable), 3))
         self.node_force = node_force
         data.xfrc_applied[self.material.nodes, :3] = node_force
         anchor = tips[self.tine] + self.anchor @ R_tip.T
@@ -339,8 +341,13 @@ class Skewer:
 
     def _grow(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
         """Add channel points where the fork drives a tip along its tine into uncut flesh."""
-        tip_u = self.material.locate(tips, nodes)
         driven = motion(tips) @ R_tip[:, 2] > DRIVE_SPEED
+        if not driven.any():  # nothing can grow: a channel starts anew where driving does
+            for i in range(len(TINE_OFFSETS)):
+                if not (self.tine == i).any():
+                    self._entry[i] = None
+            return []
+        tip_u = self.material.locate(tips, nodes)
         events = []
         for i in range(len(TINE_OFFSETS)):
             now = tip_u[i]

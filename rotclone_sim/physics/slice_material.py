@@ -138,45 +138,68 @@ class SliceMaterial:
 
 @numba.njit(cache=True, error_model="numpy")
 def _locate(points, nodes, guess, cells, strides, steps):
-    """Newton on the trilinear map, one point at a time (see ``SliceMaterial.locate``)."""
+    """Newton on the trilinear map, one point at a time (see ``SliceMaterial.locate``):
+    scalar arithmetic, the 3 x 3 step by Cramer's rule."""
     n = points.shape[0]
     out = np.empty((n, 3))
-    x = np.empty((8, 3))
     for p in range(n):
-        u = guess[p].copy()
+        u0, u1, u2 = guess[p, 0], guess[p, 1], guess[p, 2]
         step = np.inf
         for _ in range(steps):
-            base = 0
-            f = np.empty(3)
-            for a in range(3):
-                s = u[a] * cells[a]
-                c = min(max(int(np.floor(s)), 0), cells[a] - 1)
-                f[a] = s - c
-                base += c * strides[a]
-            for k in range(8):
-                i, j, h = k >> 2, (k >> 1) & 1, k & 1
-                x[k] = nodes[base + i * strides[0] + j * strides[1] + h * strides[2]]
-            r = -points[p]
+            s0, s1, s2 = u0 * cells[0], u1 * cells[1], u2 * cells[2]
+            c0 = min(max(int(np.floor(s0)), 0), cells[0] - 1)
+            c1 = min(max(int(np.floor(s1)), 0), cells[1] - 1)
+            c2 = min(max(int(np.floor(s2)), 0), cells[2] - 1)
+            f0, f1, f2 = s0 - c0, s1 - c1, s2 - c2
+            base = c0 * strides[0] + c1 * strides[1] + c2 * strides[2]
+            r = np.zeros(3)
             J = np.zeros((3, 3))
             for k in range(8):
                 i, j, h = k >> 2, (k >> 1) & 1, k & 1
-                wx = f[0] if i else 1.0 - f[0]
-                wy = f[1] if j else 1.0 - f[1]
-                wz = f[2] if h else 1.0 - f[2]
-                sx = 1.0 if i else -1.0
-                sy = 1.0 if j else -1.0
-                sz = 1.0 if h else -1.0
-                r = r + wx * wy * wz * x[k]
-                J[:, 0] += sx * wy * wz * cells[0] * x[k]
-                J[:, 1] += wx * sy * wz * cells[1] * x[k]
-                J[:, 2] += wx * wy * sz * cells[2] * x[k]
-            du = np.linalg.solve(J, r)
-            u = u - du
-            step = np.abs(du).max()
+                node = base + i * strides[0] + j * strides[1] + h * strides[2]
+                wx = f0 if i else 1.0 - f0
+                wy = f1 if j else 1.0 - f1
+                wz = f2 if h else 1.0 - f2
+                dx = (1.0 if i else -1.0) * wy * wz * cells[0]
+                dy = (1.0 if j else -1.0) * wx * wz * cells[1]
+                dz = (1.0 if h else -1.0) * wx * wy * cells[2]
+                w = wx * wy * wz
+                for a in range(3):
+                    xa = nodes[node, a]
+                    r[a] += w * xa
+                    J[a, 0] += dx * xa
+                    J[a, 1] += dy * xa
+                    J[a, 2] += dz * xa
+            for a in range(3):
+                r[a] -= points[p, a]
+            det = (
+                J[0, 0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1])
+                - J[0, 1] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
+                + J[0, 2] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0])
+            )
+            if det == 0.0:
+                break
+            d0 = (
+                r[0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1])
+                - J[0, 1] * (r[1] * J[2, 2] - J[1, 2] * r[2])
+                + J[0, 2] * (r[1] * J[2, 1] - J[1, 1] * r[2])
+            ) / det
+            d1 = (
+                J[0, 0] * (r[1] * J[2, 2] - J[1, 2] * r[2])
+                - r[0] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
+                + J[0, 2] * (J[1, 0] * r[2] - r[1] * J[2, 0])
+            ) / det
+            d2 = (
+                J[0, 0] * (J[1, 1] * r[2] - r[1] * J[2, 1])
+                - J[0, 1] * (J[1, 0] * r[2] - r[1] * J[2, 0])
+                + r[0] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0])
+            ) / det
+            u0, u1, u2 = u0 - d0, u1 - d1, u2 - d2
+            step = max(abs(d0), abs(d1), abs(d2))
             if step < 1e-12:
                 break
         if step < 1e-9:
-            out[p] = u
+            out[p, 0], out[p, 1], out[p, 2] = u0, u1, u2
         else:
-            out[p] = np.nan
+            out[p, 0] = out[p, 1] = out[p, 2] = np.nan
     return out
