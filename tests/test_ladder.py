@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import math
@@ -14,9 +15,10 @@ from rotclone_sim.constants import SLICE_THICKNESS
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning import PLANNERS, PlannerConfig
 from rotclone_sim.planning.freeyaw import FreeYawPlanner, FreeYawSettings
-from rotclone_sim.planning.ladder import LadderGraph, LadderSolver
+from rotclone_sim.planning.ladder import LadderGraph, LadderSolver, PathMeasure
 from rotclone_sim.planning.refined import RefinedPlanner
-from rotclone_sim.planning.tube import TubePlanner, TubeSettings, star_lattice
+from rotclone_sim.planning.tube import TubePlanner, TubeSettings
+from rotclone_sim.planning.tube_offsets import star_lattice
 from tests.conftest import PICKUP_DEMO
 
 CELLS = [(0.45, 0.10), (0.0, 0.55), (2.0, 0.0)]
@@ -39,6 +41,17 @@ def _random_graph(seed: int, L=3, S=3, invalid=0.2) -> LadderGraph:
     )
 
 
+def _measured(g: LadderGraph, samples, b, d) -> float:
+    """A path's cost in the graph's measure, computed here: the sum of its steps' norms
+    (Euclidean, or the weighted largest joint step) or the largest of its nodes' costs."""
+    m = g.measure
+    if m.aggregate == 1:
+        return max(m.node_cost[i, s, b] for i, s in enumerate(samples))
+    if m.step_norm == 1:
+        return float((np.abs(d) * m.step_weights).max(axis=1).sum())
+    return float(np.linalg.norm(d, axis=1).sum())
+
+
 def _brute(g: LadderGraph, lower, upper):
     """Every path enumerated: (cost, samples, branch) of the cheapest inside the limits."""
     L, S = g.valid.shape[:2]
@@ -57,7 +70,7 @@ def _brute(g: LadderGraph, lower, upper):
                 (q.min(0)[:, None] + k >= lower[:, None])
                 & (q.max(0)[:, None] + k <= upper[:, None])
             ).any(1)
-            cost = np.linalg.norm(d, axis=1).sum()
+            cost = _measured(g, samples, b, d)
             if fits.all() and cost < best[0] - 1e-12:
                 best = (cost, samples, b)
     return best
@@ -77,6 +90,29 @@ def test_dp_equals_brute_force(seed, limits):
     assert path.cost == pytest.approx(cost, abs=1e-9)
     assert (path.q >= -limits - 1e-12).all() and (path.q <= limits + 1e-12).all()
     assert np.linalg.norm(np.diff(path.q, axis=0), axis=1).sum() == pytest.approx(cost)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("kind", ["duration", "maximum"])
+def test_dp_minimises_every_kind_of_cost_as_brute_force(seed, kind):
+    """Min-sum of the weighted largest joint step (``duration``) and min-max of node costs
+    (``gravity_torque``) against every path enumerated."""
+    g = _random_graph(seed)
+    rng = np.random.default_rng(100 + seed)
+    if kind == "duration":
+        measure = PathMeasure(0, 1, 1 / rng.uniform(1, 4, 6))
+    else:
+        measure = PathMeasure(aggregate=1, node_cost=rng.uniform(0, 1, g.valid.shape))
+    g = dataclasses.replace(g, measure=measure)
+    cost, samples, b = _brute(g, -WIDE, WIDE)
+    path = LadderSolver(g, -WIDE, WIDE).solve()
+    assert (path is None) == (samples is None)
+    if path is not None:
+        assert path.cost == pytest.approx(cost, abs=1e-9)
+        d = _wrap(
+            np.diff(g.angles[np.arange(len(path.samples)), path.samples, path.branch], axis=0)
+        )
+        assert _measured(g, path.samples, path.branch, d) == pytest.approx(cost, abs=1e-9)
 
 
 def test_forbidden_node_is_avoided():
@@ -109,7 +145,7 @@ def _strip(doc):
 
 
 def test_tube_at_zero_equals_refined(pickup_trajectory, refined):
-    tube = TubePlanner(pickup_trajectory, CONFIG, tube=TubeSettings(eps_m=0, delta_deg=0))
+    tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(eps_m=0, delta_deg=0))
     for xy in CELLS:
         a, b = refined.plan(xy).to_json(), tube.plan(xy).to_json()
         b["best"] and b["best"].pop("offsets")
@@ -119,7 +155,7 @@ def test_tube_at_zero_equals_refined(pickup_trajectory, refined):
 def test_wider_tube_never_costs_more(pickup_trajectory):
     costs = []
     for eps, delta in [(0.0, 0.0), (0.004, 5.0), (0.01, 10.0)]:
-        tube = TubePlanner(pickup_trajectory, CONFIG, tube=TubeSettings(eps, delta, polish=False))
+        tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(eps, delta, polish=False))
         costs.append([tube.plan(xy).best for xy in CELLS[:2]])
     for narrow, wide in itertools.pairwise(costs):
         for n, w in zip(narrow, wide, strict=True):
@@ -127,7 +163,7 @@ def test_wider_tube_never_costs_more(pickup_trajectory):
 
 
 def test_tube_plan_is_checked_and_inside_the_tube(pickup_trajectory):
-    tube = TubePlanner(pickup_trajectory, CONFIG, tube=TubeSettings(0.01, 10.0))
+    tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(0.01, 10.0))
     plan = tube.plan(CELLS[0])
     eps, delta = tube.tube_radii()
     assert plan.best.feasible and plan.best.cost <= plan.refined_best_cost
@@ -146,7 +182,7 @@ def _z_rule(tube: TubePlanner) -> tuple[np.ndarray, np.ndarray]:
     no tilt from the first such waypoint on."""
     z = tube.waypoints.T_slice_tip[:, 2, 3]
     low = z <= SLICE_THICKNESS / 2
-    settings = tube.tube
+    settings = tube.settings
     eps = np.where(low, min(settings.eps_m, settings.pierce_eps_m), settings.eps_m)
     later = np.arange(len(z)) >= np.flatnonzero(low)[0]
     return eps, np.where(later, 0.0, math.radians(settings.delta_deg))
@@ -158,7 +194,7 @@ def test_tube_radii_from_the_shipped_phases(pickup_trajectory):
     never wider than the z rule's, and it is eps, delta at the start of the approach."""
     phases = pickup_trajectory.phases
     assert phases is not None and phases.names == ("approach", "pierce", "tilt", "lift")
-    tube = TubePlanner(pickup_trajectory, CONFIG, tube=TubeSettings(0.01, 10.0))
+    tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(0.01, 10.0))
     eps, delta = tube.tube_radii()
     t, tw = pickup_trajectory.t, tube.waypoints.t
     name = np.array(phases.names)[phases.index(t)]
@@ -180,7 +216,7 @@ def test_without_phases_the_z_rule_stands_in(pickup_trajectory, tmp_path):
     csv.with_suffix(".json").write_text(json.dumps(meta))
     trajectory = TaskTrajectory.from_file(csv)
     assert trajectory.phases is None
-    tube = TubePlanner(trajectory, CONFIG, tube=TubeSettings(0.01, 10.0))
+    tube = TubePlanner(trajectory, CONFIG, TubeSettings(0.01, 10.0))
     for got, want in zip(tube.tube_radii(), _z_rule(tube), strict=True):
         np.testing.assert_array_equal(got, want)
     assert tube.tube_radii()[0].min() == 0.002
@@ -199,7 +235,7 @@ def test_a_phase_capped_at_zero_keeps_the_demo_there(tmp_path):
     ]
     csv.with_suffix(".json").write_text(json.dumps(meta))
     trajectory = TaskTrajectory.from_file(csv)
-    tube = TubePlanner(trajectory, CONFIG, tube=TubeSettings(0.002, 2.5))
+    tube = TubePlanner(trajectory, CONFIG, TubeSettings(0.002, 2.5))
     plan = tube.plan(CELLS[0])
     assert plan.best.feasible and plan.best.cost < plan.refined_best_cost
     eps, delta = tube.tube_radii()
@@ -227,7 +263,7 @@ def test_freeyaw_never_costs_more_than_grid(freeyaw):
 
 def test_freeyaw_without_yaw_change_is_the_best_constant_yaw(pickup_trajectory):
     planner = FreeYawPlanner(
-        pickup_trajectory, CONFIG, yaw=FreeYawSettings(step_deg=15, max_change_deg=0)
+        pickup_trajectory, CONFIG, FreeYawSettings(step_deg=15, max_change_deg=0)
     )
     xy = CELLS[1]
     brute = min(v.cost for v in planner.evaluate_thetas(xy, planner.yaws, True) if v.feasible)

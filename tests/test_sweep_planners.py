@@ -46,9 +46,9 @@ def folders(tmp_path_factory):
     return root
 
 
-def _direct(name: str, **settings):
+def _direct(name: str, settings=None):
     """The planner built by hand, as ``rotclone plan --planner NAME`` builds it."""
-    return build_planner(DEFAULT_DEMO, PlannerConfig(rotations=ROTATIONS), name, **settings)
+    return build_planner(DEFAULT_DEMO, PlannerConfig(rotations=ROTATIONS), name, settings)
 
 
 def _grid_reason(xy) -> str:
@@ -90,7 +90,7 @@ def test_refined_cells_are_the_refined_plans(folders):
 def test_tube_cells_are_the_tube_plans(folders):
     cells = read_cells_csv(folders / "tube" / "cells.csv")
     assert len(cells) == 2 and [c.feasible for c in cells] == [1, 0]
-    _assert_cells_are_plans(cells, _direct("tube", tube=TUBE))
+    _assert_cells_are_plans(cells, _direct("tube", TUBE))
 
 
 def test_one_row_per_cell_and_the_planner_in_the_manifest(folders):

@@ -319,8 +319,8 @@ def _planner_from_args(args: argparse.Namespace):
     given = {k: v for k, v in tube.items() if v is not None}
     if given and args.planner != "tube":
         raise ConfigError(f"--eps / --delta: apply to --planner tube, not {args.planner!r}")
-    settings = {"tube": TubeSettings(**given)} if args.planner == "tube" else {}
-    return build_planner(args.demo or DEFAULT_DEMO, config, args.planner, **settings)
+    settings = TubeSettings(**given) if args.planner == "tube" else None
+    return build_planner(args.demo or DEFAULT_DEMO, config, args.planner, settings)
 
 
 def _write_json(path: str | Path, doc: dict) -> None:

@@ -3,11 +3,13 @@
 Each waypoint's yaw about the vertical through the slice centre is sampled every
 ``step_deg`` (always including the grid's rotations theta_k); between consecutive waypoints
 it may change by at most ``max_change_deg`` so that the fork does not spin. The layered DP
-(``planning.ladder``) minimises the joint path length over those yaws, contacts checked
-lazily on the executed path, along which the yaw is interpolated linearly in time.
+(``planning.ladder``) minimises the planner's cost over those yaws (min-sum or min-max, as
+the cost adds up), contacts checked lazily on the executed path, along which the yaw is
+interpolated linearly in time.
 
 A constant yaw equal to a grid rotation is one of its paths, so it never costs more than
-``grid``; with ``max_change_deg = 0`` it is the best constant yaw over its samples.
+``grid`` in that cost; with ``max_change_deg = 0`` it is the best constant yaw over its
+samples.
 """
 
 from __future__ import annotations
@@ -64,7 +66,7 @@ class FreeYawPlan(Plan):
     Attributes:
         yaw: the free-yaw settings.
         yaws: (T,) the best path's yaw at each waypoint [rad] (unwrapped), None if none.
-        grid_best_cost: the grid's best cost [rad], None if none.
+        grid_best_cost: the grid's best cost, None if none.
         graph: the DP graph sizes: layers, samples per layer, nodes, edges, solves.
     """
 
@@ -92,18 +94,21 @@ class FreeYawPlanner(Planner):
     """The grid planner, then the free-yaw DP (module docstring).
 
     Args:
-        trajectory, config: as ``Planner`` (default config: ``PlannerConfig()``).
-        yaw: the free-yaw settings.
+        trajectory, config: as ``Planner``.
+        settings: the free-yaw settings (``FreeYawSettings``).
     """
+
+    name = "freeyaw"
+    Settings = FreeYawSettings
 
     def __init__(
         self,
         trajectory: TaskTrajectory,
         config: PlannerConfig | None = None,
-        yaw: FreeYawSettings = FreeYawSettings(),
+        settings: FreeYawSettings | None = None,
     ):
-        super().__init__(trajectory, config or PlannerConfig())
-        self.yaw = yaw
+        super().__init__(trajectory, config, settings)
+        yaw = self.settings
         n = max(1, round(360 / yaw.step_deg))
         sampled = np.radians(yaw.step_deg) * np.arange(n)
         self.yaws = np.unique(np.round(np.concatenate([sampled, self.thetas]) % TWO_PI, 12))
@@ -126,9 +131,9 @@ class FreeYawPlanner(Planner):
             dense_of[id(path)] = (yaws, dense)
             return obstruction
 
-        path, _ = solver.solve_lazily(check, self.yaw.max_solves, self.checker.collides)
+        path, _ = solver.solve_lazily(check, self.settings.max_solves, self.checker.collides)
         common = dict(
-            yaw=self.yaw,
+            yaw=self.settings,
             grid_best_cost=None if grid.best is None else grid.best.cost,
             graph={
                 "layers": g.layers,

@@ -5,8 +5,11 @@ solution of branch b at the waypoint's sampled pose s, wrapped to (-pi, pi]. An 
 (s, b) at layer i to (s2, b) at layer i + 1 (the same branch, as the trackers keep it) for
 each allowed sample pair (s, s2) of ``pairs``; it takes every joint by its shortest 2 pi
 step d = wrap(a2 - a) and is infeasible where any |d_j| exceeds ``step_max[i, j]`` (the
-speed limit times the waypoint interval, and the trackers' jump limit). Its cost is the
-joint path length ||d|| [rad]; a path's cost is the sum over its edges.
+speed limit times the waypoint interval, and the trackers' jump limit). A path's cost is
+the planner's cost (``planning.costs``) and the DP minimises it the way the cost adds up:
+for a sum cost (``path_length``: ||d|| [rad]; ``duration``: max_j |d_j| / v_j [s]) the sum
+of its edges' step terms (min-sum), for a maximum cost (``gravity_torque``) the largest
+term of its nodes (min-max, a bottleneck path).
 
 2 pi variants: a path's joint angles are unwrapped along it, so each joint is determined up
 to one 2 pi k shift for the whole path. The solver first runs the DP without them (one
@@ -24,17 +27,41 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
 
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
 from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.planning.costs import Cost, CostContext
 from rotclone_sim.planning.plan import Verdict
-from rotclone_sim.planning.planner import Planner, fit_joint_limits
+from rotclone_sim.planning.planner import Planner
+from rotclone_sim.planning.prechecks import fit_joint_limits
 
 _TWO_PI = 2 * math.pi
+
+
+@dataclass(frozen=True)
+class PathMeasure:
+    """How the DP adds up a path's cost (``planning.costs.Cost``).
+
+    Attributes:
+        aggregate: 0: a sum over the edges of the step term; 1: the maximum over the nodes
+            of ``node_cost``.
+        step_norm: a sum cost's step term: 0: Euclidean ||d||, 1: max_j |d_j| w_j.
+        step_weights: (6,) the w_j of ``step_norm`` 1 (ones otherwise).
+        node_cost: (L, S, 8) each node's term of a maximum cost ((1, 1, 1) zeros for a sum).
+    """
+
+    aggregate: int = 0
+    step_norm: int = 0
+    step_weights: np.ndarray = field(default_factory=lambda: np.ones(6))
+    node_cost: np.ndarray = field(default_factory=lambda: np.zeros((1, 1, 1)))
+
+
+PATH_LENGTH = PathMeasure()
+"""The joint path length [rad]: the default measure."""
 
 
 @dataclass(frozen=True)
@@ -47,12 +74,14 @@ class LadderGraph:
             padding samples of layers with fewer than S samples are False).
         pairs: (P, 2) int, the allowed (s, s2) sample pairs between consecutive layers.
         step_max: (L - 1, 6) largest joint step of each edge [rad].
+        measure: how a path's cost adds up (default: joint path length).
     """
 
     angles: np.ndarray
     valid: np.ndarray
     pairs: np.ndarray
     step_max: np.ndarray
+    measure: PathMeasure = PATH_LENGTH
 
     @property
     def layers(self) -> int:
@@ -69,7 +98,7 @@ class LadderPath:
     """The cheapest path found.
 
     Attributes:
-        cost: its joint path length [rad].
+        cost: its cost in the graph's measure (joint path length [rad] by default).
         samples: (L,) the sample index at each layer.
         branch: its IK branch.
         q: (L, 6) its joint angles [rad], inside the joint limits.
@@ -92,11 +121,14 @@ class Obstruction:
 
 @numba.njit(cache=True, error_model="numpy")
 def _forward(
-    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, cost, back
-):
-    """Forward DP. cost (L, S, 8, V) [rad] and back (L, S, 8, V, 2) (the predecessor's sample
+    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, measure, cost,
+    back,
+):  # fmt: skip
+    """Forward DP. cost (L, S, 8, V) and back (L, S, 8, V, 2) (the predecessor's sample
     and variant) are filled in; V = 2 ** len(vary) variants (vary: the joints whose lifts are
-    states; none: the relaxation, limits unchecked). Returns the number of feasible edges."""
+    states; none: the relaxation, limits unchecked). measure: (aggregate, step_norm,
+    step_weights, node_cost) of ``PathMeasure``. Returns the number of feasible edges."""
+    aggregate, step_norm, weights, node_cost = measure
     L, S = valid.shape[0], valid.shape[1]
     V = cost.shape[3]
     n_vary = vary.shape[0]
@@ -106,9 +138,10 @@ def _forward(
         for b in range(N_BRANCHES):
             if not valid[0, s, b] or forbid_node[0, s, b]:
                 continue
+            start = node_cost[0, s, b] if aggregate == 1 else 0.0
             for v in range(V):
                 if _lift(angles[0, s, b], v, vary, n_vary, lift, lower, upper):
-                    cost[0, s, b, v] = 0.0
+                    cost[0, s, b, v] = start
     d = np.empty(6)
     edges = 0
     for i in range(L - 1):
@@ -129,18 +162,25 @@ def _forward(
                         ok = False
                         break
                     d[j] = dj
-                    step += dj * dj
+                    if step_norm == 0:
+                        step += dj * dj
+                    else:
+                        step = max(step, abs(dj) * weights[j])
                 if not ok:
                     continue
                 edges += 1
-                step = math.sqrt(step)
+                if aggregate == 1:
+                    step = node_cost[i + 1, s2, b]
+                elif step_norm == 0:
+                    step = math.sqrt(step)
                 for v in range(V):
                     c = cost[i, s, b, v]
                     if c == np.inf:
                         continue
                     v2 = _next_variant(a, a2, d, v, vary, n_vary, lower, upper)
-                    if v2 >= 0 and c + step < cost[i + 1, s2, b, v2]:
-                        cost[i + 1, s2, b, v2] = c + step
+                    total = max(c, step) if aggregate == 1 else c + step
+                    if v2 >= 0 and total < cost[i + 1, s2, b, v2]:
+                        cost[i + 1, s2, b, v2] = total
                         back[i + 1, s2, b, v2, 0] = s
                         back[i + 1, s2, b, v2, 1] = v
     return edges
@@ -233,9 +273,11 @@ class LadderSolver:
         V = 1 << len(vary)
         cost = np.empty((L, S, N_BRANCHES, V))
         back = np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64)
+        m = g.measure
+        measure = (m.aggregate, m.step_norm, np.asarray(m.step_weights, float), m.node_cost)
         edges = _forward(
             g.angles, g.valid, g.pairs, g.step_max, self.forbid_node, self.forbid_edge,
-            self.lower, self.upper, vary, cost, back,
+            self.lower, self.upper, vary, measure, cost, back,
         )  # fmt: skip
         if self.solves == 0:
             self.edges = edges
@@ -312,7 +354,22 @@ def ladder_graph(
         valid &= sample_ok[..., None]
     dt = np.diff(planner.waypoints.t)[:, None]
     step_max = np.minimum(planner.spec.max_velocity * dt, planner.tracker.max_joint_step)
-    return LadderGraph(angles, valid, np.asarray(pairs, dtype=np.int64), step_max)
+    measure = path_measure(planner.cost, planner.cost_context, angles, valid)
+    return LadderGraph(angles, valid, np.asarray(pairs, dtype=np.int64), step_max, measure)
+
+
+def path_measure(
+    cost: Cost, ctx: CostContext, angles: np.ndarray, valid: np.ndarray
+) -> PathMeasure:
+    """The DP's measure of ``cost`` on a graph's nodes (angles (L, S, 8, 6) [rad], valid
+    (L, S, 8)): a sum cost's step term, or a maximum cost's term at every valid node."""
+    if cost.aggregate == "sum":
+        norm = {"euclidean": 0, "time": 1}[str(cost.step)]
+        return PathMeasure(0, norm, cost.step_weights(ctx))
+    assert cost.node is not None
+    node_cost = np.full(valid.shape, np.inf)
+    node_cost[valid] = cost.node(angles[valid], ctx)
+    return PathMeasure(aggregate=1, node_cost=node_cost)
 
 
 def executed_obstruction(
@@ -323,11 +380,11 @@ def executed_obstruction(
     closed-form tracking from ``path.q[0]`` (it must pass through every node of the path),
     then contacts between waypoints. Returns the first obstruction (None: clean) and the
     executed joint path (S, 6) [rad] (None if it could not be tracked)."""
-    checker, samples = planner.checker, planner._waypoint_samples
+    checker, samples = planner.checker, planner.waypoint_samples
     hit = checker.first_collision(path.q)
     if hit is not None:
         return Obstruction(hit.waypoint, edge=False), None
-    result = planner._dense_tracker.track_path(W_dense, path.q[0])
+    result = planner.dense_tracker.track_path(W_dense, path.q[0])
     dense = result.q[0, 0]
     lost = int(result.failed_at[0, 0])
     off = np.abs(dense[samples] - path.q).max(axis=1) > 1e-6  # left the path's branch

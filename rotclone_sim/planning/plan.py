@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rotclone_sim.planning.costs import get_cost
+
 REASONS = (
     "unreachable",
     "joint_limit",
@@ -44,7 +46,8 @@ class Verdict:
         reason: '' or one of ``REASONS``.
         waypoint: where the failing check failed (None if feasible).
         detail: a human-readable account of the failure.
-        cost: cost of the tracked path, None when it was not tracked to the end.
+        cost: cost of the tracked path (in the plan's ``cost_unit``), None when it was not
+            tracked to the end.
         q: (T, 6) the tracked path [rad], None when it was not tracked to the end.
     """
 
@@ -127,11 +130,17 @@ class Plan:
     def rotation_summaries(self) -> list[RotationSummary]:
         return summarize_rotations(self.candidates)
 
+    @property
+    def cost_unit(self) -> str:
+        """The unit of every cost of the plan (``planning.costs``: 'rad', 's' or '-')."""
+        return get_cost(self.config.get("cost", "path_length")).unit
+
     def to_json(self) -> dict:
         """The JSON document of ``rotclone plan --out``."""
         doc: dict = {
             "planner": self.planner_name,
             "config": self.config,
+            "cost_unit": self.cost_unit,
             "settings": {},
             "target_xy": list(self.target_xy),
             "candidates": [
@@ -170,11 +179,6 @@ def cost_key(cost: float | None) -> float:
     and the lower index wins whichever tracker ran (a wrist flip of the start gives a path
     of exactly the same length; the trackers agree to about 1e-8). None sorts last."""
     return math.inf if cost is None else round(cost, 6)
-
-
-def progress_rank(reason: str) -> int:
-    """How far a candidate with this failure reason got through the checks (4: feasible)."""
-    return _STAGE[reason]
 
 
 def selection_key(reason: str, cost: float | None, index: int) -> tuple[int, float, int]:

@@ -9,6 +9,11 @@ the way counts here), contacts along the executed path. The cost of a path is
 ``config.cost`` (default: joint path length [rad]); the plan is the cheapest feasible
 candidate.
 
+``Planner`` is also the interface every planner of ``planning.registry.PLANNERS``
+implements: a class ``name`` (its registry key), a ``Settings`` class and the instance's
+``settings`` (its own settings: none for the grid), and ``plan(target_xy) -> Plan``. The
+others (refined, tube, freeyaw) subclass it and reuse its rigid-clone checks.
+
 2 pi variants: on +-2 pi joints each branch has 2 pi-equivalent starts. They give the same
 path shifted by 2 pi k per joint, with the same cost and contacts, so each branch is
 tracked once and the variant kept is the one whose whole path fits the joint limits (the
@@ -20,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Collection
 from dataclasses import asdict, dataclass, replace
-from functools import partial
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -34,6 +39,7 @@ from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.collision import CollisionChecker
 from rotclone_sim.planning.costs import CostContext, get_cost
 from rotclone_sim.planning.plan import Plan, RotationSummary, Verdict, cost_key, summarize_rotations
+from rotclone_sim.planning.prechecks import Candidates, pre_contact_verdicts
 from rotclone_sim.transforms import invert
 
 
@@ -72,15 +78,39 @@ class PlannerConfig:
                 raise ConfigError(f"{name}: {value!r}; give a positive number")
 
 
+@dataclass(frozen=True)
+class GridSettings:
+    """The grid planner has no settings of its own (``PlannerConfig`` holds N)."""
+
+
 class Planner:
-    """Plans the cloned trajectory for slices on the UR5 table.
+    """Plans the cloned trajectory for slices on the UR5 table: the grid planner, and the
+    base class of the others.
 
     Args:
         trajectory: the task trajectory (slice frame); sparsified to planning waypoints.
-        config: planner settings.
+        config: planner settings (default ``PlannerConfig()``).
+        settings: the planner's own settings, a ``Settings`` (default: its defaults).
     """
 
-    def __init__(self, trajectory: TaskTrajectory, config: PlannerConfig = PlannerConfig()):
+    name: ClassVar[str] = "grid"
+    """The planner's key in ``PLANNERS``."""
+    Settings: ClassVar[type[Any]] = GridSettings
+    """The class of the planner's own settings."""
+
+    def __init__(
+        self,
+        trajectory: TaskTrajectory,
+        config: PlannerConfig | None = None,
+        settings: Any = None,
+    ):
+        config = config or PlannerConfig()
+        settings = self.Settings() if settings is None else settings
+        if not isinstance(settings, self.Settings):
+            raise ConfigError(
+                f"planner {self.name}: settings {settings!r}; give a {self.Settings.__name__}"
+            )
+        self.settings = settings
         self.config = config
         self.spec = UR5
         self.trajectory = trajectory
@@ -91,14 +121,14 @@ class Planner:
         self.cost_context = CostContext(
             model, self._qadr, self.spec.max_velocity, model.actuator_forcerange[:, 1].copy()
         )
-        self.cost_fn = get_cost(config.cost)
+        self.cost = get_cost(config.cost)
         self.tracker: Tracker = (
             ClosedFormTracker(self.spec)
             if config.tracker == "closed-form"
             else MinkTracker(model, self.spec)
         )
-        self._dense_tracker = ClosedFormTracker(self.spec)
-        self._waypoint_samples = np.searchsorted(trajectory.t, self.waypoints.t)
+        self.dense_tracker = ClosedFormTracker(self.spec)
+        self.waypoint_samples = np.searchsorted(trajectory.t, self.waypoints.t)
         self.T_tip_flange = invert(self.spec.T_flange_tip)
         self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
 
@@ -155,7 +185,7 @@ class Planner:
             raise ConfigError(f"plan: candidate {verdict} has no tracked path to execute")
         center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
         W = self.trajectory.placed(center, verdict.rotation_rad)[None]
-        result = self._dense_tracker.track_path(W[0], verdict.q[0])
+        result = self.dense_tracker.track_path(W[0], verdict.q[0])
         if result.failed_at[0, 0] >= 0:
             raise ConfigError(
                 f"plan: the path of rotation {verdict.rotation_rad:.4f} rad is "
@@ -196,19 +226,8 @@ class Planner:
         With ``branches`` given, only those start branches are contact-checked; the other
         branches' candidates that passed every earlier check are omitted too.
         """
-        xy = (float(target_xy[0]), float(target_xy[1]))
-        if not all(math.isfinite(v) for v in xy):
-            raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
-        self.checker.set_slice_xy(xy)
-        W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
-        solutions, valid = ur5_ik(W @ self.T_tip_flange)  # (N, T, 8, 6), (N, T, 8)
-        # (N, T): waypoints with no IK solution at all; asarray narrows the stubs' scalar or
-        # array result of ndarray.any (always an array here) to an array
-        no_ik = np.asarray(~valid.any(axis=-1))
-        reachable = ~no_ik.any(axis=-1)
-        q, failed_at, failure = self._track(W, solutions, valid, reachable)
-        failed_at[~reachable] = np.argmax(no_ik[~reachable], axis=-1)[:, None]
-        pre = self._pre_contact_verdicts(q, failed_at, failure, reachable, thetas)
+        xy = _finite_xy(target_xy)
+        pre = self.pre_contact(xy, thetas)
         verdicts = []
         for k in range(len(thetas)):
             pending = [
@@ -219,12 +238,42 @@ class Planner:
             verdicts += [v for v in pre[k] if v.reason != "pending"]
             pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
             for v in pending:
-                final = self._contact_verdict(xy, v)
+                final = self.contact_verdict(xy, v)
                 verdicts.append(final)
                 if final.feasible and not exhaustive:
                     break
         verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
         return verdicts
+
+    def pre_contact(
+        self, target_xy: tuple[float, float], thetas: np.ndarray
+    ) -> list[list[Verdict]]:
+        """Per rotation of ``thetas`` (N,) [rad], the 8 branches' verdicts of every check
+        before contacts (reach, joint limits, speed); those that passed have reason
+        'pending', their cost and their path (shifted into the limits). The slice of the
+        contact checker is moved to ``target_xy``."""
+        xy = _finite_xy(target_xy)
+        self.checker.set_slice_xy(xy)
+        W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
+        solutions, valid = ur5_ik(W @ self.T_tip_flange)  # (N, T, 8, 6), (N, T, 8)
+        # (N, T): waypoints with no IK solution at all; asarray narrows the stubs' scalar or
+        # array result of ndarray.any (always an array here) to an array
+        no_ik = np.asarray(~valid.any(axis=-1))
+        reachable = np.asarray(~no_ik.any(axis=-1))
+        q, failed_at, failure = self._track(W, solutions, valid, reachable)
+        failed_at[~reachable] = np.argmax(no_ik[~reachable], axis=-1)[:, None]
+        return pre_contact_verdicts(
+            Candidates(q, failed_at, failure, reachable, np.asarray(thetas, float)),
+            self.spec,
+            self.waypoints.t,
+            self.path_cost,
+            self.tracker.max_joint_step,
+        )
+
+    def path_cost(self, q: np.ndarray) -> np.ndarray:
+        """The cost (``config.cost``) of paths q (..., T, 6) [rad] at the planning
+        waypoints: (...)."""
+        return self.cost(q, self.waypoints.t, self.cost_context)
 
     def _track(self, W, solutions, valid, reachable):
         """Track the rotations whose every waypoint has an IK solution, from each valid
@@ -252,92 +301,25 @@ class Planner:
             failure[reachable] = np.where(lost, "jump", result.failure)
         return q, failed_at, failure
 
-    def _pre_contact_verdicts(
-        self, q, failed_at, failure, reachable, thetas
-    ) -> list[list[Verdict]]:
-        """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
-
-        Candidates that pass get reason 'pending' (contacts still to check), with the path
-        shifted by 2 pi per joint into the limits.
-        """
-        spec, names = self.spec, self.spec.joint_names
-        shifted, fits = fit_joint_limits(q, spec.lower, spec.upper)
-        cost = self.cost_fn(
-            np.where(fits[..., None, None], shifted, q), self.waypoints.t, self.cost_context
-        )
-        speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(self.waypoints.t)[:, None]
-        over = speed > spec.max_velocity  # (N, 8, T-1, 6)
-        first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
-        # Plain Python lists: the loop below reads one element at a time.
-        failed_l, failure_l, fits_l = failed_at.tolist(), failure.tolist(), fits.tolist()
-        over_l, cost_l = over.any(axis=(-1, -2)).tolist(), cost.tolist()
-        out = []
-        for k in range(len(thetas)):
-            theta = float(thetas[k])
-            row = []
-            for b in range(N_BRANCHES):
-                failed = partial(
-                    Verdict.failed, rotation_index=k, rotation_rad=theta, start_index=b
-                )
-                i = failed_l[k][b]
-                if i >= 0 and failure_l[k][b] == "jump":
-                    row.append(
-                        failed(
-                            "speed",
-                            i,
-                            f"waypoint {i} not reached continuously: a joint step above "
-                            f"{self.tracker.max_joint_step} rad or a singularity on the way",
-                        )
-                    )
-                elif i >= 0 and reachable[k]:
-                    row.append(
-                        failed("unreachable", 0, f"branch {b} has no IK solution at the start")
-                    )
-                elif i >= 0:
-                    row.append(failed("unreachable", i, f"waypoint {i} has no IK solution"))
-                elif not fits_l[k][b]:
-                    out_of = (q[k, b] < spec.lower) | (q[k, b] > spec.upper)
-                    wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
-                    row.append(
-                        failed(
-                            "joint_limit",
-                            int(wp),
-                            f"{names[j]} cannot stay within its limits (no 2 pi shift fits)",
-                            cost_l[k][b],
-                            q[k, b],
-                        )
-                    )
-                elif over_l[k][b]:
-                    wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
-                    row.append(
-                        failed(
-                            "speed",
-                            int(wp) + 1,
-                            f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
-                            f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}",
-                            cost_l[k][b],
-                            shifted[k, b],
-                        )
-                    )
-                else:
-                    row.append(failed("pending", None, "", cost_l[k][b], shifted[k, b]))
-            out.append(row)
-        return out
-
-    def _contact_verdict(self, xy: tuple[float, float], v: Verdict) -> Verdict:
-        """Contacts along the executed path: at the waypoints, then between them (README
-        "Checks, in order", 4). A path the dense tracker loses between waypoints is a
-        'speed' failure: the arm cannot execute it continuously."""
+    def contact_verdict(
+        self, xy: tuple[float, float], v: Verdict, fail_fast: bool = False
+    ) -> Verdict:
+        """The final verdict of a 'pending' candidate of ``pre_contact`` (the checker's
+        slice at ``xy``): contacts along the executed path, at the waypoints, then between
+        them (README "Checks, in order", 4). A path the dense tracker loses between
+        waypoints is a 'speed' failure: the arm cannot execute it continuously. With
+        ``fail_fast`` a contact at a waypoint settles it at once (feasibility is the same;
+        the reason may be that contact's rather than an earlier one between waypoints)."""
         assert v.q is not None  # pending candidates carry their path
         hit = self.checker.first_collision(v.q)
         upto = len(v.q) - 1 if hit is None else hit.waypoint
-        if upto > 0:
+        if upto > 0 and not (fail_fast and hit is not None):
             try:
                 _, dense = self.dense_path(xy, v)
             except ConfigError as error:
                 return replace(v, reason="speed", waypoint=upto, detail=str(error))
             between = self.checker.first_collision_between(
-                v.q[: upto + 1], dense, self._waypoint_samples[: upto + 1]
+                v.q[: upto + 1], dense, self.waypoint_samples[: upto + 1]
             )
             hit = between or hit
         if hit is None:
@@ -350,23 +332,9 @@ class Planner:
         )
 
 
-def fit_joint_limits(
-    q: np.ndarray, lower: np.ndarray, upper: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Shift each joint of each path by the 2 pi k that keeps it inside [lower, upper].
-
-    Args:
-        q: (..., T, 6) paths [rad] (NaN paths never fit).
-        lower, upper: (6,) limits [rad].
-    Returns:
-        shifted: (..., T, 6), using per joint the fitting k with the smallest |q0 + 2 pi k|.
-        fits: (...) bool, whether every joint has a fitting k.
-    """
-    k = np.arange(-2, 3) * 2 * np.pi  # (5,)
-    with np.errstate(invalid="ignore"):
-        lo = q.min(axis=-2)[..., None] + k >= lower[:, None]
-        hi = q.max(axis=-2)[..., None] + k <= upper[:, None]
-    ok = lo & hi  # (..., 6, 5)
-    score = np.where(ok, np.abs(q[..., 0, :, None] + k), np.inf)
-    shift = k[np.argmin(score, axis=-1)]  # (..., 6)
-    return q + shift[..., None, :], ok.any(axis=-1).all(axis=-1)
+def _finite_xy(target_xy) -> tuple[float, float]:
+    """``target_xy`` as two floats; ConfigError unless both are finite."""
+    xy = (float(target_xy[0]), float(target_xy[1]))
+    if not all(math.isfinite(v) for v in xy):
+        raise ConfigError(f"target_xy: {target_xy!r}; give finite x, y [m]")
+    return xy

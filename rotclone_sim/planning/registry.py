@@ -14,10 +14,7 @@ from rotclone_sim.planning.refined import RefinedPlanner
 from rotclone_sim.planning.tube import TubePlanner, TubeSettings
 
 PLANNERS: dict[str, type[Planner]] = {
-    "grid": Planner,
-    "refined": RefinedPlanner,
-    "tube": TubePlanner,
-    "freeyaw": FreeYawPlanner,
+    cls.name: cls for cls in (Planner, RefinedPlanner, TubePlanner, FreeYawPlanner)
 }
 """Planners by name: ``grid`` is the paper's rigid clone at N rotations; ``refined`` the
 rigid clone at the best continuous rotation, bracketed by that grid; ``tube`` lets each
@@ -26,15 +23,18 @@ waypoint's yaw about the slice vary (Descartes-style)."""
 
 
 def build_planner(
-    demo: str | Path, config: PlannerConfig | None = None, name: str = "grid", **settings
+    demo: str | Path,
+    config: PlannerConfig | None = None,
+    name: str = "grid",
+    settings: object = None,
 ) -> Planner:
     """The planner ``name`` with ``config`` for the demo file ``demo`` (a joint recording
     with its sidecar, or a pose file: ``TaskTrajectory.from_file``); used by the CLI, sweeps
-    and the regression set alike. ``settings``: the planner's own settings object by
-    keyword (``tube=TubeSettings(...)``, ``yaw=FreeYawSettings(...)``)."""
+    and the regression set alike. ``settings``: the planner's own settings (its
+    ``Settings``, e.g. ``TubeSettings(...)``; None: the defaults)."""
     if name not in PLANNERS:
         raise ConfigError(f"planner: unknown {name!r}; use one of {sorted(PLANNERS)}")
-    return PLANNERS[name](TaskTrajectory.from_file(demo), config or PlannerConfig(), **settings)
+    return PLANNERS[name](TaskTrajectory.from_file(demo), config or PlannerConfig(), settings)
 
 
 @dataclass(frozen=True)
@@ -81,8 +81,8 @@ class PlannerSpec:
 
     def build(self, demo: str | Path, config: PlannerConfig | None = None) -> Planner:
         """This planner for the demo file ``demo`` (``build_planner``)."""
-        settings = {"tube": self.tube_settings()} if self.name == "tube" else {}
-        return build_planner(demo, config, self.name, **settings)
+        settings = self.tube_settings() if self.name == "tube" else None
+        return build_planner(demo, config, self.name, settings)
 
 
 @functools.cache

@@ -4,19 +4,19 @@ Each waypoint's tip may move by at most eps [m] from the demonstrated position a
 fork axis (the tip's z axis) by at most delta [deg]; the roll about the fork axis stays the
 demo's, and the yaw about the vertical through the slice stays the clone's rotation.
 
-Rotation: the ``refined`` planner's (the grid bracket and Brent search) best rotation; the
-tube DP runs there. Where ``refined`` finds no feasible rotation, the DP runs at every grid
+Rotation: the ``refined`` planner's (the scan, its bound and Brent search) best rotation;
+the tube DP runs there. Where ``refined`` finds no feasible rotation, the DP runs at every grid
 rotation and the cheapest clean path wins.
 
-Offsets (dx, dy, dz [m] in the slice frame, a1, a2 [rad]: the tilt as a rotation vector
-a1 e1 + a2 e2 with e1 = normalise(z_world x fork axis), e2 = fork axis x e1) are sampled
-from one fixed lattice (``LATTICE_M``, ``LATTICE_DEG``): the lattice points on its five
-axes (one coordinate non-zero) inside the waypoint's tube. A narrower tube's samples are a
-subset of a wider one's, so a wider tube never costs more at the DP nor loses a cell. The
-DP (``planning.ladder``) minimises the joint path length over them, contacts checked
-lazily on the executed path. Then SLSQP (``scipy.optimize.minimize``) polishes all five
-offsets of every waypoint jointly, inside the tube, on the DP path's branch; its result
-replaces the DP's only if it passes every check and is cheaper.
+Offsets (``planning.tube_offsets``: dx, dy, dz [m] in the slice frame and the fork axis's
+tilt a1, a2 [rad]) are sampled from one fixed lattice: the lattice points on its five axes
+inside the waypoint's tube. A narrower tube's samples are a subset of a wider one's, so a
+wider tube never costs more at the DP nor loses a cell. The DP (``planning.ladder``)
+minimises the planner's cost over them (min-sum or min-max, as the cost adds up), contacts
+checked lazily on the executed path. For the joint path length, SLSQP then polishes all
+five offsets of every waypoint jointly, inside the tube, on the DP path's branch
+(``planning.tube_polish``); its result replaces the DP's only if it passes every check and
+is cheaper. The other costs are not smooth in the offsets, so they keep the DP's path.
 
 Phases: where the trajectory has phases (the demo file's optional ``phases`` field,
 ``rotclone_sim.motion.phases``), each waypoint's radii are min(eps, max_eps_m) and
@@ -36,13 +36,9 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import minimize
-from scipy.spatial.transform import Rotation
 
 from rotclone_sim.constants import SLICE_CENTER_Z, SLICE_THICKNESS
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
-from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.ladder import (
     LadderPath,
     LadderSolver,
@@ -51,15 +47,13 @@ from rotclone_sim.planning.ladder import (
     ladder_verdict,
 )
 from rotclone_sim.planning.plan import Verdict, cost_key
-from rotclone_sim.planning.planner import PlannerConfig, fit_joint_limits
+from rotclone_sim.planning.prechecks import fit_joint_limits
 from rotclone_sim.planning.refined import RefinedPlan, RefinedPlanner, RefineSettings
+from rotclone_sim.planning.tube_offsets import LATTICE_DEG, LATTICE_M, offset_poses, star_lattice
+from rotclone_sim.planning.tube_polish import TubePolish
 
-LATTICE_M = 0.002
-"""Lattice spacing of the position offsets [m]."""
-LATTICE_DEG = 2.5
-"""Lattice spacing of the tilt offsets [deg]."""
-_PENALTY = 1e3
-"""Cost [rad] of a polish step whose pose leaves the branch's reach."""
+POLISHED_COST = "path_length"
+"""The one cost the SLSQP polish minimises (its gradient is the path length's)."""
 
 
 @dataclass(frozen=True)
@@ -72,8 +66,9 @@ class TubeSettings:
         pierce_eps_m: position offset cap at the waypoints at or below the slice top [m],
             for a demo without phases (the z rule); the shipped takes write it as their
             pierce and tilt phases' cap.
-        polish: run the SLSQP polish.
+        polish: run the SLSQP polish (for the joint path length only).
         max_solves: DP solves per rotation before the lazy contact loop gives up.
+        refine: the settings of the ``refined`` search that picks the rotation.
     """
 
     eps_m: float = 0.01
@@ -81,6 +76,7 @@ class TubeSettings:
     pierce_eps_m: float = 0.002
     polish: bool = True
     max_solves: int = 200
+    refine: RefineSettings = RefineSettings()
 
     def __post_init__(self) -> None:
         for name in ("eps_m", "delta_deg", "pierce_eps_m"):
@@ -99,8 +95,8 @@ class TubePlan(RefinedPlan):
         tube: the tube settings.
         offsets: (T, 5) the best path's offsets at the waypoints (dx, dy, dz [m], a1, a2
             [rad]), None without a plan.
-        refined_best_cost: the rigid clone's best cost [rad] (``refined``), None if none.
-        dp_cost: the tube DP's best clean cost [rad] before the polish, None if none.
+        refined_best_cost: the rigid clone's best cost (``refined``), None if none.
+        dp_cost: the tube DP's best clean cost before the polish, None if none.
         graph: the DP graph sizes: layers, samples per layer, nodes, edges, solves.
         radii_from: where the per-waypoint radii came from: 'phases' (the demo file's) or
             'z rule' (a demo without phases).
@@ -134,61 +130,21 @@ class TubePlan(RefinedPlan):
         return doc
 
 
-def tilt_axes(T_slice_tip: np.ndarray) -> np.ndarray:
-    """(..., 2, 3) the tilt axes e1, e2 of tip poses (..., 4, 4) (module docstring)."""
-    f = T_slice_tip[..., :3, 2]
-    e1 = np.cross(np.array([0.0, 0.0, 1.0]), f)
-    norm = np.linalg.norm(e1, axis=-1, keepdims=True)
-    e1 = np.where(norm > 1e-9, e1 / np.maximum(norm, 1e-12), np.array([1.0, 0.0, 0.0]))
-    return np.stack([e1, np.cross(f, e1)], axis=-2)
-
-
-def offset_poses(T_slice_tip: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Tip poses (..., 4, 4) moved by offsets (..., 5) (module docstring), slice frame."""
-    axes = tilt_axes(T_slice_tip)  # (..., 2, 3)
-    rotvec = np.einsum("...k,...kj->...j", offsets[..., 3:], axes)
-    R = Rotation.from_rotvec(rotvec.reshape(-1, 3)).as_matrix().reshape(*rotvec.shape, 3)
-    out = np.broadcast_to(T_slice_tip, (*offsets.shape[:-1], 4, 4)).copy()
-    out[..., :3, :3] = R @ T_slice_tip[..., :3, :3]
-    out[..., :3, 3] += offsets[..., :3]
-    return out
-
-
-def star_lattice(eps_m: float, delta_deg: float) -> np.ndarray:
-    """(S, 5) the lattice points with at most one non-zero coordinate inside the tube
-    (eps_m [m], delta_deg [deg]): zero first, then per axis +-k spacings, k = 1, 2, ..."""
-    rows = [np.zeros(5)]
-    steps = (LATTICE_M,) * 3 + (math.radians(LATTICE_DEG),) * 2
-    counts = (math.floor(eps_m / LATTICE_M + 1e-9),) * 3 + (
-        math.floor(delta_deg / LATTICE_DEG + 1e-9),
-    ) * 2
-    for k in range(1, max(counts) + 1):
-        for axis in range(5):
-            if k <= counts[axis]:
-                for sign in (1, -1):
-                    row = np.zeros(5)
-                    row[axis] = sign * k * steps[axis]
-                    rows.append(row)
-    return np.array(rows)
-
-
 class TubePlanner(RefinedPlanner):
     """``refined``'s rotation, then the tube DP and polish there (module docstring).
 
     Args:
-        trajectory, config, refine: as ``RefinedPlanner``.
-        tube: the tube settings.
+        trajectory, config: as ``Planner``.
+        settings: the tube settings (``TubeSettings``; its ``refine`` is the rotation
+            search's).
     """
 
-    def __init__(
-        self,
-        trajectory: TaskTrajectory,
-        config: PlannerConfig | None = None,
-        refine: RefineSettings | None = None,
-        tube: TubeSettings = TubeSettings(),
-    ):
-        super().__init__(trajectory, config, refine or RefineSettings())
-        self.tube = tube
+    name = "tube"
+    Settings = TubeSettings
+
+    def __init__(self, trajectory, config=None, settings: TubeSettings | None = None):
+        super().__init__(trajectory, config, settings)
+        tube = self.settings
         self.samples = star_lattice(tube.eps_m, tube.delta_deg)  # (S, 5)
         eps_i, delta_i = self.tube_radii()
         pos = np.linalg.norm(self.samples[:, :3], axis=1)
@@ -198,19 +154,24 @@ class TubePlanner(RefinedPlanner):
         self.pairs = np.stack(np.meshgrid(np.arange(S), np.arange(S), indexing="ij"), -1)
         self.pairs = self.pairs.reshape(-1, 2)
 
+    @property
+    def refine(self) -> RefineSettings:
+        return self.settings.refine
+
     def tube_radii(self) -> tuple[np.ndarray, np.ndarray]:
         """Per waypoint, the position [m] and tilt [rad] radii of its tube (phases: module
         docstring; the z rule where the trajectory has none); (T,), (T,)."""
         phases = self.waypoints.phases
         if phases is not None:
             max_eps, max_delta = phases.caps_at(self.waypoints.t)
-            eps = np.minimum(self.tube.eps_m, max_eps)
-            return eps, np.radians(np.minimum(self.tube.delta_deg, max_delta))
+            eps = np.minimum(self.settings.eps_m, max_eps)
+            return eps, np.radians(np.minimum(self.settings.delta_deg, max_delta))
         z = self.waypoints.T_slice_tip[:, 2, 3]
         pierce = z <= SLICE_THICKNESS / 2
         after = np.arange(len(z)) > (np.argmax(pierce) if pierce.any() else len(z))
-        eps = np.where(pierce, min(self.tube.eps_m, self.tube.pierce_eps_m), self.tube.eps_m)
-        delta = np.where(pierce | after, 0.0, math.radians(self.tube.delta_deg))
+        tube = self.settings
+        eps = np.where(pierce, min(tube.eps_m, tube.pierce_eps_m), tube.eps_m)
+        delta = np.where(pierce | after, 0.0, math.radians(tube.delta_deg))
         return eps, delta
 
     def plan(self, target_xy: tuple[float, float]) -> TubePlan:
@@ -227,10 +188,10 @@ class TubePlanner(RefinedPlanner):
             if found is not None and (best is None or found[0].cost < best[0].cost):
                 best = found
         dp_cost = None if best is None else best[0].cost
-        if best is not None and self.tube.polish:
+        if best is not None and self.settings.polish and self.cost.name == POLISHED_COST:
             best = self._polish(xy, *best)
         common = dict(
-            tube=self.tube,
+            tube=self.settings,
             refined_best_cost=None if base.best is None else base.best.cost,
             dp_cost=dp_cost,
             graph=graph,
@@ -291,7 +252,7 @@ class TubePlanner(RefinedPlanner):
             dense_of[id(path)] = dense
             return obstruction
 
-        path, _ = solver.solve_lazily(check, self.tube.max_solves, self.checker.collides)
+        path, _ = solver.solve_lazily(check, self.settings.max_solves, self.checker.collides)
         graph.setdefault("nodes", g.nodes)
         graph.setdefault("edges", solver.edges)
         graph["solves"] = graph.get("solves", 0) + solver.solves
@@ -303,103 +264,23 @@ class TubePlanner(RefinedPlanner):
         return (ladder_verdict(path, k, theta % (2 * math.pi)), self.samples[path.samples], dense)
 
     def _polish(self, xy, verdict: Verdict, offsets: np.ndarray, dense: np.ndarray):
-        """SLSQP over all waypoint offsets inside the tube on the verdict's branch; the
-        result replaces the input only if it passes every check and is cheaper."""
-        theta, b = verdict.rotation_rad, verdict.start_index
+        """SLSQP over all waypoint offsets inside the tube on the verdict's branch
+        (``TubePolish``); the result replaces the input only if it passes every check and
+        is cheaper."""
+        theta = verdict.rotation_rad
         eps_i, delta_i = self.tube_radii()
-        free = np.concatenate(
-            [np.repeat(eps_i[:, None] > 0, 3, 1), np.repeat(delta_i[:, None] > 0, 2, 1)], 1
-        )
-        if not free.any():
-            return verdict, offsets, dense
-        Tw = self.waypoints.T_slice_tip
         if verdict.q is None:
             raise RuntimeError(f"tube: candidate {verdict} to polish has no joint path")
-        q0 = verdict.q[0]
-        h = 1e-6
+        Tw = self.waypoints.T_slice_tip
 
-        def paths(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            """Unwrapped paths (..., T, 6) of branch b through offsets x (..., T, 5), and
-            (...) whether the branch reaches every pose."""
-            a, ok = ur5_ik_numba(self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange)
-            a = a[..., b, :]
-            q = np.empty_like(a)
-            d0 = a[..., 0, :] - q0
-            q[..., 0, :] = q0 + (d0 - 2 * np.pi * np.round(d0 / (2 * np.pi)))
-            steps = np.diff(a, axis=-2)
-            steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
-            q[..., 1:, :] = q[..., :1, :] + np.cumsum(steps, axis=-2)
-            return q, np.asarray(ok[..., b].all(axis=-1))
+        def flange_poses(x: np.ndarray) -> np.ndarray:
+            return self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange
 
-        def joints(x: np.ndarray) -> np.ndarray | None:
-            """(T, 6) unwrapped path of branch b through offsets x (T, 5), None if lost."""
-            q, ok = paths(x)
-            return q if ok else None
-
-        def unpack(z):
-            x = np.zeros_like(offsets)
-            x[free] = z
-            return x
-
-        steps5 = h * np.eye(5)[:, None, :]  # (5, 1, 5): one coordinate moved by h
-
-        def fun(z):
-            """Path length [rad] and its gradient by forward differences, the five
-            perturbed paths solved in one batch with the unperturbed one."""
-            x = unpack(z)
-            Q, ok = paths(np.concatenate([x[None], x[None] + steps5]))  # (6, T, 6), (6,)
-            if not ok[0]:
-                return _PENALTY, np.zeros_like(z)
-            q = Q[0]
-            step = np.diff(q, axis=0)
-            n = np.linalg.norm(step, axis=1, keepdims=True)
-            if not ok[1:].all():
-                return float(n.sum()), np.zeros_like(z)
-            u = step / np.maximum(n, 1e-12)
-            dL_dq = np.zeros_like(q)
-            dL_dq[1:] += u
-            dL_dq[:-1] -= u
-            grad = ((Q[1:] - q) / h * dL_dq).sum(axis=2).T  # (T, 5)
-            return float(n.sum()), grad[free]
-
-        rows = np.flatnonzero(free.any(axis=1))
-
-        def cons(z):
-            x = unpack(z)
-            return np.concatenate(
-                [
-                    eps_i[rows] ** 2 - (x[rows, :3] ** 2).sum(1),
-                    delta_i[rows] ** 2 - (x[rows, 3:] ** 2).sum(1),
-                ]
-            )
-
-        R = len(rows)
-        pos_part = np.arange(5) < 3  # (5,): the position coordinates of an offset
-
-        def cons_jac(z):
-            """(2 R, free) the exact Jacobian of ``cons``: -2 x of the row's coordinates."""
-            x = unpack(z)
-            J = np.zeros((2, R, *x.shape))
-            J[0, np.arange(R), rows] = -2 * x[rows] * pos_part
-            J[1, np.arange(R), rows] = -2 * x[rows] * ~pos_part
-            return J.reshape(2 * R, *x.shape)[:, free]
-
-        result = minimize(
-            fun,
-            offsets[free],
-            jac=True,
-            method="SLSQP",
-            constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
-            options={"maxiter": 30, "ftol": 1e-6},
-        )
-        x = unpack(result.x)
-        x[:, :3] *= np.minimum(1, eps_i / np.maximum(np.linalg.norm(x[:, :3], axis=1), 1e-15))[
-            :, None
-        ]
-        x[:, 3:] *= np.minimum(1, delta_i / np.maximum(np.linalg.norm(x[:, 3:], axis=1), 1e-15))[
-            :, None
-        ]
-        candidate = self._checked(xy, verdict, x, joints(x))
+        polish = TubePolish(flange_poses, verdict.start_index, verdict.q[0], eps_i, delta_i)
+        if not polish.free.any():
+            return verdict, offsets, dense
+        x = polish.run(offsets)
+        candidate = self._checked(xy, verdict, x, polish.joints(x))
         if candidate is None or cost_key(candidate[0].cost) >= cost_key(verdict.cost):
             return verdict, offsets, dense
         return candidate
@@ -415,12 +296,7 @@ class TubePlanner(RefinedPlanner):
             return None
         if (np.abs(np.diff(q, axis=0)) > self.tracker.max_joint_step).any():
             return None
-        path = LadderPath(
-            float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum()),
-            np.zeros(len(q), int),
-            verdict.start_index,
-            q,
-        )
+        path = LadderPath(float(self.path_cost(q)), np.zeros(len(q), int), verdict.start_index, q)
         obstruction, dense = executed_obstruction(
             self, path, self._executed_poses(xy, verdict.rotation_rad, offsets)
         )

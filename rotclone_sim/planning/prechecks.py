@@ -1,0 +1,122 @@
+"""The checks before contacts, for every candidate at once: reach, joint limits (with the
+2 pi shift that fits them) and joint speed, each failure with the waypoint and a reason.
+
+A candidate that passes them all is 'pending': its cost and its shifted path are known,
+and only the contact check (``Planner.contact_verdict``) is left.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
+
+from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
+from rotclone_sim.models.robots import RobotSpec
+from rotclone_sim.planning.plan import Verdict
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """The tracked candidates of N rotations x 8 branches.
+
+    Attributes:
+        q: (N, 8, T, 6) tracked paths [rad] (NaN where not tracked).
+        failed_at: (N, 8) first waypoint lost, -1 where tracked to the end.
+        failure: (N, 8) 'unreachable' or 'jump' where lost.
+        reachable: (N,) every waypoint of the rotation has an IK solution.
+        thetas: (N,) the rotations [rad].
+    """
+
+    q: np.ndarray
+    failed_at: np.ndarray
+    failure: np.ndarray
+    reachable: np.ndarray
+    thetas: np.ndarray
+
+
+def pre_contact_verdicts(
+    c: Candidates,
+    spec: RobotSpec,
+    t: np.ndarray,
+    path_cost: Callable[[np.ndarray], np.ndarray],
+    max_joint_step: float,
+) -> list[list[Verdict]]:
+    """Reach, joint-limit and speed verdicts of all (N, 8) candidates, vectorized.
+
+    Args:
+        c: the candidates.
+        spec: the arm (limits, speed limits, joint names).
+        t: (T,) waypoint times [s].
+        path_cost: costs of paths (..., T, 6) [rad]: (...).
+        max_joint_step: the tracker's jump limit [rad] (named in a 'jump' failure).
+
+    Returns:
+        Per rotation, the 8 verdicts; candidates that pass get reason 'pending' (contacts
+        still to check), with the path shifted by 2 pi per joint into the limits.
+    """
+    shifted, fits = fit_joint_limits(c.q, spec.lower, spec.upper)
+    cost = path_cost(np.where(fits[..., None, None], shifted, c.q))
+    speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(t)[:, None]
+    over = speed > spec.max_velocity  # (N, 8, T-1, 6)
+    first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
+    # Plain Python lists: the loop below reads one element at a time.
+    failed_l, failure_l, fits_l = c.failed_at.tolist(), c.failure.tolist(), fits.tolist()
+    over_l, cost_l = np.asarray(over.any(axis=(-1, -2))).tolist(), cost.tolist()
+    names = spec.joint_names
+    out = []
+    for k, theta in enumerate(c.thetas.tolist()):
+        row = []
+        for b in range(N_BRANCHES):
+            failed = partial(Verdict.failed, rotation_index=k, rotation_rad=theta, start_index=b)
+            i = failed_l[k][b]
+            if i >= 0 and failure_l[k][b] == "jump":
+                why = (
+                    f"waypoint {i} not reached continuously: a joint step above "
+                    f"{max_joint_step} rad or a singularity on the way"
+                )
+                row.append(failed("speed", i, why))
+            elif i >= 0 and c.reachable[k]:
+                row.append(failed("unreachable", 0, f"branch {b} has no IK solution at the start"))
+            elif i >= 0:
+                row.append(failed("unreachable", i, f"waypoint {i} has no IK solution"))
+            elif not fits_l[k][b]:
+                out_of = (c.q[k, b] < spec.lower) | (c.q[k, b] > spec.upper)
+                wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
+                why = f"{names[j]} cannot stay within its limits (no 2 pi shift fits)"
+                row.append(failed("joint_limit", int(wp), why, cost_l[k][b], c.q[k, b]))
+            elif over_l[k][b]:
+                wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
+                why = (
+                    f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
+                    f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}"
+                )
+                row.append(failed("speed", int(wp) + 1, why, cost_l[k][b], shifted[k, b]))
+            else:
+                row.append(failed("pending", None, "", cost_l[k][b], shifted[k, b]))
+        out.append(row)
+    return out
+
+
+def fit_joint_limits(
+    q: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Shift each joint of each path by the 2 pi k that keeps it inside [lower, upper].
+
+    Args:
+        q: (..., T, 6) paths [rad] (NaN paths never fit).
+        lower, upper: (6,) limits [rad].
+    Returns:
+        shifted: (..., T, 6), using per joint the fitting k with the smallest |q0 + 2 pi k|.
+        fits: (...) bool, whether every joint has a fitting k.
+    """
+    k = np.arange(-2, 3) * 2 * np.pi  # (5,)
+    with np.errstate(invalid="ignore"):
+        lo = q.min(axis=-2)[..., None] + k >= lower[:, None]
+        hi = q.max(axis=-2)[..., None] + k <= upper[:, None]
+    ok = lo & hi  # (..., 6, 5)
+    score = np.where(ok, np.abs(q[..., 0, :, None] + k), np.inf)
+    shift = k[np.argmin(score, axis=-1)]  # (..., 6)
+    return q + shift[..., None, :], ok.any(axis=-1).all(axis=-1)
