@@ -28,7 +28,6 @@ from rotclone_sim.constants import (
     DEFAULT_SLICE_XY,
     MESH_DIR,
     SCENES_DIR,
-    SLICE_CENTER_Z,
     SLICE_DIAMETER,
     SLICE_THICKNESS,
     TABLE_HALF_EXTENT,
@@ -164,6 +163,7 @@ def build_scene(
     slice_kind: SliceKind = "flex",
     tomato: str | TomatoPreset = "firm",
     visuals: Visuals = "auto",
+    slice_size: tuple[float, float] = (SLICE_DIAMETER, SLICE_THICKNESS),
 ) -> mjcf.RootElement:
     """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
 
@@ -176,6 +176,8 @@ def build_scene(
         visuals: the UR5's visual meshes (``rotclone_sim.models.ur5_visuals``): 'auto'
             (the real ones when ``make meshes`` has run), 'real' or 'procedural'. Collision
             geoms are the same whichever.
+        slice_size: diameter and thickness [m] of a 'rigid' slice (a 'flex' one takes the
+            preset's).
     Returns:
         The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
     """
@@ -199,12 +201,13 @@ def build_scene(
     _add_table_and_board(root, xy)
     _add_cameras(root, xy)
     if slice_kind == "rigid":
+        diameter, thickness = slice_size
         root.find("body", "board").add(
             "geom",
             name="slice_proxy",
             type="cylinder",
-            pos=(0, 0, SLICE_CENTER_Z - BOARD_TOP_Z / 2),
-            size=(SLICE_DIAMETER / 2, SLICE_THICKNESS / 2),
+            pos=(0, 0, BOARD_TOP_Z + thickness / 2 - BOARD_TOP_Z / 2),
+            size=(diameter / 2, thickness / 2),
             rgba=(0.85, 0.2, 0.15, 1),
         )
     elif slice_kind == "flex":

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import BOARD_TOP_Z
+from rotclone_sim.constants import BOARD_TOP_Z, SLICE_DIAMETER, SLICE_THICKNESS
 from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
 
@@ -58,9 +58,13 @@ class Collision:
     geoms: tuple[str, str]
 
 
-def planning_model(robot: str = "ur5") -> mujoco.MjModel:
-    """The composed scene with a rigid slice and the allowed-contact bitmasks applied."""
-    model = compile_scene(build_scene(robot, slice_kind="rigid", visuals="procedural"))
+def planning_model(
+    robot: str = "ur5", slice_size: tuple[float, float] = (SLICE_DIAMETER, SLICE_THICKNESS)
+) -> mujoco.MjModel:
+    """The composed scene with a rigid slice (``slice_size``: diameter, thickness [m]) and
+    the allowed-contact bitmasks applied."""
+    root = build_scene(robot, slice_kind="rigid", visuals="procedural", slice_size=slice_size)
+    model = compile_scene(root)
     slice_geom = model.geom("slice_proxy").id
     model.geom_contype[slice_geom] = SLICE_BIT
     model.geom_conaffinity[slice_geom] = SLICE_BIT
@@ -76,10 +80,15 @@ class CollisionChecker:
 
     Args:
         robot: 'ur5' or 'niryo_one'.
+        slice_size: diameter and thickness of the rigid slice [m].
     """
 
-    def __init__(self, robot: str = "ur5"):
-        self.model = planning_model(robot)
+    def __init__(
+        self,
+        robot: str = "ur5",
+        slice_size: tuple[float, float] = (SLICE_DIAMETER, SLICE_THICKNESS),
+    ):
+        self.model = planning_model(robot, slice_size)
         self.data = mujoco.MjData(self.model)
         spec = get_robot(robot)
         self._qadr = np.array(

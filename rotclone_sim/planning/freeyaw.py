@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rotclone_sim.constants import SLICE_CENTER_Z
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.ladder import (
@@ -180,6 +179,6 @@ class FreeYawPlanner(Planner):
     def _executed(self, xy: tuple[float, float], yaws: np.ndarray) -> np.ndarray:
         """(S, 4, 4) world tip poses of the executed path: yaw interpolated in time."""
         yaw = np.interp(self.trajectory.t, self.waypoints.t, yaws)
-        center = np.array([xy[0], xy[1], SLICE_CENTER_Z])
+        center = np.array([xy[0], xy[1], self.config.slice_center_z])
         M = np.stack([make_transform(rot_z(a), center) for a in yaw])
         return M @ self.trajectory.T_slice_tip

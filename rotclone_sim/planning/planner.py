@@ -30,7 +30,7 @@ from typing import Any, ClassVar
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import MAX_ROTATIONS, SLICE_CENTER_Z
+from rotclone_sim.constants import BOARD_TOP_Z, MAX_ROTATIONS, SLICE_DIAMETER, SLICE_THICKNESS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.tracking import TRACKERS, ClosedFormTracker, MinkTracker, Tracker
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES, ur5_ik
@@ -55,6 +55,9 @@ class PlannerConfig:
         cost: a name registered in ``rotclone_sim.planning.costs.COSTS``.
         max_step_m: largest tip move between planning waypoints [m].
         max_step_deg: largest tip turn between planning waypoints [deg].
+        slice_diameter_m, slice_thickness_m: the slice planned for [m]: the demo's tip
+            poses are placed at its centre (half its thickness above the board) and its
+            rigid stand-in is the slice of the contact checks.
     """
 
     rotations: int = 16
@@ -62,6 +65,8 @@ class PlannerConfig:
     cost: str = "path_length"
     max_step_m: float = 0.01
     max_step_deg: float = 5.0
+    slice_diameter_m: float = SLICE_DIAMETER
+    slice_thickness_m: float = SLICE_THICKNESS
 
     def __post_init__(self) -> None:
         if not isinstance(self.rotations, int) or not 1 <= self.rotations <= MAX_ROTATIONS:
@@ -72,10 +77,15 @@ class PlannerConfig:
         if self.tracker not in TRACKERS:
             raise ConfigError(f"tracker: {self.tracker!r}; use one of {sorted(TRACKERS)}")
         get_cost(self.cost)
-        for name in ("max_step_m", "max_step_deg"):
+        for name in ("max_step_m", "max_step_deg", "slice_diameter_m", "slice_thickness_m"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ConfigError(f"{name}: {value!r}; give a positive number")
+
+    @property
+    def slice_center_z(self) -> float:
+        """Height of the slice centre resting on the board [m]."""
+        return BOARD_TOP_Z + self.slice_thickness_m / 2
 
 
 @dataclass(frozen=True)
@@ -115,7 +125,9 @@ class Planner:
         self.spec = UR5
         self.trajectory = trajectory
         self.waypoints = trajectory.sparsified(config.max_step_m, math.radians(config.max_step_deg))
-        self.checker = CollisionChecker(self.spec.name)
+        self.checker = CollisionChecker(
+            self.spec.name, (config.slice_diameter_m, config.slice_thickness_m)
+        )
         model = self.checker.model
         self._qadr = np.array([model.jnt_qposadr[model.joint(n).id] for n in self.spec.joint_names])
         self.cost_context = CostContext(
@@ -137,7 +149,7 @@ class Planner:
     ) -> np.ndarray:
         """(N, T, 4, 4) tip poses for a slice at target_xy, one per rotation angle of
         ``thetas`` (N,) [rad] (default: the planner's theta_k = 2 pi k / N)."""
-        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        center = np.array([target_xy[0], target_xy[1], self.config.slice_center_z])
         thetas = self.thetas if thetas is None else thetas
         return np.stack([self.waypoints.placed(center, th) for th in thetas])
 
@@ -183,7 +195,7 @@ class Planner:
         """
         if verdict.q is None:
             raise ConfigError(f"plan: candidate {verdict} has no tracked path to execute")
-        center = np.array([target_xy[0], target_xy[1], SLICE_CENTER_Z])
+        center = np.array([target_xy[0], target_xy[1], self.config.slice_center_z])
         W = self.trajectory.placed(center, verdict.rotation_rad)[None]
         result = self.dense_tracker.track_path(W[0], verdict.q[0])
         if result.failed_at[0, 0] >= 0:

@@ -24,7 +24,7 @@ min(delta, max_delta_deg) with the tightest caps of every phase the path next to
 through (``Phases.caps_at``); the shipped demos cap the pierce and the tilt at 2 mm and
 no tilt, the lift at no tilt. Without phases (older or user files) a rule on the
 trajectory stands in: a waypoint whose tip is at or below the slice top (slice-frame
-z <= SLICE_THICKNESS / 2: the pierce and the tilt) gets min(eps, ``pierce_eps_m``) and no
+z <= half the slice's thickness: the pierce and the tilt) gets min(eps, ``pierce_eps_m``) and no
 tilt, every later waypoint (the lift, the slice on the tines) no tilt. Offsets are
 interpolated linearly in time along the executed path, and the executed path is what is
 checked.
@@ -37,7 +37,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from rotclone_sim.constants import SLICE_CENTER_Z, SLICE_THICKNESS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.ladder import (
     LadderPath,
@@ -167,7 +166,7 @@ class TubePlanner(RefinedPlanner):
             eps = np.minimum(self.settings.eps_m, max_eps)
             return eps, np.radians(np.minimum(self.settings.delta_deg, max_delta))
         z = self.waypoints.T_slice_tip[:, 2, 3]
-        pierce = z <= SLICE_THICKNESS / 2
+        pierce = z <= self.config.slice_thickness_m / 2
         after = np.arange(len(z)) > (np.argmax(pierce) if pierce.any() else len(z))
         tube = self.settings
         eps = np.where(pierce, min(tube.eps_m, tube.pierce_eps_m), tube.eps_m)
@@ -223,10 +222,8 @@ class TubePlanner(RefinedPlanner):
 
     def _world(self, xy: tuple[float, float], theta: float, T_slice: np.ndarray) -> np.ndarray:
         """Slice-frame tip poses (..., 4, 4) placed at the slice xy, turned by theta."""
-        c, s = math.cos(theta), math.sin(theta)
-        M = np.array(
-            [[c, -s, 0, xy[0]], [s, c, 0, xy[1]], [0, 0, 1, SLICE_CENTER_Z], [0, 0, 0, 1.0]]
-        )
+        c, s, z = math.cos(theta), math.sin(theta), self.config.slice_center_z
+        M = np.array([[c, -s, 0, xy[0]], [s, c, 0, xy[1]], [0, 0, 1, z], [0, 0, 0, 1.0]])
         return M @ T_slice
 
     def _executed_poses(self, xy, theta, offsets) -> np.ndarray:
