@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 ROTCLONE := $(VENV)/bin/rotclone
 STAMP := $(VENV)/.installed
 
-UR5_MESHES := rotclone_sim/data/ur5_meshes/meshes.json
+UR5_MESHES := assets/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	robustness strategies planners planners-quick stills strip bench sysdeps report examples clean
@@ -22,8 +22,8 @@ sysdeps:
 
 # The real UR5 look: pip downloads the rtb-data sdist (ROS-Industrial ur_description, BSD-3)
 # into ~/.cache/rotclone_sim and converts the UR5 visual meshes into the git-ignored
-# rotclone_sim/data/ur5_meshes/. Nothing downloads at run time; without it the UR5 wears its
-# procedural shells.
+# assets/ur5_meshes/ (an installed wheel: ~/.cache/rotclone_sim/ur5_meshes/). Nothing
+# downloads at run time; without it the UR5 wears its procedural shells.
 meshes: $(STAMP)
 	$(ROTCLONE) meshes
 

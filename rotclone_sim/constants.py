@@ -6,26 +6,44 @@ planners and the CLI read them here instead of importing the model builders.
 
 from __future__ import annotations
 
+import os
 from importlib.resources import files
 from pathlib import Path
 
 VERSION = "0.1.0"
 """The package version (``rotclone_sim.__version__``), recorded in every manifest."""
 
-DATA_DIR = Path(str(files("rotclone_sim") / "data"))
-"""Package data: ``scenes/`` (MJCF), ``meshes/`` (STL), ``textures/`` (PNG), ``demos/``
-(recordings), ``baselines/`` (regression baseline). Written by ``make scenes``, ``make
-assets`` and ``make record-demos``; read through importlib.resources, so a wheel install
-has them."""
-SCENES_DIR = DATA_DIR / "scenes"
-MESH_DIR = DATA_DIR / "meshes"
-TEXTURE_DIR = DATA_DIR / "textures"
-DEMOS_DIR = DATA_DIR / "demos"
-BASELINES_DIR = DATA_DIR / "baselines"
-UR5_MESH_CACHE = DATA_DIR / "ur5_meshes"
+PACKAGE_DATA = Path(str(files("rotclone_sim") / "data"))
+"""The package's own data: ``baselines/`` (the regression baseline) and, in an installed
+wheel, a copy of the repository's ``scenes/`` and ``assets/`` (the same files, placed the
+same way relative to each other, so the scenes' relative paths resolve in both)."""
+REPO_ROOT = Path(__file__).resolve().parent.parent
+"""The folder above the package: a source checkout's root (with ``pyproject.toml``)."""
+IN_CHECKOUT = all((REPO_ROOT / name).exists() for name in ("pyproject.toml", "scenes", "assets"))
+"""Whether the package runs from a source checkout (else from an installed wheel)."""
+DATA_ROOT = REPO_ROOT if IN_CHECKOUT else PACKAGE_DATA
+"""The folder holding ``scenes/`` (MJCF) and ``assets/`` (``meshes/`` STL, ``textures/``
+PNG, ``demos/`` recordings, ``slices/`` slice files): the checkout's root, or the wheel's
+package data. Written by ``make scenes``, ``make assets`` and ``make record-demos``."""
+SCENES_DIR = DATA_ROOT / "scenes"
+ASSETS_DIR = DATA_ROOT / "assets"
+MESH_DIR = ASSETS_DIR / "meshes"
+TEXTURE_DIR = ASSETS_DIR / "textures"
+DEMOS_DIR = ASSETS_DIR / "demos"
+SLICES_DIR = ASSETS_DIR / "slices"
+BASELINES_DIR = PACKAGE_DATA / "baselines"
+UR5_MESH_CACHE = (
+    ASSETS_DIR / "ur5_meshes"
+    if IN_CHECKOUT
+    else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    / "rotclone_sim"
+    / "ur5_meshes"
+)
 """The real UR5 visual meshes (ROS-Industrial ur_description, BSD-3), converted by
-``make meshes`` (``rotclone meshes``); git-ignored and never shipped. The UR5 model uses
-them when ``meshes.json`` is there and its procedural shells otherwise."""
+``make meshes`` (``rotclone meshes``) and never shipped: ``assets/ur5_meshes/`` in a
+checkout (git-ignored), ``$XDG_CACHE_HOME/rotclone_sim/ur5_meshes`` (default
+``~/.cache/rotclone_sim/ur5_meshes``) for an installed wheel. The UR5 model uses them when
+``meshes.json`` is there and its procedural shells otherwise."""
 
 SHIPPED_DEMOS = {
     "tilt": DEMOS_DIR / "niryo_tomato_pickup.csv",

@@ -21,7 +21,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Generic, TypeVar
 
-from rotclone_sim.constants import DATA_DIR, VERSION
+from rotclone_sim.constants import ASSETS_DIR, DATA_ROOT, VERSION
 from rotclone_sim.errors import ConfigError
 
 T = TypeVar("T")
@@ -97,9 +97,10 @@ def _manifest_problem(doc: object, config_problem) -> str:
 
 
 def demo_identity(path: Path) -> tuple[str, str]:
-    """A demo file's name in a manifest (relative to the package data when shipped, else
-    absolute) and the sha256 of the file and its JSON sidecar."""
-    demo, data = Path(path).resolve(), DATA_DIR.resolve()
+    """A demo file's name in a manifest (relative to ``assets/`` when shipped, e.g.
+    'demos/niryo_tomato_pickup.csv', the same in a checkout and a wheel; else absolute) and
+    the sha256 of the file and its JSON sidecar."""
+    demo, data = Path(path).resolve(), ASSETS_DIR.resolve()
     h = hashlib.sha256(demo.read_bytes())
     sidecar = demo.with_suffix(".json")
     if sidecar.exists():
@@ -119,7 +120,7 @@ def environment(**extra: object) -> dict:
         sha = (
             subprocess.run(
                 ["git", "rev-parse", "HEAD"],
-                cwd=DATA_DIR,
+                cwd=DATA_ROOT,
                 text=True,
                 capture_output=True,
                 check=False,

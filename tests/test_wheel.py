@@ -1,4 +1,5 @@
-"""A real wheel: built, installed without -e into a fresh venv, run from another folder."""
+"""A real wheel: built, installed without -e into a fresh venv, run from another folder; it
+ships the checkout's scenes/ and assets/ (one source), every scene loading in both places."""
 
 from __future__ import annotations
 
@@ -10,7 +11,10 @@ import sys
 import venv
 from pathlib import Path
 
+import mujoco
 import pytest
+
+from rotclone_sim.constants import ASSETS_DIR, SCENES_DIR
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -66,16 +70,74 @@ def _run(bin_dir: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
     )
 
 
-def test_wheel_package_comes_from_site_packages(installed, tmp_path):
-    out = subprocess.run(
-        [str(installed / "python"), "-c", "import rotclone_sim.constants as c; print(c.DATA_DIR)"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        check=True,
+def _installed_python(bin_dir: Path, cwd: Path, code: str) -> str:
+    return subprocess.run(
+        [str(bin_dir / "python"), "-c", code], cwd=cwd, capture_output=True, text=True, check=True
     ).stdout.strip()
+
+
+def test_wheel_package_comes_from_site_packages(installed, tmp_path):
+    out = _installed_python(
+        installed, tmp_path, "import rotclone_sim.constants as c; print(c.DATA_ROOT)"
+    )
     assert "site-packages" in out and not out.startswith(str(ROOT))
     assert (Path(out) / "scenes" / "ur5_tomato.xml").is_file()
+
+
+def test_every_scene_loads_from_the_root_and_from_the_wheel(installed, tmp_path):
+    """The same scene files in both layouts, their relative mesh and texture paths
+    resolving in each: loaded here from the checkout's root by a relative path (as
+    ``python -m mujoco.viewer --mjcf scenes/ur5_tomato.xml`` opens them), and in the wheel."""
+    names = sorted(p.name for p in SCENES_DIR.glob("*.xml"))
+    assert SCENES_DIR == ROOT / "scenes" and len(names) == 5
+    cwd = os.getcwd()
+    try:
+        os.chdir(ROOT)
+        for name in names:
+            mujoco.MjModel.from_xml_path(f"scenes/{name}")
+    finally:
+        os.chdir(cwd)
+    code = (
+        "import mujoco, rotclone_sim.constants as c\n"
+        "for p in sorted(c.SCENES_DIR.glob('*.xml')):\n"
+        "    m = mujoco.MjModel.from_xml_path(str(p)); print(p.name, m.nmesh)"
+    )
+    loaded = _installed_python(installed, tmp_path, code).splitlines()
+    assert [line.split()[0] for line in loaded] == names
+    shipped = {
+        p.relative_to(ASSETS_DIR).as_posix()
+        for p in ASSETS_DIR.rglob("*")
+        if p.is_file() and "ur5_meshes" not in p.parts
+    }
+    code = (
+        "import rotclone_sim.constants as c\n"
+        "print('\\n'.join(p.relative_to(c.ASSETS_DIR).as_posix() "
+        "for p in c.ASSETS_DIR.rglob('*') if p.is_file()))"
+    )
+    in_wheel = set(_installed_python(installed, tmp_path, code).splitlines())
+    assert in_wheel == shipped
+
+
+def test_pyproject_lists_every_package_and_data_folder():
+    """The explicit package list of pyproject.toml is the package's folders with Python
+    files, the data folders, and the scenes/ and assets/ folders it maps into the wheel."""
+    import tomllib
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    code = {
+        ".".join(p.parent.relative_to(ROOT).parts)
+        for p in (ROOT / "rotclone_sim").rglob("__init__.py")
+    }
+    data = {"rotclone_sim.data.baselines", "rotclone_sim.data.scenes"} | {
+        "rotclone_sim.data.assets." + ".".join(p.relative_to(ASSETS_DIR).parts)
+        for p in ASSETS_DIR.rglob("*")
+        if p.is_dir() and "ur5_meshes" not in p.parts
+    }
+    assert set(config["packages"]) == code | data
+    assert config["package-dir"] == {
+        "rotclone_sim.data.scenes": "scenes",
+        "rotclone_sim.data.assets": "assets",
+    }
 
 
 def test_wheel_plans_sweeps_and_regresses_from_another_folder(installed, tmp_path):

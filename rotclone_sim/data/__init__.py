@@ -1,1 +1,1 @@
-"""Package data: scenes, meshes, demos, baselines (read through importlib.resources)."""
+"""Package data: the regression baseline; a wheel adds the checkout's scenes/ and assets/."""

@@ -227,7 +227,7 @@ def compile_scene(root: mjcf.RootElement) -> mujoco.MjModel:
 
 def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
     """The MJCF text of ``root`` for a file in ``out_dir``, its meshes and textures referenced
-    in place in ``data/meshes`` and ``data/textures`` (relative paths). Raises SceneError
+    in place in ``assets/meshes`` and ``assets/textures`` (relative paths). Raises SceneError
     when an asset file of the model is not among the files of ``make assets``."""
     xml = root.to_xml_string(precision=17)
     for filename, payload in root.get_assets().items():

@@ -1,4 +1,4 @@
-"""The slice's look: the tomato texture (``data/textures/tomato_slice.png``) on its flex.
+"""The slice's look: the tomato texture (``assets/textures/tomato_slice.png``) on its flex.
 
 A MuJoCo 4 flex takes a ``material`` (per element in the compiled model, ``flex_matid``)
 and per-vertex texture coordinates (flexcomp ``texcoord``, two numbers a vertex; compiled

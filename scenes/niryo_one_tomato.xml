@@ -38,20 +38,20 @@
   <asset>
     <material name="niryo_white" class="/" rgba="0.93000000000000005 0.93000000000000005 0.92000000000000004 1"/>
     <material name="niryo_grey" class="/" rgba="0.32000000000000001 0.34000000000000002 0.37 1"/>
-    <mesh name="base_link" class="/" file="../meshes/niryo_one/base_link.stl"/>
-    <mesh name="shoulder_link" class="/" file="../meshes/niryo_one/shoulder_link.stl"/>
-    <mesh name="arm_link" class="/" file="../meshes/niryo_one/arm_link.stl"/>
-    <mesh name="elbow_link" class="/" file="../meshes/niryo_one/elbow_link.stl"/>
-    <mesh name="forearm_link" class="/" file="../meshes/niryo_one/forearm_link.stl"/>
-    <mesh name="wrist_link" class="/" file="../meshes/niryo_one/wrist_link.stl"/>
-    <mesh name="hand_link" class="/" file="../meshes/niryo_one/hand_link.stl"/>
+    <mesh name="base_link" class="/" file="../assets/meshes/niryo_one/base_link.stl"/>
+    <mesh name="shoulder_link" class="/" file="../assets/meshes/niryo_one/shoulder_link.stl"/>
+    <mesh name="arm_link" class="/" file="../assets/meshes/niryo_one/arm_link.stl"/>
+    <mesh name="elbow_link" class="/" file="../assets/meshes/niryo_one/elbow_link.stl"/>
+    <mesh name="forearm_link" class="/" file="../assets/meshes/niryo_one/forearm_link.stl"/>
+    <mesh name="wrist_link" class="/" file="../assets/meshes/niryo_one/wrist_link.stl"/>
+    <mesh name="hand_link" class="/" file="../assets/meshes/niryo_one/hand_link.stl"/>
     <texture name="grid" class="/" type="2d" builtin="checker" rgb1="0.25 0.27000000000000002 0.29999999999999999" rgb2="0.20000000000000001 0.22 0.25" width="512" height="512"/>
     <material name="floor" class="/" texture="grid" texrepeat="8 8" reflectance="0.10000000000000001"/>
     <material name="table" class="/" rgba="0.55000000000000004 0.45000000000000001 0.34999999999999998 1"/>
     <material name="board" class="/" rgba="0.34999999999999998 0.55000000000000004 0.84999999999999998 1"/>
-    <texture name="tomato_slice" class="/" type="2d" file="../textures/tomato_slice.png"/>
+    <texture name="tomato_slice" class="/" type="2d" file="../assets/textures/tomato_slice.png"/>
     <material name="tomato_slice" class="/" texture="tomato_slice" specular="0.34999999999999998" shininess="0.5" reflectance="0"/>
-    <mesh name="fork/fork" class="fork/" file="../meshes/fork.stl"/>
+    <mesh name="fork/fork" class="fork/" file="../assets/meshes/fork.stl"/>
   </asset>
   <worldbody>
     <body name="base_link">

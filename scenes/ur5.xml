@@ -1,12 +1,12 @@
 <!-- UR5 (CB3), written for rotclone_sim from the figures in shared/reference/facts.md.
      Collision primitives (class collision) are fitted by hand to the real ur_description
      meshes so that no visual vertex sticks out by 5 mm (tests/test_ur5_coverage.py); the
-     procedural shells (meshes/ur5, `make assets`) are those primitives inset by 2 mm.
+     procedural shells (assets/meshes/ur5, `make assets`) are those primitives inset by 2 mm.
      Body layout of the DH chain: the base body is turned by Rz(pi), so the world frame is
      the DH base frame and qpos are the DH joint angles (no offsets, same signs).
      The site `flange` is tool0: its pose equals the DH product 0T6(q). -->
 <mujoco model="ur5">
-  <compiler angle="radian" autolimits="true" meshdir="../meshes"/>
+  <compiler angle="radian" autolimits="true" meshdir="../assets/meshes"/>
   <option integrator="implicitfast"/>
 
   <default>

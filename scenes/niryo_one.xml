@@ -7,7 +7,7 @@
   The robot only: the scene adds floor, light, table, board, slice and the fork.
 -->
 <mujoco model="niryo_one">
-  <compiler angle="radian" autolimits="true" meshdir="../meshes"/>
+  <compiler angle="radian" autolimits="true" meshdir="../assets/meshes"/>
 
   <default>
     <joint axis="0 0 1"/>

@@ -38,25 +38,25 @@
     <material name="ur_grey" class="/" specular="0.40000000000000002" shininess="0.40000000000000002" rgba="0.78000000000000003 0.79000000000000004 0.80000000000000004 1"/>
     <material name="ur_blue" class="/" specular="0.29999999999999999" shininess="0.29999999999999999" rgba="0.31 0.59999999999999998 0.80000000000000004 1"/>
     <material name="ur_dark" class="/" rgba="0.20000000000000001 0.20000000000000001 0.22 1"/>
-    <mesh name="base" class="/" file="../meshes/ur5/base.stl"/>
-    <mesh name="shoulder" class="/" file="../meshes/ur5/shoulder.stl"/>
-    <mesh name="shoulder_caps" class="/" file="../meshes/ur5/shoulder_caps.stl"/>
-    <mesh name="upper_arm" class="/" file="../meshes/ur5/upper_arm.stl"/>
-    <mesh name="upper_arm_caps" class="/" file="../meshes/ur5/upper_arm_caps.stl"/>
-    <mesh name="forearm" class="/" file="../meshes/ur5/forearm.stl"/>
-    <mesh name="forearm_caps" class="/" file="../meshes/ur5/forearm_caps.stl"/>
-    <mesh name="wrist_1" class="/" file="../meshes/ur5/wrist_1.stl"/>
-    <mesh name="wrist_1_caps" class="/" file="../meshes/ur5/wrist_1_caps.stl"/>
-    <mesh name="wrist_2" class="/" file="../meshes/ur5/wrist_2.stl"/>
-    <mesh name="wrist_2_caps" class="/" file="../meshes/ur5/wrist_2_caps.stl"/>
-    <mesh name="wrist_3" class="/" file="../meshes/ur5/wrist_3.stl"/>
+    <mesh name="base" class="/" file="../assets/meshes/ur5/base.stl"/>
+    <mesh name="shoulder" class="/" file="../assets/meshes/ur5/shoulder.stl"/>
+    <mesh name="shoulder_caps" class="/" file="../assets/meshes/ur5/shoulder_caps.stl"/>
+    <mesh name="upper_arm" class="/" file="../assets/meshes/ur5/upper_arm.stl"/>
+    <mesh name="upper_arm_caps" class="/" file="../assets/meshes/ur5/upper_arm_caps.stl"/>
+    <mesh name="forearm" class="/" file="../assets/meshes/ur5/forearm.stl"/>
+    <mesh name="forearm_caps" class="/" file="../assets/meshes/ur5/forearm_caps.stl"/>
+    <mesh name="wrist_1" class="/" file="../assets/meshes/ur5/wrist_1.stl"/>
+    <mesh name="wrist_1_caps" class="/" file="../assets/meshes/ur5/wrist_1_caps.stl"/>
+    <mesh name="wrist_2" class="/" file="../assets/meshes/ur5/wrist_2.stl"/>
+    <mesh name="wrist_2_caps" class="/" file="../assets/meshes/ur5/wrist_2_caps.stl"/>
+    <mesh name="wrist_3" class="/" file="../assets/meshes/ur5/wrist_3.stl"/>
     <texture name="grid" class="/" type="2d" builtin="checker" rgb1="0.25 0.27000000000000002 0.29999999999999999" rgb2="0.20000000000000001 0.22 0.25" width="512" height="512"/>
     <material name="floor" class="/" texture="grid" texrepeat="8 8" reflectance="0.10000000000000001"/>
     <material name="table" class="/" rgba="0.55000000000000004 0.45000000000000001 0.34999999999999998 1"/>
     <material name="board" class="/" rgba="0.34999999999999998 0.55000000000000004 0.84999999999999998 1"/>
-    <texture name="tomato_slice" class="/" type="2d" file="../textures/tomato_slice.png"/>
+    <texture name="tomato_slice" class="/" type="2d" file="../assets/textures/tomato_slice.png"/>
     <material name="tomato_slice" class="/" texture="tomato_slice" specular="0.34999999999999998" shininess="0.5" reflectance="0"/>
-    <mesh name="fork/fork" class="fork/" file="../meshes/fork.stl"/>
+    <mesh name="fork/fork" class="fork/" file="../assets/meshes/fork.stl"/>
   </asset>
   <worldbody>
     <body name="base" childclass="ur5" quat="0 0 0 1">

@@ -14,7 +14,7 @@
     </default>
   </default>
   <asset>
-    <mesh name="fork" class="/" file="../meshes/fork.stl"/>
+    <mesh name="fork" class="/" file="../assets/meshes/fork.stl"/>
   </asset>
   <worldbody>
     <body name="fork">
