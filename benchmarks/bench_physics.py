@@ -27,10 +27,10 @@ import time
 import numpy as np
 
 from rotclone_sim.models.tomato import resolve_preset
-from rotclone_sim.physics import regression as regress
 from rotclone_sim.physics.pickup import build_pickup_model, run_pickup
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
+from rotclone_sim.studies import regress
 from rotclone_sim.sweep import SweepConfig, sweep_planner
 
 SETTLE_S = 0.3

@@ -13,13 +13,13 @@ import argparse
 from pathlib import Path
 
 from rotclone_sim.constants import DEFAULT_DEMO
-from rotclone_sim.physics.rotation_comparison import (
+from rotclone_sim.planning import PlannerConfig, build_planner
+from rotclone_sim.studies.rotations import (
     intervals_agree,
     rotation_rates,
     rotation_table_markdown,
     run_rotation_set,
 )
-from rotclone_sim.planning import PlannerConfig, build_planner
 
 CELLS = [(0.45, 0.10), (0.30, -0.40), (-0.50, 0.20), (0.0, 0.55), (-0.35, -0.45), (0.60, -0.15)]
 """The first six spread locations of the pickup tests (tests/test_pickup.py SPREAD)."""

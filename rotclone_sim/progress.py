@@ -20,6 +20,7 @@ class Progress:
         unit: what an item is, for the bar ('run', 'cell').
         initial: items already done (a resumed job).
         stream: where to report (default: stderr); a bar only when it is a terminal.
+        enabled: report at all (False: count silently).
     """
 
     def __init__(
@@ -29,12 +30,14 @@ class Progress:
         unit: str = "item",
         initial: int = 0,
         stream: TextIO | None = None,
+        enabled: bool = True,
     ) -> None:
         self.stream = stream if stream is not None else sys.stderr
         self.total = total
         self.count = initial
+        self.enabled = enabled
         self._bar = None
-        if self.stream.isatty():
+        if enabled and self.stream.isatty():
             from tqdm import tqdm
 
             self._bar = tqdm(total=total, initial=initial, unit=unit, desc=desc, file=self.stream)
@@ -50,7 +53,7 @@ class Progress:
         if self._bar is not None:
             self._bar.set_postfix_str(label, refresh=False)
             self._bar.update(n)
-        else:
+        elif self.enabled:
             of = "?" if self.total is None else self.total
             print(f"[{self.count}/{of}] {label}", file=self.stream, flush=True)
 

@@ -112,9 +112,15 @@ def demo_identity(path: Path) -> tuple[str, str]:
 def environment(**extra: object) -> dict:
     """Versions, git sha (None outside a git checkout, e.g. a wheel install), CPU, host,
     and the ``extra`` items the caller adds."""
-    import mink
+    from importlib.metadata import PackageNotFoundError, version
+
     import mujoco
     import numpy
+
+    try:
+        mink = version("mink")  # mink has no __version__
+    except PackageNotFoundError:
+        mink = None
 
     try:
         sha = (
@@ -141,7 +147,7 @@ def environment(**extra: object) -> dict:
         "python": sys.version.split()[0],
         "mujoco": mujoco.__version__,
         "numpy": numpy.__version__,
-        "mink": getattr(mink, "__version__", "unknown"),
+        "mink": mink,
         "rotclone_sim": VERSION,
         "git_sha": sha,
         "cpu": cpu,

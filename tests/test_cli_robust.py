@@ -14,9 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from rotclone_sim.cli.outputs import atomic_path
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import RenderError
+from rotclone_sim.studies.outputs import atomic_path
+from rotclone_sim.studies.pickup import write_film
 
 cli = importlib.import_module("rotclone_sim.cli.main")  # the package exports main()
 REPO = Path(__file__).resolve().parent.parent
@@ -32,8 +33,8 @@ def _no_work(*args, **kwargs):
 def no_work(monkeypatch):
     """Make planning, sweeps, physics and stills fail the test if they are reached."""
     monkeypatch.setattr("rotclone_sim.planning.planner.Planner.plan", _no_work)
-    monkeypatch.setattr("rotclone_sim.sweep.run_sweep", _no_work)
-    monkeypatch.setattr("rotclone_sim.physics.regression.run_set", _no_work)
+    monkeypatch.setattr("rotclone_sim.studies.sweep.run_sweep", _no_work)
+    monkeypatch.setattr("rotclone_sim.studies.regress.run_set", _no_work)
     monkeypatch.setattr("rotclone_sim.show.stills.write_stills", _no_work)
 
 
@@ -75,10 +76,12 @@ OUTPUT_CASES = [
         ["sweep", "--out", "{tmp}/sweep", "--baseline", "/nonexistent"],
         ["--baseline /nonexistent", "cells.csv"],
     ),
-    ("width-zero", ["pickup", "--width", "0", "--video", "{tmp}/v.mp4"], ["--width", ">= 1"]),
-    ("height-negative", ["pickup", "--height", "-3"], ["--height", ">= 1"]),
-    ("seed-negative", ["pickup", "--seed", "-1"], ["--seed", ">= 0"]),
-    ("slice-error-negative", ["pickup", "--slice-error", "-0.01"], ["--slice-error"]),
+    ("width-zero", ["pickup", "--width", "0", "--video", "{tmp}/v.mp4"], ["width", ">= 1"]),
+    ("height-negative", ["pickup", "--height", "-3"], ["height", ">= 1"]),
+    ("seed-negative", ["pickup", "--seed", "-1"], ["seed", ">= 0"]),
+    ("slice-error-negative", ["pickup", "--slice-error", "-0.01"], ["slice_error_m"]),
+    ("slice-unknown", ["pickup", "--slice", "crisp"], ["'crisp'", "neither a preset"]),
+    ("slice-file-missing", ["demo", "--slice", "{tmp}/none.json"], ["none.json", "cannot read"]),
     ("x-nan", ["plan", "--x", "nan", "--y", "0"], ["--x", "not finite"]),
     ("missing-flag", ["plan", "--x", "0.4"], ["required", "--y"]),
 ]
@@ -167,7 +170,7 @@ def test_atomic_path_replaces_only_on_success(tmp_path):
 def test_empty_video_is_an_error_and_leaves_no_file(tmp_path):
     film = argparse.Namespace(frames=[])
     with pytest.raises(RenderError, match="came out empty"):
-        cli._write_film(film, tmp_path / "v.mp4", "caption")
+        write_film(film, tmp_path / "v.mp4", "caption")
     assert os.listdir(tmp_path) == []
 
 
@@ -185,7 +188,7 @@ def test_failed_video_keeps_the_result_json(tmp_path, monkeypatch, capsys):
         real_time_factor=1.0,
         to_json=lambda: {"success": True},
     )
-    pickup_module = importlib.import_module("rotclone_sim.physics.pickup")
+    pickup_module = importlib.import_module("rotclone_sim.studies.pickup")
     monkeypatch.setattr(pickup_module, "pickup", lambda *a, **k: result)
     out, video = tmp_path / "r.json", tmp_path / "v.mp4"
     argv = ["pickup", "--rotations", "1", "--out", str(out), "--video", str(video)]
@@ -228,7 +231,7 @@ def _value_flags():
 def _bad_values(action, a_file: Path) -> list[str]:
     if action.choices is not None:
         return ["bogus", ""]
-    if action.type in (None, str) or action.type.__name__ == "_path":
+    if action.type in (None, str) or action.type.__name__ == "path_text":
         return ["", f"{a_file}/under/a_file.mp4"]
     bad = ["nan", "inf", "", "abc"]
     if getattr(action.type, "minimum", None) is not None:

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from rotclone_sim.physics.rotation_comparison import compare_rotations
 from rotclone_sim.planning.planner import Planner, PlannerConfig
+from rotclone_sim.studies.rotations import compare_rotations
 
 
 def test_each_feasible_rotation_runs_once_with_the_planned_cost(pickup_trajectory):

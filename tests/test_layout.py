@@ -17,6 +17,7 @@ FLOW = (
     "sweep",
     "show",
     "authoring",
+    "studies",
     "cli",
 )
 """Subpackages in flow order; a subpackage may import only those before it."""
@@ -26,15 +27,30 @@ FORBIDDEN = {
     "models": set(FLOW[1:]),
     "kinematics": set(FLOW[2:]),
     "motion": set(FLOW[3:]) | {"kinematics"},
-    "planning": {"physics", "sweep", "show", "authoring", "cli"},
-    "physics": {"sweep", "show", "authoring", "cli"},
-    "sweep": {"physics", "show", "authoring", "cli"},
-    "show": {"authoring", "cli"},
-    "authoring": {"cli"},
+    "planning": {"physics", "sweep", "show", "authoring", "studies", "cli"},
+    "physics": {"sweep", "show", "authoring", "studies", "cli"},
+    "sweep": {"physics", "show", "authoring", "studies", "cli"},
+    "show": {"authoring", "studies", "cli"},
+    "authoring": {"studies", "cli"},
+    "studies": {"cli"},
 }
 """What each subpackage must never import. ``motion`` reads demo files but never solves
 kinematics (the scripted takes that need the Niryo IK live in ``authoring``); ``sweep``
 plans only and runs no physics."""
+CLI_MAY_IMPORT = {
+    "rotclone_sim.errors",
+    "rotclone_sim.glbackend",
+    "rotclone_sim.cli",
+    "rotclone_sim.studies",
+}
+"""The modules (and their submodules) the CLI may import: it parses, calls a study and
+prints; every computation is a study's."""
+REGISTRIES = {
+    "rotclone_sim.kinematics": {"TRACKERS"},
+    "rotclone_sim.planning": {"COSTS", "PLANNERS"},
+    "rotclone_sim.sweep": {"BACKENDS"},
+}
+"""The registries the CLI's flags choose from (imported by name from their packages)."""
 
 
 def _imports(path: Path) -> set[str]:
@@ -63,6 +79,50 @@ def test_subpackage_imports_follow_the_flow(package):
             if _subpackage(module) in FORBIDDEN[package]:
                 broken.append(f"{path.relative_to(PACKAGE)} imports {module}")
     assert not broken, "\n".join(broken)
+
+
+def _cli_imports(path: Path) -> list[tuple[str, tuple[str, ...]]]:
+    """(module, names) of every rotclone_sim import of ``path`` (names: () for ``import``)."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            if node.module.startswith("rotclone_sim"):
+                out.append((node.module, tuple(a.name for a in node.names)))
+        elif isinstance(node, ast.Import):
+            out += [(a.name, ()) for a in node.names if a.name.startswith("rotclone_sim")]
+    return out
+
+
+def _cli_breaks(path: Path) -> list[str]:
+    broken = []
+    for module, names in _cli_imports(path):
+        allowed = any(module == m or module.startswith(m + ".") for m in CLI_MAY_IMPORT)
+        if module == "rotclone_sim" and set(names) <= {"studies"}:
+            allowed = True
+        if module in REGISTRIES and names and set(names) <= REGISTRIES[module]:
+            allowed = True
+        if not allowed:
+            broken.append(f"{path.name} imports {module} {list(names)}")
+    return broken
+
+
+def test_cli_imports_only_the_studies_and_the_registries():
+    broken = [b for path in sorted((PACKAGE / "cli").rglob("*.py")) for b in _cli_breaks(path)]
+    assert not broken, "\n".join(broken)
+
+
+def test_cli_rule_reader_sees_study_logic_in_the_cli(tmp_path):
+    """Negative control: a CLI module planning by itself, or taking more than a registry."""
+    bad = tmp_path / "bad.py"
+    bad.write_text(
+        "from rotclone_sim.planning import PLANNERS, build_planner\n"
+        "from rotclone_sim.show.plots import plot_plan\n"
+        "from rotclone_sim.studies.plan import plan_slice\n"
+    )
+    assert _cli_breaks(bad) == [
+        "bad.py imports rotclone_sim.planning ['PLANNERS', 'build_planner']",
+        "bad.py imports rotclone_sim.show.plots ['plot_plan']",
+    ]
 
 
 def test_root_light_modules_import_no_subpackage():

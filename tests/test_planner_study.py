@@ -8,12 +8,12 @@ import json
 import numpy as np
 import pytest
 
-from rotclone_sim.cli.planners import planners_markdown
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.physics import planner_pickups as pk
 from rotclone_sim.planning import PlannerConfig, PlannerSpec
-from rotclone_sim.show import planner_plots as pp
-from rotclone_sim.sweep import planner_study as ps
+from rotclone_sim.studies.planners import figures as pp
+from rotclone_sim.studies.planners import pickups as pk
+from rotclone_sim.studies.planners import plans as ps
+from rotclone_sim.studies.planners.study import planners_markdown
 
 GRID, REFINED = PlannerSpec("grid"), PlannerSpec("refined")
 NARROW, WIDE = PlannerSpec("tube", 0.0, 0.0), PlannerSpec("tube", 0.002, 0.0)
@@ -141,7 +141,7 @@ def test_rates_with_wilson_intervals_by_hand():
 
 def test_the_grid_run_is_the_regression_set_run(tmp_path):
     """The grid's run at location 0 plans and draws exactly as the regression set's run 0."""
-    from rotclone_sim.physics.regression import run_case
+    from rotclone_sim.studies.regress import run_case
 
     (firm, ripe) = pk.run_planner_pickups((GRID,), tmp_path, workers=1, progress=False, locations=1)
     reference = run_case((0, "ripe"))

@@ -8,8 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from rotclone_sim.physics import regression
 from rotclone_sim.progress import Progress
+from rotclone_sim.studies import regress as regression
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -52,7 +52,7 @@ def test_run_set_reports_each_row(monkeypatch):
             index=index,
             x=0.0,
             y=0.0,
-            tomato=tomato,
+            tomato=str(tomato),
             outcome="held",
             success=True,
             carried_fraction=1.0,
@@ -67,6 +67,13 @@ def test_run_set_reports_each_row(monkeypatch):
     rows = regression.run_set([0, 1], workers=1, on_row=lambda r, n: seen.append((r.index, n)))
     n = 2 * len(regression.PRESETS)
     assert len(rows) == n and len(seen) == n and {t for _, t in seen} == {n}
+
+
+def test_disabled_progress_counts_silently():
+    stream = io.StringIO()
+    with Progress("regress", total=2, stream=stream, enabled=False) as progress:
+        progress.advance("location 0 (firm): held")
+    assert progress.count == 1 and stream.getvalue() == ""
 
 
 def test_sweep_prints_one_line_per_task_when_piped(tmp_path):

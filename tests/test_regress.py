@@ -7,25 +7,28 @@ import math
 
 import pytest
 
+from rotclone_sim.constants import SLICES_DIR
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.physics import regression as regress
+from rotclone_sim.models.slice_file import load_slice
 from rotclone_sim.physics.population import draw
+from rotclone_sim.studies import regress
+from rotclone_sim.studies.rates import wilson_interval
+
+Z_95 = 1.959963984540054
+"""The 97.5 % quantile of the standard normal."""
 
 
-def test_wilson_interval_against_the_closed_form_by_hand():
-    # 8 of 10, z = 1.96: centre (0.8 + 0.19208) / 1.38416, half 1.96 sqrt(0.016 + 0.009604)
-    # / 1.38416 (Wilson 1927).
-    low, high = regress.wilson_interval(8, 10)
-    centre = (0.8 + regress.Z_95**2 / 20) / (1 + regress.Z_95**2 / 10)
-    half = (
-        regress.Z_95
-        * math.sqrt(0.8 * 0.2 / 10 + regress.Z_95**2 / 400)
-        / (1 + regress.Z_95**2 / 10)
-    )
-    assert (low, high) == pytest.approx((centre - half, centre + half))
-    assert (low, high) == pytest.approx((0.4902, 0.9433), abs=1e-4)
-    assert regress.wilson_interval(40, 40)[1] == 1.0
-    assert regress.wilson_interval(0, 40)[0] == 0.0
+@pytest.mark.parametrize(("k", "n"), [(8, 10), (0, 40), (40, 40), (1, 4), (19, 20)])
+def test_wilson_interval_against_the_closed_form_by_hand(k, n):
+    """scipy's interval against Wilson's (1927) formula, e.g. 8 of 10: centre
+    (0.8 + 0.19208) / 1.38416, half 1.96 sqrt(0.016 + 0.009604) / 1.38416."""
+    p = k / n
+    centre = (p + Z_95**2 / (2 * n)) / (1 + Z_95**2 / n)
+    half = Z_95 * math.sqrt(p * (1 - p) / n + Z_95**2 / (4 * n * n)) / (1 + Z_95**2 / n)
+    low, high = wilson_interval(k, n)
+    assert (low, high) == pytest.approx((max(0, centre - half), min(1, centre + half)), abs=1e-15)
+    assert wilson_interval(8, 10) == pytest.approx((0.4902, 0.9433), abs=1e-4)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
 
 
 def _row(index: int, tomato: str, success: bool) -> regress.RegressionRow:
@@ -76,3 +79,19 @@ def test_ci_subset_holds_the_baseline():
     assert rows[0].draw == draw(rows[0].tomato, rows[0].index).to_json()
     for rate in regress.rates(rows, regress.load_baseline()):
         assert not rate.regressed, rate.line()
+
+
+def test_a_slice_of_ones_own_runs_the_set_without_a_baseline(tmp_path):
+    """A slice file of another name: its population draws keep its flesh modulus, its rate
+    has no baseline, and the baseline cannot be updated from it."""
+    doc = json.loads((SLICES_DIR / "ripe.json").read_text())
+    path = tmp_path / "heirloom.json"
+    path.write_text(json.dumps(dict(doc, name="heirloom", tissue_modulus=0.3e6)))
+    sample = draw(load_slice(path), 5)
+    assert sample.preset.tissue_modulus == 0.3e6 and sample.preset.name == "heirloom"
+    (rate,) = regress.rates([_row(0, "heirloom", True)], regress.load_baseline())
+    assert rate.baseline is None and not rate.regressed and "no baseline" in rate.line()
+    with pytest.raises(ConfigError, match="--update-baseline"):
+        regress.run_regress(
+            regress.RegressConfig(subset=1, presets=(str(path),)), update_baseline=True
+        )

@@ -53,6 +53,8 @@ def _compare_dir(folder: Path) -> Path:
 def test_sweep_page_is_self_contained_with_tables(sweep_dir):
     page = build_report(sweep_dir)
     assert folder_kind(sweep_dir) == "sweep"
+    assert (sweep_dir / "lock").is_file() and "<li>lock</li>" not in page  # no result
+    assert "<li>study.json</li>" in page and "<li>cells.csv</li>" in page
     assert "http://" not in page and "https://" not in page
     sources = re.findall(r"src='([^']*)'", page)
     assert len(sources) == 4 and all(s.startswith("data:image/png;base64,") for s in sources)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from rotclone_sim.physics.rotation_comparison import (
+from rotclone_sim.studies.rotations import (
     intervals_agree,
     rotation_rates,
     rotation_table_markdown,

@@ -92,13 +92,13 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     n = len(stored.splitlines()) // 16
     assert err == (
         f"interrupted: {n} of 289 cells stored in {out}; resume with: rotclone sweep "
-        f"--xmin -0.8 --xmax 0.8 --ymin -0.8 --ymax 0.8 --step 0.1 --workers 1 --out {out} "
-        "--no-progress\n"
+        f"--config {out / 'study.json'}\n"
     )
     assert 0 < n < 289
     time.sleep(1)
     assert rows.read_text() == stored  # no task ran on after the exit
-    run_sweep(SweepConfig(**BIG), out, workers=2, progress=False)
+    # the command it printed resumes the sweep (its config from study.json, into its folder)
+    assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
     assert (out / "cells.csv").read_bytes() == clean_big
     sessions = json.loads((out / "manifest.json").read_text())["sessions"]
     assert sessions[0]["interrupted"] and sessions[0]["computed_cells"] == n

@@ -1,4 +1,4 @@
-"""The ``rotclone`` command line."""
+"""The ``rotclone`` command line: flags from the studies' configs, one call per command."""
 
 from __future__ import annotations
 

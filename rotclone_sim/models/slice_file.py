@@ -117,8 +117,10 @@ def load_slice(path: str | Path) -> TomatoPreset:
     path = Path(path)
     try:
         doc = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such slice file; give a .json slice file") from None
+    except OSError as exc:
+        raise ConfigError(
+            f"{path}: cannot read the slice file ({exc.strerror}); give a .json slice file"
+        ) from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: not JSON ({exc}); give a JSON object of slice fields") from None
     return slice_from_json(doc, str(path), path.stem)

@@ -1,10 +1,9 @@
-"""Physics: the UR5 running a plan on the soft slice, the skewer model, comparisons and
-the regression set."""
+"""Physics: the UR5 running a plan on the soft slice (servo, skewer, tissue laws, pickup),
+the slice population and the flex calibration."""
 
 from __future__ import annotations
 
 from rotclone_sim.physics.pickup import PickupResult, pickup, replay_demo, run_pickup
-from rotclone_sim.physics.rotation_comparison import RotationOutcome, compare_rotations
 from rotclone_sim.physics.skewer import Skewer, add_skewer_constraints
 
 __all__ = [
@@ -14,6 +13,4 @@ __all__ = [
     "pickup",
     "replay_demo",
     "run_pickup",
-    "RotationOutcome",
-    "compare_rotations",
 ]

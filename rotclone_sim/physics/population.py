@@ -10,7 +10,8 @@ Ranges (reference/facts.md; docs/physics.md tabulates them with their sources):
   25 g), a uniform draw inside it, times the face area relative to 66 mm (mass grows with
   the area of the slice): 16.1-45.2 g over the whole population;
 - flesh modulus (``tissue_modulus``) uniform in the preset's published range
-  (``MODULUS_RANGES``: firm 0.4-0.6 MPa, ripe 0.1-0.2 MPa);
+  (``MODULUS_RANGES``: firm 0.4-0.6 MPa, ripe 0.1-0.2 MPa); a slice of another name (a slice
+  file of one's own) keeps its own figure;
 - fracture toughness uniform in 130-400 N/m (Mu, Xue & Jia 2019's two figures);
 - steel friction stays 0.18 (one published figure; the robustness sweep varies it);
 - position error: an isotropic Gaussian offset of the slice centre, ``sigma_m`` per axis
@@ -124,13 +125,9 @@ def position_offset(seed: int, sigma_m: float) -> tuple[float, float]:
 
 def draw(tomato: str | TomatoPreset, seed: int, config: PopulationConfig = POPULATION) -> SliceDraw:
     """Slice ``seed`` of the population of ``tomato`` (a preset or its name; its modulus range
-    is ``MODULUS_RANGES[preset.name]``)."""
+    is ``MODULUS_RANGES[preset.name]``, a slice of another name keeps its own modulus)."""
     preset = resolve_preset(tomato)
-    if preset.name not in MODULUS_RANGES:
-        raise ConfigError(
-            f"population: no modulus range for preset {preset.name!r}; "
-            f"use one of {sorted(MODULUS_RANGES)}"
-        )
+    modulus = MODULUS_RANGES.get(preset.name, (preset.tissue_modulus, preset.tissue_modulus))
     u_thick, u_diam, u_mass, u_tough, u_mod = _rng(seed, "slice").uniform(size=5)
     thickness = _between(config.thickness_m, u_thick)
     diameter = _between(config.diameter_m, u_diam)
@@ -141,7 +138,7 @@ def draw(tomato: str | TomatoPreset, seed: int, config: PopulationConfig = POPUL
         diameter=diameter,
         thickness=thickness,
         toughness=_between(config.toughness_n_per_m, u_tough),
-        tissue_modulus=_between(MODULUS_RANGES[preset.name], u_mod),
+        tissue_modulus=_between(modulus, u_mod),
     )
     return SliceDraw(slice_preset, position_offset(seed, config.sigma_m))
 

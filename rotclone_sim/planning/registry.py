@@ -1,4 +1,6 @@
-"""The planners by name, and the one way from a demo file to a planner."""
+"""The planners by name, and the one way from a demo file to a planner: by name and
+settings (``PlannerSpec``), and with the config and the demo every command plans with
+(``PlannerChoice``)."""
 
 from __future__ import annotations
 
@@ -6,6 +8,7 @@ import functools
 from dataclasses import dataclass
 from pathlib import Path
 
+from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.freeyaw import FreeYawPlanner
@@ -90,3 +93,70 @@ def cached_planner(spec: PlannerSpec, demo: str, rotations: int) -> Planner:
     """The planner of ``spec`` for ``demo`` at N = ``rotations``, built once per process (a
     worker of a long run plans many cells with it)."""
     return spec.build(demo, PlannerConfig(rotations=rotations))
+
+
+@dataclass(frozen=True)
+class PlannerChoice:
+    """What every command that plans is told: the planner, its settings and config, and
+    the demo file (each field's docstring below is its ``--flag``'s help). A ``tube`` names
+    its tube with the defaults filled in; the other planners refuse the tube's settings."""
+
+    planner: str = "grid"
+    """the planner"""
+    rotations: int = PlannerConfig.rotations
+    """N rotations theta_k = 2 pi k / N (1: unrotated; at most 3600, i.e. 0.1 deg)"""
+    tracker: str = PlannerConfig.tracker
+    """how the IK starts are tracked"""
+    cost: str = PlannerConfig.cost
+    """the path cost"""
+    demo: str = str(DEFAULT_DEMO)
+    """recording CSV (+ JSON sidecar) or pose CSV"""
+    max_step_m: float = PlannerConfig.max_step_m
+    """largest tip move between planning waypoints [m]"""
+    max_step_deg: float = PlannerConfig.max_step_deg
+    """largest tip turn between planning waypoints [deg]"""
+    eps_m: float | None = None
+    """tube: position offset [m] (none: the tube's 0.01)"""
+    delta_deg: float | None = None
+    """tube: fork-axis tilt [deg] (none: the tube's 10)"""
+
+    def __post_init__(self) -> None:
+        if not Path(self.demo).is_file():
+            raise ConfigError(f"demo: {self.demo} does not exist; give a recording CSV")
+        self.planner_config()
+        if self.planner in PLANNERS and self.planner != "tube":
+            for name, flag in (("eps_m", "--eps"), ("delta_deg", "--delta")):
+                value = getattr(self, name)
+                if value is not None:
+                    raise ConfigError(
+                        f"{name}: {value!r} is a setting of planner 'tube', not "
+                        f"{self.planner!r}; leave it out ({flag}) or use planner tube"
+                    )
+        spec = self.planner_spec()  # an unknown planner, a bad tube
+        if spec.name == "tube":  # the tube it runs is named, defaults included
+            tube = spec.tube_settings()
+            object.__setattr__(self, "eps_m", float(tube.eps_m))
+            object.__setattr__(self, "delta_deg", float(tube.delta_deg))
+
+    def planner_spec(self) -> PlannerSpec:
+        """The planner with its own settings (``PlannerSpec``)."""
+        return PlannerSpec(self.planner, self.eps_m, self.delta_deg)
+
+    def planner_config(self, slice_size: tuple[float, float] | None = None) -> PlannerConfig:
+        """The planner config; ``slice_size``: the slice's diameter and thickness [m]
+        (default: ``PlannerConfig``'s 66 x 8 mm slice)."""
+        size = {}
+        if slice_size is not None:
+            size = {"slice_diameter_m": slice_size[0], "slice_thickness_m": slice_size[1]}
+        return PlannerConfig(
+            rotations=self.rotations,
+            tracker=self.tracker,
+            cost=self.cost,
+            max_step_m=self.max_step_m,
+            max_step_deg=self.max_step_deg,
+            **size,
+        )
+
+    def build(self, slice_size: tuple[float, float] | None = None) -> Planner:
+        """The planner for the demo file (``PlannerSpec.build``)."""
+        return self.planner_spec().build(self.demo, self.planner_config(slice_size))

@@ -20,6 +20,7 @@ from rotclone_sim.constants import (  # noqa: E402
     SLICE_THICKNESS,
     TINE_LENGTH,
 )
+from rotclone_sim.planning.costs import COSTS, Cost  # noqa: E402
 from rotclone_sim.sweep.records import Cell  # noqa: E402
 
 
@@ -149,8 +150,9 @@ def _map_axes(ax, xs, ys, Z, cmap, label, vmin=None, vmax=None, fig=None):
 
 def _tip_path_inset(ax, T_slice_tip: np.ndarray, tine_length: float = TINE_LENGTH) -> None:
     """Inset: side view (x-z, slice frame, to scale in cm) of the tip path, with the tines
-    drawn at every few waypoints and the slice outline."""
-    inset = ax.inset_axes((0.02, 0.02, 0.30, 0.24))
+    drawn at every few waypoints and the slice outline; beside the map, right of its
+    colour bar, so it covers no cell."""
+    inset = ax.inset_axes((1.3, 0.0, 0.42, 0.34))
     p = T_slice_tip[:, :3, 3] * 100
     roots = p - tine_length * 100 * T_slice_tip[:, :3, 2]
     inset.add_patch(
@@ -194,8 +196,11 @@ def plot_cost_map(
     T_slice_tip: np.ndarray | None = None,
     vmin: float | None = None,
     vmax: float | None = None,
+    cost: Cost = COSTS["path_length"],
 ):
-    """Heatmap of the minimal joint path length [rad]; infeasible cells uncoloured.
+    """Heatmap of the minimal ``cost`` (its label and unit on the colour bar; default the
+    joint path length [rad]); infeasible cells uncoloured. With ``T_slice_tip`` (T, 4, 4)
+    the demo's tip path is drawn in an inset beside the map.
 
     The colour limits default to ``robust_limits(cells)``; costs beyond them take the end
     colours (the colour bar's pointed ends).
@@ -207,7 +212,7 @@ def plot_cost_map(
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(cells, lambda c: c.best_cost)
     image = _map_axes(ax, xs, ys, Z, "viridis", None, vmin, vmax)
-    fig.colorbar(image, ax=ax, label="min joint path length [rad]", shrink=0.85, extend="both")
+    fig.colorbar(image, ax=ax, label=f"min {cost.label} [{cost.unit}]", shrink=0.85, extend="both")
     ax.set_title(title)
     if T_slice_tip is not None:
         _tip_path_inset(ax, T_slice_tip)
@@ -220,10 +225,11 @@ def plot_difference_map(
     by: str = "rotating",
     only: str = "with rotation",
     vmax: float | None = None,
+    unit: str = "rad",
 ):
-    """Cost saved by rotating [rad]; cells feasible only when rotated are hatched grey.
+    """Cost saved by rotating [``unit``]; cells feasible only when rotated are hatched grey.
     ``by``, ``only``: the change named in the title and colour bar (another planner against
-    the grid: ``by='tube eps 5 mm'``, ``only='with it'``); ``vmax``: colour limit [rad]."""
+    the grid: ``by='tube eps 5 mm'``, ``only='with it'``); ``vmax``: colour limit."""
     a = {(round(c.x, 9), round(c.y, 9)): c for c in unrotated}
 
     def before(c: Cell) -> Cell | None:
@@ -241,7 +247,7 @@ def plot_difference_map(
 
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
     xs, ys, Z = _grid(rotated, saved)
-    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [rad]", 0, vmax, fig)
+    _map_axes(ax, xs, ys, Z, "magma", f"cost saved by {by} [{unit}]", 0, vmax, fig)
     _, _, G = _grid(rotated, gained)
     _map_axes(ax, xs, ys, G, "Greys", "", 0, 2)
     ax.set_title(f"cost saved by {by} (grey: feasible only {only})")
@@ -292,8 +298,9 @@ def plot_reason_map(cells: list[Cell], title: str):
     return fig
 
 
-def plot_symmetry(rings) -> plt.Figure:
-    """Best cost against polar angle on circles about the base."""
+def plot_symmetry(rings, cost: Cost = COSTS["path_length"]) -> plt.Figure:
+    """Best ``cost`` against polar angle on circles about the base; the legend below the
+    axes, off the curves."""
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for ring in rings:
         ax.plot(
@@ -301,54 +308,60 @@ def plot_symmetry(rings) -> plt.Figure:
             ring.cost,
             marker=".",
             ms=3,
-            label=f"r = {ring.radius:.2f} m (spread {ring.spread:.3f} rad)",
+            label=f"r = {ring.radius:.2f} m (spread {ring.spread:.3f} [{cost.unit}])",
         )
     ax.set_xlabel("polar angle of the slice about the base [deg]")
-    ax.set_ylabel("best cost over rotations [rad]")
+    ax.set_ylabel(f"best {cost.label} over rotations [{cost.unit}]")
     ax.set_title("rotational symmetry of the best cost")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
     ax.grid(alpha=0.3)
     return fig
 
 
-def plot_robustness(out_dir: Path, config, table) -> list[Path]:
-    """One figure ``<factor>.png`` per factor of a robustness run (``RobustnessConfig``,
-    its ``LevelRate`` table): the success rate of each preset against the level, with its
-    95 % Wilson interval; a level with unstable or unplanned runs is marked by their
-    count. Returns the paths written."""
-    from rotclone_sim.physics.robustness import FACTORS
+def plot_level_rates(label: str, levels: list[float], rates: dict[str, list], per_level: int):
+    """The success rate against a factor's level, one line per preset with its 95 % Wilson
+    intervals (a robustness study's factor).
 
-    written = []
-    for factor in config.factors:
-        f = FACTORS[factor]
-        fig, ax = plt.subplots(figsize=(5.2, 3.4))
-        levels = list(config.levels(factor))
-        x = np.arange(len(levels))
-        for j, preset in enumerate(config.presets):
-            group = [r for r in table if r.factor == factor and r.preset == preset]
-            xs = x + (j - (len(config.presets) - 1) / 2) * 0.12
-            rate = np.array([r.rate for r in group])
-            err = np.array([[r.rate - r.low for r in group], [r.high - r.rate for r in group]])
-            ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
-            for xi, r in zip(xs, group, strict=True):
-                # runs that say nothing of the grip: MuJoCo warned, or no feasible plan
-                notes = [
-                    f"{r.outcomes[k]} {k}" for k in ("unstable", "unplanned") if r.outcomes.get(k)
-                ]
-                if notes:
-                    ax.annotate(
-                        ", ".join(notes),
-                        (xi, r.rate),
-                        textcoords="offset points",
-                        xytext=(4, -12),
-                        fontsize=7,
-                    )
-        ax.set_xticks(x, [f"{v:g}" for v in levels])
-        ax.set_xlabel(f.label)
-        ax.set_ylabel("success rate (held)")
-        ax.set_ylim(-0.05, 1.05)
-        ax.set_title(f"{config.per_level} runs per point, 95 % Wilson intervals", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        written.append(save(fig, Path(out_dir) / f"{factor}.png"))
-    return written
+    Args:
+        label: the factor's axis label (with the unit of the levels).
+        levels: (L,) the levels.
+        rates: preset -> (L,) its rates at each level (``successes``, ``n``: the planned
+            runs, ``low``, ``high``, ``outcomes`` by name).
+        per_level: runs per point (in the title).
+
+    A level without a planned run draws no point (its runs say nothing of the grip); it and
+    a level with unstable runs are labelled with their counts, one label per preset at its
+    own height so none overlaps another.
+    """
+    fig, ax = plt.subplots(figsize=(5.2, 3.4))
+    x = np.arange(len(levels))
+    for j, (preset, group) in enumerate(rates.items()):
+        xs = x + (j - (len(rates) - 1) / 2) * 0.12
+        rate = np.array([r.successes / r.n if r.n else np.nan for r in group])
+        err = np.array(
+            [
+                [r.successes / r.n - r.low if r.n else np.nan for r in group],
+                [r.high - r.successes / r.n if r.n else np.nan for r in group],
+            ]
+        )
+        line = ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
+        for xi, r in zip(xs, group, strict=True):
+            notes = [f"{r.outcomes[k]} {k}" for k in ("unstable", "unplanned") if r.outcomes.get(k)]
+            if notes:
+                y = 0.5 - 0.12 * j if not r.n else r.successes / r.n
+                ax.annotate(
+                    f"{preset}: " + ", ".join(notes),
+                    (xi, y),
+                    textcoords="offset points",
+                    xytext=(4, -12),
+                    fontsize=7,
+                    color=line[0].get_color(),
+                )
+    ax.set_xticks(x, [f"{v:g}" for v in levels])
+    ax.set_xlabel(label)
+    ax.set_ylabel("success rate (held, of the planned runs)")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_title(f"{per_level} runs per point, 95 % Wilson intervals", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig

@@ -22,6 +22,8 @@ from rotclone_sim.errors import ConfigError
 
 KINDS = ("sweep", "regress", "demo", "compare", "planners")
 """What a folder can hold, in the order they are recognised."""
+NOT_RESULTS = ("lock",)
+"""Files of a results folder that are no result (the writer's lock), never listed."""
 
 _CSS = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px;
@@ -84,7 +86,9 @@ def build_report(folder: Path) -> str:
         sections.append(_section("Summary", f"<pre>{escape(summary_txt.read_text())}</pre>"))
     sections.append(_figures(folder))
     others = sorted(
-        p.name for p in folder.iterdir() if p.is_file() and p.suffix not in (".png", ".html")
+        p.name
+        for p in folder.iterdir()
+        if p.is_file() and p.suffix not in (".png", ".html") and p.name not in NOT_RESULTS
     )
     items = "".join(f"<li>{escape(name)}</li>" for name in others)
     sections.append(_section("Other files in the folder (not embedded)", f"<ul>{items}</ul>"))

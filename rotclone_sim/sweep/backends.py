@@ -33,7 +33,7 @@ def sweep_planner(config: SweepConfig) -> Planner:
     """The planner of a sweep config, built once per process."""
     global _WORKER_PLANNER
     if _WORKER_PLANNER is None or _WORKER_PLANNER[0] != config:
-        planner = config.planner_spec().build(config.demo, config.planner_config())
+        planner = config.build()
         _WORKER_PLANNER = (config, planner)
     return _WORKER_PLANNER[1]
 

@@ -20,8 +20,9 @@ class SweepSummary:
         step: grid spacing [m].
         area_unrotated, area_rotated: feasible area [m^2].
         both: cells feasible in both.
-        mean_unrotated, mean_rotated, median_unrotated, median_rotated: cost [rad] on them.
-        mean_saved: mean cost saved by rotating [rad] on them; mean_saved_rel: / mean unrotated.
+        mean_unrotated, mean_rotated, median_unrotated, median_rotated: cost on them (in the
+            sweep cost's unit).
+        mean_saved: mean cost saved by rotating on them; mean_saved_rel: / mean unrotated.
         rotated_only_cells, unrotated_only_cells: cells feasible in one sweep only.
     """
 
@@ -38,20 +39,27 @@ class SweepSummary:
     rotated_only_cells: int
     unrotated_only_cells: int
 
-    def lines(self, before: str = "unrotated", after: str = "rotated") -> list[str]:
+    def lines(
+        self, before: str = "unrotated", after: str = "rotated", unit: str = "rad"
+    ) -> list[str]:
         """The summary as text; ``before`` and ``after`` name the baseline and the sweep
-        (``sweep_name``)."""
+        (``sweep_name``), ``unit`` is the cost's."""
         saved = saved_by(before, after)
         return [
             f"feasible area: {before} {self.area_unrotated:.4f} m^2, {after} "
             f"{self.area_rotated:.4f} m^2 ({self.rotated_only_cells} cells gained, "
             f"{self.unrotated_only_cells} lost)",
             f"cells feasible in both: {self.both}",
-            f"cost on them [rad]: mean {self.mean_unrotated:.4f} -> {self.mean_rotated:.4f}, "
+            f"cost on them [{unit}]: mean {self.mean_unrotated:.4f} -> {self.mean_rotated:.4f}, "
             f"median {self.median_unrotated:.4f} -> {self.median_rotated:.4f}",
-            f"cost saved by {saved}: {self.mean_saved:.4f} rad on average "
+            f"cost saved by {saved}: {_amount(self.mean_saved, unit)} on average "
             f"({100 * self.mean_saved_rel:.1f} %)",
         ]
+
+
+def _amount(value: float, unit: str) -> str:
+    """A cost to 4 decimals with its unit (a ratio, '-', bare)."""
+    return f"{value:.4f}" + ("" if unit == "-" else f" {unit}")
 
 
 GRID_NAMES = ("unrotated", "rotated")
@@ -109,7 +117,7 @@ class SymmetryRing:
     Attributes:
         radius: [m].
         angles: (A,) polar angles [rad].
-        cost: (A,) best cost over rotations [rad], NaN where infeasible.
+        cost: (A,) best cost over rotations, NaN where infeasible.
     """
 
     radius: float
@@ -122,7 +130,7 @@ class SymmetryRing:
 
     @property
     def spread(self) -> float:
-        """max - min of the best cost over the feasible angles [rad]."""
+        """max - min of the best cost over the feasible angles."""
         c = self.cost[np.isfinite(self.cost)]
         return float(c.max() - c.min()) if c.size else math.nan
 
@@ -131,10 +139,11 @@ class SymmetryRing:
         c = self.cost[np.isfinite(self.cost)]
         return float((c.max() - c.min()) / c.mean()) if c.size else math.nan
 
-    def line(self) -> str:
+    def line(self, unit: str = "rad") -> str:
+        """The ring as text; ``unit``: the cost's."""
         return (
             f"r = {self.radius:.3f} m: feasible at {100 * self.feasible_fraction:.0f} % "
-            f"of {len(self.angles)} angles, best cost spread {self.spread:.4f} rad "
+            f"of {len(self.angles)} angles, best cost spread {_amount(self.spread, unit)} "
             f"({100 * self.relative_spread:.2f} % of the mean)"
         )
 

@@ -16,9 +16,13 @@ the tines toward the tips, y the face normal; the tip ends 2.5 mm above the boar
 - ``PTL`` the seed paper's pierce-tilt-lift: the shipped demonstration itself
   (``DEFAULT_DEMO``), vertical pierce, tilt flat about the tips, lift.
 
-Every strategy lifts straight up by ``LIFT_HEIGHT``. The population is a seeded slice
-position error (``trial_slice_error``), not the population model of
-``rotclone_sim.physics.population``.
+Every strategy lifts straight up by ``LIFT_HEIGHT`` (the takes: ``strategy_takes``). The
+population is a seeded slice position error (``trial_slice_error``), not the population
+model of ``rotclone_sim.physics.population``.
+
+The folder (``rotclone strategies``): ``trials.jsonl`` (a line per finished trial; a rerun
+skips them), ``comparison.md`` (the table) and ``study.json`` (``rotclone strategies
+--config DIR/study.json`` resumes it).
 """
 
 from __future__ import annotations
@@ -32,25 +36,12 @@ from pathlib import Path
 
 import numpy as np
 
-from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.motion.takes import (
-    APPROACH_HEIGHT,
-    DEMO_RATE_HZ,
-    LIFT_HEIGHT,
-    PIERCE_HEIGHT,
-    R_TINES_DOWN,
-    START_HEIGHT,
-    START_X,
-    min_jerk,
-)
-from rotclone_sim.physics.regression import wilson_interval
-from rotclone_sim.transforms import make_transform, rot_y
+from rotclone_sim.models.slice_file import resolve_slice
+from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.strategy_takes import STRATEGIES, get_strategy
 
-TILT_DEG = 45.0
-"""Tilt of the TV and TA forks from vertical [deg] (the study: about 45 deg)."""
-ENTRY_M = APPROACH_HEIGHT - PIERCE_HEIGHT
-"""Length of the pierce stroke [m]: the vertical take's, 22 mm (TA: along the tines)."""
 STRATEGY_XY = (0.45, 0.10)
 """Where the strategies are planned on the UR5 table [m]."""
 POSITION_SIGMA_M = 0.003
@@ -70,124 +61,15 @@ PUBLISHED: dict[str, dict[str, tuple[int, int]]] = {
 """Feng et al. 2019, successes / trials of the foods closest to a tomato slice."""
 
 
-def keyframe_trajectory(
-    durations: list[float], positions: list[tuple[float, float]], tilts_deg: list[float]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Tip poses through keyframes, minimum-jerk between them, at ``DEMO_RATE_HZ``.
-
-    Args:
-        durations: (K-1,) segment durations [s].
-        positions: (K,) tip (x, z) in the slice frame [m] (y = 0).
-        tilts_deg: (K,) tilt from vertical about the slice frame's y axis [deg]
-            (orientation ``rot_y(tilt) @ R_TINES_DOWN``).
-
-    Returns:
-        t (T,) [s] and T_slice_tip (T, 4, 4).
-    """
-    times = np.concatenate([[0.0], np.cumsum(durations)])
-    xz = np.asarray(positions, float)
-    phi = np.radians(np.asarray(tilts_deg, float))
-    t = np.arange(round(times[-1] * DEMO_RATE_HZ) + 1) / DEMO_RATE_HZ
-    seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-    s = min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
-    p_xz = xz[seg] + s[:, None] * (xz[seg + 1] - xz[seg])
-    angle = phi[seg] + s * (phi[seg + 1] - phi[seg])
-    p = np.stack([p_xz[:, 0], np.zeros_like(t), p_xz[:, 1]], axis=-1)
-    return t, make_transform(rot_y(angle) @ R_TINES_DOWN, p)
-
-
-def _tines_direction(tilt_deg: float) -> np.ndarray:
-    """(x, z) of the tines' direction (toward the tips) at a tilt, slice frame."""
-    d = rot_y(math.radians(tilt_deg)) @ R_TINES_DOWN[:, 2]
-    return np.array([d[0], d[2]])
-
-
-def vertical_skewer() -> tuple[np.ndarray, np.ndarray]:
-    """VS: tines vertical; hold, approach, pierce (along the tines), hold, lift, hold."""
-    end = (START_X, PIERCE_HEIGHT)
-    return keyframe_trajectory(
-        [0.5, 1.2, 1.0, 0.5, 1.5, 0.5],
-        [(START_X, START_HEIGHT), (START_X, START_HEIGHT), (START_X, APPROACH_HEIGHT), end,
-         end, (START_X, PIERCE_HEIGHT + LIFT_HEIGHT), (START_X, PIERCE_HEIGHT + LIFT_HEIGHT)],
-        [0.0] * 7,
-    )  # fmt: skip
-
-
-def tilted(entry: str, tilt_deg: float = TILT_DEG) -> tuple[np.ndarray, np.ndarray]:
-    """TV (``entry='vertical'``) or TA (``entry='axial'``): tilted ``tilt_deg`` from the
-    start, approach to ``ENTRY_M`` before the end pose (straight above it, or back along
-    the tines), pierce, hold, lift straight up, hold."""
-    end = np.array([START_X, PIERCE_HEIGHT])
-    if entry == "vertical":
-        start_pierce = end + np.array([0.0, ENTRY_M])
-    elif entry == "axial":
-        start_pierce = end - ENTRY_M * _tines_direction(tilt_deg)
-    else:
-        raise ConfigError(f"entry: {entry!r}; use 'vertical' or 'axial'")
-    top = (float(start_pierce[0]), START_HEIGHT)
-    up = (START_X, PIERCE_HEIGHT + LIFT_HEIGHT)
-    return keyframe_trajectory(
-        [0.5, 1.2, 1.0, 0.5, 1.5, 0.5],
-        [top, top, tuple(start_pierce), tuple(end), tuple(end), up, up],
-        [tilt_deg] * 7,
-    )
-
-
-def _shipped_demo() -> tuple[np.ndarray, np.ndarray]:
-    from rotclone_sim.motion.trajectory import TaskTrajectory
-
-    trajectory = TaskTrajectory.from_file(DEFAULT_DEMO)
-    return trajectory.t, trajectory.T_slice_tip
-
-
-@dataclass(frozen=True)
-class Strategy:
-    """A named approach: a description and its tip trajectory (t, T_slice_tip)."""
-
-    name: str
-    description: str
-    trajectory: Callable[[], tuple[np.ndarray, np.ndarray]]
-
-
-STRATEGIES: dict[str, Strategy] = {
-    s.name: s
-    for s in (
-        Strategy("VS", "vertical skewer: tines vertical, pierce along them, lift", vertical_skewer),
-        Strategy(
-            "TV",
-            f"tilted-vertical: tines {TILT_DEG:g} deg from vertical, moved straight down, lift",
-            functools.partial(tilted, "vertical"),
-        ),
-        Strategy(
-            "TA",
-            f"tilted-angled: tines {TILT_DEG:g} deg from vertical, moved along them, lift",
-            functools.partial(tilted, "axial"),
-        ),
-        Strategy(
-            "PTL",
-            "the seed paper's pierce-tilt-lift (the shipped demonstration)",
-            _shipped_demo,
-        ),
-    )
-}
-"""The strategies, in table order."""
-
-
-def get_strategy(name: str) -> Strategy:
-    try:
-        return STRATEGIES[name]
-    except KeyError:
-        raise ConfigError(f"strategy: unknown {name!r}; use one of {list(STRATEGIES)}") from None
-
-
 @functools.cache
 def strategy_plan(name: str, xy: tuple[float, float] = STRATEGY_XY):
-    """The UR5 plan of a strategy at ``xy`` (16 rotations), built once per process."""
+    """The UR5 plan of a strategy at ``xy`` (the grid's default rotations), built once per
+    process."""
     from rotclone_sim.motion.trajectory import TaskTrajectory
     from rotclone_sim.planning import Planner, PlannerConfig
 
     t, T = get_strategy(name).trajectory()
-    plan = Planner(TaskTrajectory(t, T), PlannerConfig(rotations=16)).plan(xy)
+    plan = Planner(TaskTrajectory(t, T), PlannerConfig()).plan(xy)
     if plan.best is None:
         raise ConfigError(f"strategy {name}: no feasible rotation at {xy}; move STRATEGY_XY")
     return plan
@@ -200,8 +82,8 @@ def trial_slice_error(trial: int, sigma_m: float = POSITION_SIGMA_M) -> float:
     return float(np.random.default_rng([trial, 1]).rayleigh(sigma_m))
 
 
-def run_trial(args: tuple[str, str, int, float]) -> dict:
-    """One trial (a worker task): ``(strategy, tomato, trial, hold_s)`` -> a JSON row."""
+def run_trial(args: tuple[str, TomatoPreset, int, float]) -> dict:
+    """One trial (a worker task): ``(strategy, slice, trial, hold_s)`` -> a JSON row."""
     from rotclone_sim.physics.pickup import pickup
 
     name, tomato, trial, hold_s = args
@@ -210,7 +92,7 @@ def run_trial(args: tuple[str, str, int, float]) -> dict:
     r = pickup(plan, tomato=tomato, seed=trial, slice_error_m=error, hold_s=hold_s)
     return {
         "strategy": name,
-        "tomato": tomato,
+        "tomato": tomato.name,
         "trial": trial,
         "hold_s": hold_s,
         "slice_error_m": error,
@@ -259,9 +141,9 @@ def run_population(
     workers: int = 1,
     on_row: Callable[[dict, int, int], None] | None = None,
 ) -> list[dict]:
-    """Run every (strategy, preset, trial) not yet in ``out/trials.jsonl``, appending one
+    """Run every (strategy, slice, trial) not yet in ``out/trials.jsonl``, appending one
     line per finished trial; returns every row of the set, in task order (trial by trial,
-    each over the strategies and presets).
+    each over the strategies and slices: ``presets``, names or slice files).
 
     ``on_row(row, done, total)`` is called as each new trial finishes.
     """
@@ -272,17 +154,19 @@ def run_population(
     out.mkdir(parents=True, exist_ok=True)
     path = out / "trials.jsonl"
     done = load_rows(path, hold_s)
+    slices = [resolve_slice(p) for p in presets]
     # trial-major: an interrupted set has about as many trials of every strategy
-    tasks = [(s, p, i, hold_s) for i in range(trials) for s in strategies for p in presets]
-    todo = [t for t in tasks if t[:3] not in done]
+    tasks = [(s, p, i, hold_s) for i in range(trials) for s in strategies for p in slices]
+    keys = [(s, p.name, i) for s, p, i, _ in tasks]
+    todo = [t for t, k in zip(tasks, keys, strict=True) if k not in done]
     with path.open("a") as f:
         for row in ordered_map(run_trial, todo, workers):
             f.write(json.dumps(row) + "\n")
             f.flush()
             done[_key(row)] = row
             if on_row is not None:
-                on_row(row, sum(t[:3] in done for t in tasks), len(tasks))
-    return [done[t[:3]] for t in tasks]
+                on_row(row, sum(k in done for k in keys), len(tasks))
+    return [done[k] for k in keys]
 
 
 @dataclass(frozen=True)
@@ -353,3 +237,71 @@ def comparison_markdown(rows: list[dict]) -> str:
     ranks += [ranking({s: v.rate for s, v in published[f].items()}) for f in published]
     lines.append("| ranking (VS, TV, TA) | " + " | ".join(ranks) + " |")
     return "\n".join(lines) + "\n"
+
+
+STUDY = "strategies"
+
+
+@dataclass(frozen=True)
+class StrategiesConfig:
+    """The trials of the strategies comparison."""
+
+    trials: int = 30
+    """trials per strategy and slice"""
+    hold_s: float = HOLD_S
+    """hold after the motion [s] (the study: 5 s on the fork after lift-off)"""
+    strategies: tuple[str, ...] = tuple(STRATEGIES)
+    """the strategies (VS, TV, TA, PTL)"""
+    presets: tuple[str, ...] = PRESETS
+    """the slices: presets (firm, ripe) or .json slice files"""
+
+    def __post_init__(self) -> None:
+        t = self.trials
+        if isinstance(t, bool) or not isinstance(t, int) or t < 1:
+            raise ConfigError(f"trials: {t!r}; give an integer >= 1")
+        if not (math.isfinite(self.hold_s) and self.hold_s >= 0):
+            raise ConfigError(f"hold_s: {self.hold_s!r}; give a duration >= 0 [s]")
+        for name in self.strategies:
+            get_strategy(name)
+        for p in self.presets:
+            resolve_slice(p)
+
+
+@dataclass(frozen=True)
+class StrategiesResult:
+    """Every trial's row, the comparison table (Markdown, also the text) and the files."""
+
+    rows: list[dict]
+    text: str
+    written: tuple[Path, ...]
+
+
+def run_strategies(
+    config: StrategiesConfig, out: Path, workers: int = 1, progress: bool = True
+) -> StrategiesResult:
+    """Run (or resume) the trials into ``out`` and write the comparison (module
+    docstring). Ctrl-C raises ``StudyInterrupted`` once the finished trials and
+    ``study.json`` are stored."""
+    from rotclone_sim.progress import Progress
+    from rotclone_sim.studies.outputs import write_text
+    from rotclone_sim.studies.record import StudyInterrupted, write_study
+
+    out = Path(out)
+    with Progress("strategies", unit="trial", enabled=progress) as bar:
+
+        def report(row: dict, done: int, total: int) -> None:
+            label = f"{row['strategy']} {row['tomato']} trial {row['trial']}: {row['outcome']}"
+            bar.advance(label, n=done - bar.count, total=total)  # a resumed run starts ahead
+
+        try:
+            rows = run_population(
+                out, config.trials, config.hold_s, config.strategies, config.presets,
+                workers, report,
+            )  # fmt: skip
+        except KeyboardInterrupt:
+            write_study(out, STUDY, config)
+            detail = f"interrupted; finished trials are in {out}"
+            raise StudyInterrupted(STUDY, out, detail) from None
+    table = comparison_markdown(rows)
+    written = (out / "trials.jsonl", write_text(out / "comparison.md", table))
+    return StrategiesResult(rows, table, (*written, write_study(out, STUDY, config)))

@@ -1,4 +1,4 @@
-"""The planners benchmark, planning part: every planner on the same cells, with the same
+"""The planners benchmark, plans: every planner on the same cells, with the same
 checks (executed path, contacts) and the same cost.
 
 Two sets of jobs in one folder:
@@ -59,26 +59,24 @@ def _tubes(eps: tuple[float, ...], deltas: tuple[float, ...]) -> tuple[PlannerSp
 
 @dataclass(frozen=True)
 class StudyConfig:
-    """Everything that changes the study's numbers (its identity guards resuming).
-
-    Attributes:
-        map_step: spacing of the maps' cells [m] over [-map_extent, map_extent]^2.
-        map_extent: half side of the maps' square [m].
-        series_cells: number of the series' cells.
-        seed: seed of the series' cells.
-        rotations: the grid's N (the bracket of refined and tube).
-        demo: the demo file.
-        map_specs, series_specs: the planners of the maps and of the series.
-    """
+    """Everything that changes the plans' numbers (its identity guards resuming)."""
 
     map_step: float = 0.1
+    """spacing of the maps' cells [m] over [-map_extent, map_extent]^2"""
     map_extent: float = 1.0
+    """half side of the maps' square [m]"""
     series_cells: int = 40
+    """number of the series' cells"""
     seed: int = 0
-    rotations: int = 16
+    """seed of the series' cells"""
+    rotations: int = PlannerConfig.rotations
+    """the grid's N (the bracket of refined and tube)"""
     demo: str = str(DEFAULT_DEMO)
+    """the demo file"""
     map_specs: tuple[PlannerSpec, ...] = RIVALS + _tubes(MAP_EPS_M, (MAP_DELTA_DEG,))
+    """the planners of the maps"""
     series_specs: tuple[PlannerSpec, ...] = RIVALS + _tubes(TUBE_EPS_M, TUBE_DELTA_DEG)
+    """the planners of the series"""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.map_step) and self.map_step > 0):

@@ -1,4 +1,5 @@
-"""The runner's comparison: the best plan of every feasible rotation, run in physics.
+"""The rotation comparison: the best plan of every feasible rotation, run in physics, and
+the rates of the rotation-independence check (``benchmarks/rotation_independence.py``).
 
 The point of the benchmark: rotations change the cost, not the outcome of the pickup. A
 planner other than ``grid`` plans beyond the grid rotations (its plan's candidates are the
@@ -14,9 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
-from rotclone_sim.physics.regression import wilson_interval
 from rotclone_sim.pool import ordered_map
+from rotclone_sim.studies.rates import wilson_interval
 
 if TYPE_CHECKING:
     from rotclone_sim.planning.plan import Plan
@@ -46,7 +48,7 @@ def _run(args) -> PickupResult:
 def compare_rotations(
     planner,
     target_xy: tuple[float, float],
-    tomato: str = "firm",
+    tomato: str | TomatoPreset = "firm",
     seed: int = 0,
     slice_error_m: float = 0.0,
     workers: int = 2,
@@ -61,7 +63,7 @@ def compare_rotations(
     Args:
         planner: a planner of ``rotclone_sim.planning.PLANNERS``.
         target_xy: slice location (x, y) [m].
-        tomato: preset name.
+        tomato: the slice: a preset or its name.
         seed, slice_error_m: the slice's position error (``pickup.perturbed_slice_xy``).
         workers: processes for the physics runs (1: in this process).
         on_outcome: called with each outcome, in order, as soon as it and the ones before

@@ -1,4 +1,5 @@
-"""The text and documents the CLI prints and writes: plan tables, comparisons, captions."""
+"""The text and documents the studies print and write: plan tables, comparisons, captions,
+the names of sweeps. Every cost is shown with its unit (``planning.costs``)."""
 
 from __future__ import annotations
 
@@ -25,10 +26,12 @@ else the planner whose chosen path ran."""
 
 
 def format_plan_table(plan) -> str:
-    """One line per rotation: angle, feasible starts, best cost, failure reasons."""
+    """One line per rotation: angle, feasible starts, best cost (in the plan's unit),
+    failure reasons."""
+    unit = plan.cost_unit
     lines = [
         f"slice at ({plan.target_xy[0]:.3f}, {plan.target_xy[1]:.3f}) m, {len(plan.t)} waypoints",
-        f"{'rot [deg]':>9} {'feasible':>8} {'best cost [rad]':>15}  failures",
+        f"{'rot [deg]':>9} {'feasible':>8} {f'best cost [{unit}]':>15}  failures",
     ]
     for s in plan.rotation_summaries():
         group = [v for v in plan.candidates if v.rotation_index == s.rotation_index]
@@ -45,7 +48,7 @@ def format_plan_table(plan) -> str:
     else:
         lines.append(
             f"plan: rotation {np.degrees(plan.best.rotation_rad):.1f} deg, start "
-            f"branch {plan.best.start_index}, cost {plan.best.cost:.4f} rad"
+            f"branch {plan.best.start_index}, cost {plan.best.cost:.4f} [{unit}]"
         )
     return "\n".join(lines)
 
@@ -65,24 +68,24 @@ def sweep_label(identity: dict) -> str:
     return f"{planner} planner, {rotations}-rotation grid"
 
 
-def caption(rotation_rad: float, cost: float, tomato: str, result) -> str:
-    """The video caption of a pickup: rotation [rad, shown in deg], cost [rad], preset,
-    outcome with the carried fraction of the weight (a ``PickupResult``), and what the
-    UR5's visual meshes are (``models.ur5_visuals.visual_source``)."""
+def caption(rotation_rad: float, cost: float, unit: str, tomato: str, result) -> str:
+    """The video caption of a pickup: rotation [rad, shown in deg], cost [``unit``], the
+    slice's name, outcome with the carried fraction of the weight (a ``PickupResult``),
+    and what the UR5's visual meshes are (``models.ur5_visuals.visual_source``)."""
     from rotclone_sim.models.ur5_visuals import visual_source
 
     return (
-        f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} rad | {tomato} | "
+        f"rotation {np.degrees(rotation_rad):.1f} deg | cost {cost:.3f} [{unit}] | {tomato} | "
         f"{result.outcome} ({100 * result.carried_fraction:.0f} % carried) | "
         f"UR5 look: {visual_source('ur5')}"
     )
 
 
-def format_comparison(outcomes) -> str:
-    """One line per rotation run in physics: cost against outcome; a non-grid plan's own
-    path is marked and counted apart."""
+def format_comparison(outcomes, unit: str) -> str:
+    """One line per rotation run in physics: cost [``unit``] against outcome; a non-grid
+    plan's own path is marked and counted apart."""
     lines = [
-        f"{'rot [deg]':>9} {'start':>5} {'cost [rad]':>10} {'outcome':>8} "
+        f"{'rot [deg]':>9} {'start':>5} {f'cost [{unit}]':>10} {'outcome':>8} "
         f"{'carried':>8} {'height [cm]':>11}"
     ]
     for o in outcomes:
@@ -101,11 +104,14 @@ def format_comparison(outcomes) -> str:
     return "\n".join(lines)
 
 
-def comparison_doc(target_xy: tuple[float, float], tomato: str, outcomes) -> dict:
-    """The JSON document of ``rotclone compare --out``: one entry per feasible rotation."""
+def comparison_doc(target_xy: tuple[float, float], slice_doc: dict, unit: str, outcomes) -> dict:
+    """The JSON document of ``rotclone compare --out``: the slice (its fields), the cost's
+    unit and one entry per feasible rotation."""
     return {
         "target_xy": list(target_xy),
-        "tomato": tomato,
+        "tomato": slice_doc["name"],
+        "slice": slice_doc,
+        "cost_unit": unit,
         "rotations": [
             {
                 "rotation_rad": o.rotation_rad,

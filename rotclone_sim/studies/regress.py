@@ -1,10 +1,16 @@
-"""Regression benchmark of pickup success rates, with Wilson intervals and a baseline.
+"""The regression set of pickup success rates (``rotclone regress``), with Wilson
+intervals and a baseline.
 
 The fixed set: ``LOCATIONS`` (40 feasible slice locations on five circles about the base) x
-both presets; at location ``i`` the slice is draw ``i`` of the slice population
-(``rotclone_sim.physics.population``: its mass, size, toughness, flesh modulus and position
-error), the firm and ripe slices of a location paired. A preset regresses when the upper
-bound of its 95 % Wilson interval falls below the baseline rate: a real drop, never noise.
+the slices (both presets); at location ``i`` the slice is draw ``i`` of the slice
+population (``rotclone_sim.physics.population``: its mass, size, toughness, flesh modulus
+and position error), the firm and ripe slices of a location paired. A preset regresses
+when the upper bound of its 95 % Wilson interval falls below the baseline rate: a real
+drop, never noise. A slice file of one's own runs the same set (its population draws about
+its own flesh modulus); it has no baseline.
+
+The folder (with ``out``): ``regress.json`` (every run, the rates and their verdicts) and
+``study.json`` (``rotclone regress --config DIR/study.json`` runs the same set again).
 """
 
 from __future__ import annotations
@@ -20,6 +26,9 @@ import numpy as np
 
 from rotclone_sim.constants import BASELINES_DIR, DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.slice_file import resolve_slice
+from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.studies.rates import wilson_interval
 
 RADII = (0.30, 0.40, 0.50, 0.60, 0.70)
 ANGLES_DEG = tuple(range(0, 360, 45))
@@ -33,19 +42,8 @@ LOCATIONS: tuple[tuple[float, float], ...] = tuple(
 )
 """40 slice locations [m]: 8 angles on each circle, each circle turned by 9 deg more."""
 PRESETS = ("firm", "ripe")
+"""The presets of the set (and of its baseline)."""
 BASELINE_PATH = BASELINES_DIR / "regress_baseline.json"
-Z_95 = 1.959963984540054
-
-
-def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, float]:
-    """95 % Wilson score interval of a binomial rate."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = successes / n
-    denom = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    return (max(0.0, centre - half), min(1.0, centre + half))
 
 
 @dataclass(frozen=True)
@@ -68,26 +66,30 @@ class RegressionRow:
 
 
 @functools.cache
-def _planner():
-    """The set's planner (shipped demo, 16 rotations), built once per process."""
-    from rotclone_sim.planning import PlannerConfig, build_planner
+def _planner(slice_size: tuple[float, float]):
+    """The set's planner (shipped demo, the grid's default rotations) for a slice of
+    ``slice_size`` (diameter, thickness [m]), built once per process."""
+    from rotclone_sim.planning.registry import PlannerChoice
 
-    return build_planner(DEFAULT_DEMO, PlannerConfig(rotations=16))
+    return PlannerChoice(demo=str(DEFAULT_DEMO)).build(slice_size)
 
 
-def run_case(args: tuple[int, str]) -> RegressionRow:
-    """Plan location ``index`` and run it on ``tomato`` (a worker task)."""
+def run_case(args: tuple[int, str | TomatoPreset]) -> RegressionRow:
+    """Plan location ``index`` for the slice ``tomato`` (a preset, its name or a slice
+    file) and run it on the slice's population draw ``index`` (a worker task)."""
     index, tomato = args
     from rotclone_sim.physics.pickup import run_pickup
     from rotclone_sim.physics.population import POPULATION, draw
 
-    planner = _planner()
+    preset = resolve_slice(tomato)
+    planner = _planner((preset.diameter, preset.thickness))
     x, y = LOCATIONS[index]
     plan = planner.plan((x, y))
-    sample = draw(tomato, index, POPULATION)
+    sample = draw(preset, index, POPULATION)
+    name = preset.name
     if plan.best is None:
         return RegressionRow(
-            index, x, y, tomato, "unplanned", False, 0.0, 0.0, None, None, sample.to_json()
+            index, x, y, name, "unplanned", False, 0.0, 0.0, None, None, sample.to_json()
         )
     dx, dy = sample.offset_m
     result = run_pickup(plan.path_q, plan.path_t, "ur5", (x + dx, y + dy), sample.preset)
@@ -95,7 +97,7 @@ def run_case(args: tuple[int, str]) -> RegressionRow:
         index=index,
         x=x,
         y=y,
-        tomato=tomato,
+        tomato=name,
         outcome=result.outcome,
         success=result.success,
         carried_fraction=result.carried_fraction,
@@ -110,15 +112,17 @@ def run_set(
     indices: list[int],
     workers: int = 2,
     on_row: Callable[[RegressionRow, int], None] | None = None,
+    slices: tuple[str | TomatoPreset, ...] = PRESETS,
 ) -> list[RegressionRow]:
-    """Every (location, preset) of ``indices``, on a process pool; sorted.
+    """Every (location, slice) of ``indices`` and ``slices``, on a process pool; sorted by
+    slice name and location.
 
     ``on_row`` is called with each row, in task order, as soon as it and the ones before it
     are done, and the number of tasks (for progress).
     """
     from rotclone_sim.pool import ordered_map
 
-    tasks = [(i, t) for i in indices for t in PRESETS]
+    tasks = [(i, t) for i in indices for t in slices]
     rows = []
     for row in ordered_map(run_case, tasks, workers):
         rows.append(row)
@@ -190,16 +194,16 @@ def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
 
 
 def rates(rows: list[RegressionRow], baseline: dict[str, float] | None) -> list[PresetRate]:
+    """The rate of each slice of ``rows`` (the presets first), with its baseline rate when
+    ``baseline`` has one."""
+    names = sorted({r.tomato for r in rows}, key=lambda t: (t not in PRESETS, t))
     out = []
-    for tomato in PRESETS:
+    for tomato in names:
         group = [r for r in rows if r.tomato == tomato]
         k = sum(r.success for r in group)
         low, high = wilson_interval(k, len(group))
-        out.append(
-            PresetRate(
-                tomato, k, len(group), low, high, None if baseline is None else baseline[tomato]
-            )
-        )
+        base = None if baseline is None else baseline.get(tomato)
+        out.append(PresetRate(tomato, k, len(group), low, high, base))
     return out
 
 
@@ -227,3 +231,76 @@ def subset_indices(count: int) -> list[int]:
     if not 1 <= count <= len(LOCATIONS):
         raise ConfigError(f"subset: {count}; give 1..{len(LOCATIONS)} locations")
     return sorted({int(i) for i in np.linspace(0, len(LOCATIONS) - 1, count).round()})
+
+
+STUDY = "regress"
+
+
+@dataclass(frozen=True)
+class RegressConfig:
+    """Which part of the set runs, on which slices."""
+
+    subset: int | None = None
+    """run only this many locations (1 up to the set's size), spread over the set"""
+    presets: tuple[str, ...] = PRESETS
+    """the slices: presets (firm, ripe) or .json slice files"""
+
+    def __post_init__(self) -> None:
+        self.indices()
+        names = [resolve_slice(p).name for p in self.presets]
+        if len(set(names)) < len(names) or not names:
+            raise ConfigError(f"presets: slice names {names}; give slices of distinct names")
+
+    def indices(self) -> list[int]:
+        """The locations run (indices into ``LOCATIONS``)."""
+        return list(range(len(LOCATIONS))) if self.subset is None else subset_indices(self.subset)
+
+
+@dataclass(frozen=True)
+class RegressResult:
+    """Every run, the rates with their verdicts, whether one regressed, the text (a line
+    per rate) and the files written."""
+
+    rows: list[RegressionRow]
+    rates: list[PresetRate]
+    regressed: bool
+    text: str
+    written: tuple[Path, ...]
+
+
+def run_regress(
+    config: RegressConfig,
+    out: Path | None = None,
+    workers: int = 2,
+    progress: bool = True,
+    update_baseline: bool = False,
+) -> RegressResult:
+    """Run the set (``workers`` processes), rate it against the baseline; with
+    ``update_baseline`` write its rates as the new baseline first (the shipped presets
+    only), with ``out`` write ``regress.json`` and ``study.json`` there."""
+    from rotclone_sim.progress import Progress
+    from rotclone_sim.studies.outputs import write_json
+    from rotclone_sim.studies.record import write_study
+
+    slices = tuple(resolve_slice(p) for p in config.presets)
+    if update_baseline and tuple(s.name for s in slices) != PRESETS:
+        raise ConfigError(
+            f"--update-baseline: the baseline is of the presets {list(PRESETS)}; run it "
+            "without --presets/--slice"
+        )
+    with Progress("regress", unit="run", enabled=progress) as bar:
+
+        def report(row: RegressionRow, total: int) -> None:
+            bar.advance(f"location {row.index} ({row.tomato}): {row.outcome}", total=total)
+
+        rows = run_set(config.indices(), workers=workers, on_row=report, slices=slices)
+    written = [write_baseline(rows)] if update_baseline else []
+    table = rates(rows, load_baseline())
+    if out is not None:
+        doc = {
+            "rows": [r.__dict__ for r in rows],
+            "rates": [dict(p.__dict__, rate=p.rate, regressed=p.regressed) for p in table],
+        }
+        written += [write_json(Path(out) / "regress.json", doc), write_study(out, STUDY, config)]
+    regressed = any(r.regressed for r in table)
+    return RegressResult(rows, table, regressed, "\n".join(r.line() for r in table), tuple(written))

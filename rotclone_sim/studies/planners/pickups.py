@@ -21,10 +21,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotclone_sim.constants import DEFAULT_DEMO
-from rotclone_sim.physics.regression import LOCATIONS as REGRESSION_LOCATIONS
-from rotclone_sim.physics.regression import PRESETS, wilson_interval
+from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
 from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
+from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.regress import LOCATIONS as REGRESSION_LOCATIONS
+from rotclone_sim.studies.regress import PRESETS
 
 LOCATIONS = REGRESSION_LOCATIONS[::2]
 """20 slice locations [m]: every second one of the regression set (4 on each circle)."""
@@ -84,7 +86,7 @@ def run_planner_pickups(
     progress: bool = True,
     locations: int = len(LOCATIONS),
     demo: str = str(DEFAULT_DEMO),
-    rotations: int = 16,
+    rotations: int = PlannerConfig.rotations,
 ) -> list[PlannerPickupRow]:
     """Run (or resume) every planner x location x preset into ``out_dir``; the rows in job
     order. ``locations``: the first that many of ``LOCATIONS`` (fewer for a quick run)."""

@@ -1,15 +1,18 @@
-"""Output paths of the CLI: checked before any work starts, written atomically.
+"""The one writer of every study's files, and the checks of output paths before any work.
 
+``atomic_path`` gives a temporary name in the target's folder and moves it onto the target
+(``os.replace``: a link there is replaced, never written through) only when writing
+succeeded and the data reached the disk (fsync), so an interrupted run never leaves a
+half-written result; ``write_text``, ``write_json`` and ``save_figure`` go through it.
 ``check_file`` and ``check_folder`` refuse, with a ConfigError naming the flag and the fix,
 a path whose kind is wrong (a folder where a file is expected, or the reverse), whose
 parent is a file, or whose folder cannot be written (probed by creating a temporary file,
-since ``os.access`` says yes to root everywhere). ``atomic_path`` gives a temporary name in
-the target's folder and moves it onto the target only when writing succeeded, so an
-interrupted run never leaves a half-written result.
+since ``os.access`` says yes to root everywhere).
 """
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from collections.abc import Iterator
@@ -74,6 +77,8 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     tmp.chmod(0o666 & ~_umask())  # mkstemp makes it 0600; give the usual mode
     try:
         yield tmp
+        with tmp.open("rb") as f:
+            os.fsync(f.fileno())
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -90,4 +95,18 @@ def write_text(path: str | Path, text: str) -> Path:
     """Write ``text`` to ``path`` atomically; returns the path."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+    return Path(path)
+
+
+def write_json(path: str | Path, doc: object) -> Path:
+    """Write ``doc`` as indented JSON to ``path`` atomically; returns the path."""
+    return write_text(path, json.dumps(doc, indent=1))
+
+
+def save_figure(fig, path: str | Path) -> Path:
+    """Save a matplotlib figure atomically (format by the suffix) and close it."""
+    from rotclone_sim.show.plots import save
+
+    with atomic_path(path) as tmp:
+        save(fig, tmp)
     return Path(path)

@@ -1,6 +1,6 @@
-"""Figures of the planners benchmark: cost and difference maps per planner, area and cost
-against the tube's eps, cost against rotation at a few cells, the grid's gap to
-``refined``, and pickup success against cost.
+"""Figures of the planners benchmark (``studies.planners``): cost and difference maps per
+planner, area and cost against the tube's eps, cost against rotation at a few cells, the
+grid's gap to ``refined``, and pickup success against cost.
 
 Functions take the study's rows and tables and write PNGs (``plots.save``); each returns
 the paths it wrote.
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -20,7 +21,7 @@ from rotclone_sim.show.plots import (
     robust_limits,
     save,
 )
-from rotclone_sim.sweep.planner_study import PlanRow, StudyConfig, StudyLine
+from rotclone_sim.studies.planners.plans import PlanRow, StudyConfig, StudyLine
 from rotclone_sim.sweep.records import Cell
 
 
@@ -121,7 +122,8 @@ def _delta(line: StudyLine) -> float:
 
 def plot_cost_curves(out_dir: Path, curves: list[dict], rotations: int) -> list[Path]:
     """``cost_curves.png``: the rigid clone's cost against its rotation at a few cells
-    (``planner_study.cost_curve``), the grid's rotations marked, refined's choice starred."""
+    (``plans.cost_curve``), the grid's rotations marked, refined's choice starred; one
+    legend below the panels, off the curves."""
     if not curves:
         return []
     fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 3.4), squeeze=False)
@@ -141,7 +143,14 @@ def plot_cost_curves(out_dir: Path, curves: list[dict], rotations: int) -> list[
             xlim=(0, 360),
         )
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    legend: dict[str, Any] = {}  # label -> handle, over every panel
+    for ax in axes[0]:
+        handles, labels = ax.get_legend_handles_labels()
+        legend.update(zip(labels, handles, strict=True))
+    fig.legend(
+        handles=list(legend.values()), labels=list(legend), loc="lower center", ncol=3,
+        fontsize=8, bbox_to_anchor=(0.5, -0.06),
+    )  # fmt: skip
     return [save(fig, Path(out_dir) / "cost_curves.png")]
 
 
@@ -173,8 +182,9 @@ def plot_grid_gap(out_dir: Path, rows: list[PlanRow]) -> list[Path]:
 
 def plot_cost_success(out_dir: Path, rates) -> list[Path]:
     """``cost_success.png``: pickup success (95 % Wilson intervals) against the mean cost
-    of the plans, a point per planner and preset (``PlannerRate``)."""
-    if not rates:
+    of the plans, a point per planner and preset (``PlannerRate``); the legend beside the
+    axes. None without a planned run."""
+    if not any(r.n for r in rates):
         return []
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for marker, tomato in zip("os", sorted({r.tomato for r in rates}), strict=False):
@@ -198,5 +208,5 @@ def plot_cost_success(out_dir: Path, rates) -> list[Path]:
         title="leaving the demonstration: cost against success",
     )
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6, ncol=2)
+    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return [save(fig, Path(out_dir) / "cost_success.png")]

@@ -1,0 +1,68 @@
+"""Plan one slice location: the plan table, its JSON and its picture (``rotclone plan``);
+and the planner of a slice that every study of one location builds."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rotclone_sim.models.slice_file import resolve_slice
+from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.planning import Plan, Planner
+from rotclone_sim.planning.registry import PlannerChoice
+from rotclone_sim.studies.outputs import save_figure, write_json
+from rotclone_sim.studies.texts import format_plan_table
+
+
+@dataclass(frozen=True)
+class PlanConfig:
+    """One slice location to plan."""
+
+    x: float
+    """slice centre x [m]"""
+    y: float
+    """slice centre y [m]"""
+    tomato: str = "firm"
+    """the slice planned for: a preset (firm, ripe) or a .json slice file (its thickness
+    places the demo, its size the contact checks' slice)"""
+    planner: PlannerChoice = field(default_factory=PlannerChoice)
+    """the planner"""
+
+    def __post_init__(self) -> None:
+        resolve_slice(self.tomato)  # a bad name or slice file fails here, before any work
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """A plan, its table (text) and the files written."""
+
+    plan: Plan
+    text: str
+    written: tuple[Path, ...]
+
+
+def slice_planner(choice: PlannerChoice, tomato: str) -> tuple[Planner, TomatoPreset]:
+    """The planner of ``choice`` for the slice ``tomato`` (a preset name or a slice file),
+    and that slice."""
+    preset = resolve_slice(tomato)
+    return choice.build((preset.diameter, preset.thickness)), preset
+
+
+def plan_figure(planner: Planner, plan: Plan):
+    """The picture of a plan: every rotation's tip paths and the cost per rotation."""
+    from rotclone_sim.show.plots import plot_plan
+
+    return plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
+
+
+def plan_slice(config: PlanConfig, out: Path | None = None, plot: Path | None = None) -> PlanResult:
+    """Plan ``config``'s location; with ``out`` write the plan's JSON there, with ``plot``
+    its picture (PNG, PDF or SVG by the suffix)."""
+    planner, _ = slice_planner(config.planner, config.tomato)
+    plan = planner.plan((config.x, config.y))
+    written = []
+    if out is not None:
+        written.append(write_json(out, plan.to_json()))
+    if plot is not None:
+        written.append(save_figure(plan_figure(planner, plan), plot))
+    return PlanResult(plan, format_plan_table(plan), tuple(written))

@@ -1,0 +1,1 @@
+"""The planners benchmark: plans (maps and series), physics runs, figures and tables."""

@@ -1,0 +1,55 @@
+"""Regenerate the files the repository ships (what ``make assets``, ``make scenes``, ``make
+record-demos``, ``make meshes`` and ``make stills`` run): each function writes its files
+and returns their paths."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rotclone_sim.constants import DEMOS_DIR, MESH_DIR, SLICES_DIR, TEXTURE_DIR
+
+COMPOSED_ROBOTS = ("ur5", "niryo_one")
+"""The arms of the exported ``scenes/<robot>_tomato.xml``."""
+
+
+def write_assets() -> list[Path]:
+    """The procedural meshes (``assets/meshes``), the slice texture (``assets/textures``)
+    and the preset slice files (``assets/slices``)."""
+    from rotclone_sim.authoring.meshes import write_meshes
+    from rotclone_sim.authoring.textures import write_textures
+    from rotclone_sim.models.slice_file import write_preset_files
+
+    return [*write_meshes(MESH_DIR), *write_textures(TEXTURE_DIR), *write_preset_files(SLICES_DIR)]
+
+
+def write_scenes() -> list[Path]:
+    """``scenes/fork.xml`` and ``scenes/<robot>_tomato.xml`` (procedural UR5 shells)."""
+    from rotclone_sim.models.fork import build_fork_mjcf
+    from rotclone_sim.models.scenes import build_scene, export_scene
+
+    paths = [export_scene(build_fork_mjcf(str(MESH_DIR)))]
+    return paths + [export_scene(build_scene(r, visuals="procedural")) for r in COMPOSED_ROBOTS]
+
+
+def record_demos() -> list[Path]:
+    """The shipped Niryo One recordings and their sidecars (``assets/demos``)."""
+    from rotclone_sim.authoring.demo_takes import write_shipped_demos
+
+    return list(write_shipped_demos(DEMOS_DIR))
+
+
+def fetch_ur5_meshes(download_dir: Path, overlay: Path | None = None) -> list[Path]:
+    """The real UR5 visual meshes' cache (``constants.UR5_MESH_CACHE``), from the rtb-data
+    archive pip downloads into ``download_dir``; with ``overlay`` the pictures of the
+    procedural shells over them."""
+    from rotclone_sim.authoring.ur5_description import build_cache, render_overlay
+
+    paths = [build_cache(Path(download_dir).expanduser())]
+    return paths + ([] if overlay is None else list(render_overlay(Path(overlay))))
+
+
+def write_stills(out: Path, width: int = 640, height: int = 480) -> list[Path]:
+    """A picture of each composed scene mid-pickup (``show.stills``)."""
+    from rotclone_sim.show.stills import write_stills as stills
+
+    return list(stills(Path(out), width, height))

@@ -1,0 +1,172 @@
+"""A sweep with its figures and summary (``rotclone sweep``, ``make fig3 fig4``): the
+planner over a grid of slice locations (``sweep.run_sweep``: rows, cells, manifest, lock,
+resume), then the maps, the comparison with a baseline sweep and the symmetry test.
+
+The folder: what ``run_sweep`` writes; ``cost_map.png``, ``reasons.png`` and, for more than
+one rotation or a planner other than the grid, ``rotation_map.png``; with a baseline
+``summary.json``, ``summary.txt`` and ``difference_map.png`` (and the baseline's
+``cost_map.png`` redrawn on the shared colour scale); with ``symmetry`` ``symmetry.csv``,
+``symmetry.png`` and its lines in ``summary.txt``; and ``study.json`` (the config:
+``rotclone sweep --config DIR/study.json`` resumes or reruns it).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.planning import get_cost
+from rotclone_sim.studies.outputs import save_figure, write_json, write_text
+from rotclone_sim.studies.record import StudyInterrupted, write_study
+from rotclone_sim.studies.texts import sweep_label
+from rotclone_sim.sweep import SweepConfig, SweepInterrupted, read_cells_csv, run_sweep
+from rotclone_sim.sweep.backends import sweep_planner
+from rotclone_sim.sweep.records import Cell
+from rotclone_sim.sweep.summary import SymmetryRing
+
+STUDY = "sweep"
+
+
+@dataclass(frozen=True)
+class SweepStudyConfig:
+    """A sweep and what to draw and compare with it."""
+
+    grid: SweepConfig = field(default_factory=SweepConfig)
+    """the grid of slice locations and the planner"""
+    baseline: str | None = None
+    """an unrotated sweep folder: adds the summary and difference map"""
+    symmetry: bool = False
+    """measure the best cost around circles about the base"""
+
+    def __post_init__(self) -> None:
+        if self.baseline is not None and not (Path(self.baseline) / "cells.csv").is_file():
+            raise ConfigError(
+                f"--baseline {self.baseline}: no cells.csv in it; give the folder of a "
+                "finished sweep"
+            )
+
+
+@dataclass(frozen=True)
+class SweepStudyResult:
+    """The sweep's cells, what it computed this session (cells, wall time [s]), its text
+    (the counts and the summary lines) and the files written."""
+
+    cells: list[Cell]
+    computed_cells: int
+    wall_s: float
+    text: str
+    written: tuple[Path, ...]
+
+
+def run_sweep_study(
+    config: SweepStudyConfig,
+    out: Path,
+    workers: int | None = None,
+    backend: str = "process",
+    progress: bool = True,
+) -> SweepStudyResult:
+    """Run (or resume) the sweep into ``out``, then draw and summarise it (module
+    docstring); ``workers`` and ``backend`` as ``run_sweep``. Ctrl-C raises
+    ``StudyInterrupted`` once the finished cells and ``study.json`` are stored."""
+    out = Path(out)
+    try:
+        result = run_sweep(config.grid, out, workers=workers, backend=backend, progress=progress)
+    except SweepInterrupted as exc:
+        write_study(out, STUDY, config)
+        raise StudyInterrupted(STUDY, out, str(exc)) from None
+    cells = result.cells
+    n_ok = sum(c.feasible for c in cells)
+    if result.computed_cells:
+        rate = result.computed_cells / result.wall_s
+        head = (
+            f"{len(cells)} cells, {n_ok} feasible; computed {result.computed_cells} cells in "
+            f"{result.wall_s:.1f} s ({rate:.1f} cells/s)"
+        )
+    else:
+        head = f"{len(cells)} cells, {n_ok} feasible; all were done already (resumed)"
+    lines, written = draw_sweep(config, out, cells)
+    if lines:
+        written.append(write_text(out / "summary.txt", "\n".join(lines) + "\n"))
+    written.append(write_study(out, STUDY, config))
+    text = "\n".join([head, *lines])
+    return SweepStudyResult(cells, result.computed_cells, result.wall_s, text, tuple(written))
+
+
+def draw_sweep(config: SweepStudyConfig, out: Path, cells: list[Cell]):
+    """The figures of a finished sweep, the baseline comparison and the symmetry test:
+    (summary lines, files written)."""
+    from rotclone_sim.show import plots
+
+    grid = config.grid
+    planner = sweep_planner(grid)
+    cost = get_cost(grid.cost)
+
+    def cost_map(sweep_cells, identity: dict, limits):
+        title = f"min {cost.label}, {sweep_label(identity)}"
+        vmin, vmax = limits
+        tips = planner.waypoints.T_slice_tip
+        return plots.plot_cost_map(sweep_cells, title, tips, vmin, vmax, cost=cost)
+
+    identity, label = grid.identity(), sweep_label(grid.identity())
+    # With a baseline both cost maps share the percentiles of their union (re-drawn there).
+    base = read_cells_csv(Path(config.baseline) / "cells.csv") if config.baseline else []
+    limits = plots.robust_limits(cells, base)
+    figures = [
+        (cost_map(cells, identity, limits), out / "cost_map.png"),
+        (plots.plot_reason_map(cells, f"why infeasible, {label}"), out / "reasons.png"),
+    ]
+    if grid.rotations > 1 or grid.planner != "grid":
+        title = None if grid.planner == "grid" else f"chosen rotation, {label}"
+        figure = plots.plot_rotation_map(cells, grid.rotations, title)
+        figures.append((figure, out / "rotation_map.png"))
+    lines: list[str] = []
+    written: list[Path] = []
+    if config.baseline:
+        lines, more = _compare_with_baseline(config, out, cells, base, cost_map, limits)
+        figures += more
+        written.append(out / "summary.json")
+    if config.symmetry:
+        from rotclone_sim.sweep.summary import symmetry_rings
+
+        rings = symmetry_rings(planner)
+        lines += ["rotational symmetry (best cost over the polar angle):"]
+        lines += ["  " + ring.line(cost.unit) for ring in rings]
+        figures.append((plots.plot_symmetry(rings, cost), out / "symmetry.png"))
+        written.append(write_text(out / "symmetry.csv", symmetry_csv(rings)))
+    for fig, path in figures:
+        written.append(save_figure(fig, path))
+    return lines, written
+
+
+def _compare_with_baseline(config, out, cells, base, cost_map, limits):
+    """The summary against the baseline sweep (written as ``summary.json``), its lines,
+    and the figures: the difference map here and the baseline's cost map redrawn there."""
+    from rotclone_sim.show import plots
+    from rotclone_sim.sweep.summary import saved_by, summarize, sweep_name
+
+    baseline = Path(config.baseline)
+    base_config = json.loads((baseline / "manifest.json").read_text())["config"]
+    summary = summarize(base, cells, config.grid.step)
+    before, after = sweep_name(base_config), sweep_name(config.grid.identity())
+    by = saved_by(before, after)
+    only = "with rotation" if by == "rotating" else f"with {after}"
+    write_json(out / "summary.json", summary.__dict__)
+    unit = get_cost(config.grid.cost).unit
+    figures = [
+        (plots.plot_difference_map(base, cells, by, only, unit=unit), out / "difference_map.png"),
+        (cost_map(base, base_config, limits), baseline / "cost_map.png"),
+    ]
+    return summary.lines(before, after, unit), figures
+
+
+def symmetry_csv(rings: list[SymmetryRing]) -> str:
+    """``symmetry.csv``: radius [m], polar angle [rad] and best cost (empty: infeasible)."""
+    rows = ["radius_m,angle_rad,best_cost"]
+    for ring in rings:
+        for a, c in zip(ring.angles, ring.cost, strict=True):
+            rows.append(f"{ring.radius},{a:.12g},{'' if np.isnan(c) else f'{c:.12g}'}")
+    return "\n".join(rows) + "\n"
