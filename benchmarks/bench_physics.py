@@ -95,7 +95,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--no-regress", action="store_true", help="skip the regression timing")
     args = parser.parse_args()
-    planner = sweep_planner(SweepConfig(rotations=16))
+    planner = sweep_planner(SweepConfig())
     plan = planner.plan((0.45, 0.10))
     for tomato in ("firm", "ripe"):
         rtf = measure(plan, tomato, args.repeat)

@@ -33,8 +33,8 @@ def _time_plans(planner: Planner) -> tuple[float, list]:
 def main() -> None:
     demo = Demonstration.from_csv(DEFAULT_DEMO)
     trajectory = TaskTrajectory.from_demo(demo)
-    fast = Planner(trajectory, PlannerConfig(rotations=16, tracker="closed-form"))
-    slow = Planner(trajectory, PlannerConfig(rotations=16, tracker="mink"))
+    fast = Planner(trajectory, PlannerConfig(tracker="closed-form"))
+    slow = Planner(trajectory, PlannerConfig(tracker="mink"))
     t_fast, plans_fast = _time_plans(fast)
     t_slow, plans_slow = _time_plans(slow)
     same = all(
@@ -46,7 +46,7 @@ def main() -> None:
     )
     feasible = sum(p.best is not None for p in plans_fast)
     print(
-        f"{len(LOCATIONS)} locations x 16 rotations x 8 IK branches, "
+        f"{len(LOCATIONS)} locations x {PlannerConfig.rotations} rotations x 8 IK branches, "
         f"{len(fast.waypoints)} waypoints, {feasible} locations feasible"
     )
     print(f"closed-form tracker: {1000 * t_fast:8.1f} ms per location")

@@ -19,7 +19,7 @@ CELLS = [(0.45, 0.10), (0.30, -0.40), (-0.50, 0.20), (0.0, 0.55), (-0.35, -0.45)
 
 
 def main() -> None:
-    config = PlannerConfig(rotations=16)
+    config = PlannerConfig()
     grid, refined = (build_planner(DEFAULT_DEMO, config, n) for n in ("grid", "refined"))
     grid.plan(CELLS[0]), refined.plan(CELLS[0])  # warm-up
     t_grid = t_refined = 0.0
@@ -47,7 +47,7 @@ def main() -> None:
 
 def ladders() -> None:
     """Median time per cell of tube and freeyaw, with graph sizes beside each."""
-    config = PlannerConfig(rotations=16)
+    config = PlannerConfig()
     for name in ("tube", "freeyaw"):
         planner = build_planner(DEFAULT_DEMO, config, name)
         planner.plan(CELLS[0])  # warm-up (numba compile)

@@ -39,8 +39,8 @@ def check_every_waypoint(checker):
 
 
 def compare_on_sample() -> None:
-    fast = sweep_planner(SweepConfig(rotations=16))
-    slow = sweep_planner(SweepConfig(rotations=16, tracker="mink"))
+    fast = sweep_planner(SweepConfig())
+    slow = sweep_planner(SweepConfig(tracker="mink"))
     check_every_waypoint(slow.checker)
     fast.best_per_rotation(SAMPLE[0])
     times = []
@@ -59,7 +59,7 @@ def compare_on_sample() -> None:
         for ra, rb in zip(fast_rows, slow_rows, strict=True)
         for a, b in zip(ra, rb, strict=True)
     )
-    print(f"sample of {len(SAMPLE)} cells x 16 rotations (one process each):")
+    print(f"sample of {len(SAMPLE)} cells x {SweepConfig.rotations} rotations (one process each):")
     print(f"  straightforward (mink, all checked): {t_slow:8.2f} s")
     print(f"  fast (closed-form, early stop):     {t_fast:8.2f} s (median of 3)")
     print(f"  ratio: {t_slow / t_fast:.0f}x; every verdict and cost agrees: {agree}")
@@ -68,8 +68,8 @@ def compare_on_sample() -> None:
 def executed_path_cost() -> None:
     """The sample's cells with the contact check between waypoints and without it (the
     checker's ``first_collision_between`` replaced by one that finds nothing)."""
-    with_check = sweep_planner(SweepConfig(rotations=16))
-    without = sweep_planner(SweepConfig(rotations=16))
+    with_check = sweep_planner(SweepConfig())
+    without = sweep_planner(SweepConfig())
     without.checker.first_collision_between = lambda *_: None
     times = {}
     for name, planner in (("with", with_check), ("without", without)):
@@ -78,7 +78,8 @@ def executed_path_cost() -> None:
         for xy in SAMPLE:
             planner.best_per_rotation(xy)
         times[name] = time.perf_counter() - t0
-    print(f"executed-path check, {len(SAMPLE)} cells x 16 rotations (one process):")
+    n = SweepConfig.rotations
+    print(f"executed-path check, {len(SAMPLE)} cells x {n} rotations (one process):")
     print(
         f"  without: {times['without']:6.2f} s; with: {times['with']:6.2f} s; "
         f"ratio {times['with'] / times['without']:.2f}"
@@ -88,7 +89,7 @@ def executed_path_cost() -> None:
 def scaling() -> None:
     print("fast sweep wall time (N = 16, process pool):")
     for step, workers in ((0.2, 2), (0.1, 2), (0.05, 2), (0.05, 1)):
-        config = SweepConfig(step=step, rotations=16)
+        config = SweepConfig(step=step)
         with tempfile.TemporaryDirectory() as tmp:
             result = run_sweep(config, Path(tmp), workers=workers, progress=False)
         n = len(result.cells)

@@ -31,7 +31,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=1)
     args = parser.parse_args()
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    planner = build_planner(DEFAULT_DEMO, PlannerConfig(rotations=16))
+    planner = build_planner(DEFAULT_DEMO, PlannerConfig())
 
     def report(row: dict) -> None:
         print(

@@ -21,7 +21,7 @@ def main() -> None:
     parser.add_argument("--tomato", default="firm", help="tomato preset")
     args = parser.parse_args()
 
-    plan = build_planner(DEFAULT_DEMO, PlannerConfig(rotations=16)).plan((0.45, 0.10))
+    plan = build_planner(DEFAULT_DEMO, PlannerConfig()).plan((0.45, 0.10))
     film = PickupFilm(width=args.width, height=args.height)
     try:
         result = pickup(plan, tomato=args.tomato, on_frame=film)

@@ -16,7 +16,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--x", type=float, default=0.45, help="slice centre x [m]")
     parser.add_argument("--y", type=float, default=0.10, help="slice centre y [m]")
-    parser.add_argument("--rotations", type=int, default=16, help="rotations tried")
+    parser.add_argument(
+        "--rotations", type=int, default=PlannerConfig.rotations, help="rotations tried"
+    )
     args = parser.parse_args()
 
     planner = build_planner(DEFAULT_DEMO, PlannerConfig(rotations=args.rotations))

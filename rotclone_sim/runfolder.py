@@ -245,17 +245,7 @@ def run_jobs(
     key = config_hash(identity)
     manifest_path, rows_path = out_dir / "manifest.json", out_dir / "rows.jsonl"
     with folder_lock(out_dir):
-        previous = read_manifest(
-            manifest_path, lambda c: "" if c.get("kind") == kind else f"not a {kind} manifest"
-        )
-        sessions = []
-        if previous is not None and previous["config"] == identity:
-            sessions = previous["sessions"]
-        elif rows_path.exists() and rows_path.stat().st_size:
-            raise ConfigError(
-                f"{out_dir}: holds rows of another {kind} config; use another --out folder "
-                "or delete it"
-            )
+        sessions = _previous_sessions(out_dir, identity)
         stored, torn = read_tagged_lines(rows_path, key, row_of, kind)
         by_job = {job_of(r): r for r in stored}
         if torn or len(by_job) != len(stored):
@@ -293,6 +283,25 @@ def run_jobs(
         session.update(finished=now(), wall_s=wall, computed=len(todo))
         manifest_path.write_text(json.dumps(manifest, indent=1))
     return JobRun([by_job[j] for j in jobs], len(todo), wall)
+
+
+def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
+    """The sessions of ``out_dir``'s manifest when it holds ``identity``; [] for a new
+    folder; ConfigError for a manifest of another kind or rows of another config."""
+    kind = identity["kind"]
+    previous = read_manifest(
+        out_dir / "manifest.json",
+        lambda c: "" if c.get("kind") == kind else f"not a {kind} manifest",
+    )
+    if previous is not None and previous["config"] == identity:
+        return previous["sessions"]
+    rows_path = out_dir / "rows.jsonl"
+    if rows_path.exists() and rows_path.stat().st_size:
+        raise ConfigError(
+            f"{out_dir}: holds rows of another {kind} config; use another --out folder or "
+            "delete it"
+        )
+    return []
 
 
 @dataclasses.dataclass(frozen=True)

@@ -160,3 +160,38 @@ def test_every_subpackage_exports_what_it_lists():
         module = importlib.import_module(f"rotclone_sim.{package}")
         for name in getattr(module, "__all__", []):
             assert getattr(module, name) is not None, f"{package}.{name}"
+
+
+MAX_MODULE_LINES = 400
+MAX_FUNCTION_LINES = 80
+OWNED_BY_ISSUE_16 = {"physics/skewer.py", "physics/pickup.py"}
+"""The pickup physics, being rewritten on its own branch (issue 16): its size limits are
+that rewrite's to meet."""
+
+
+def test_every_module_is_short_and_states_its_responsibility():
+    too_long, undocumented = [], []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        name = path.relative_to(PACKAGE).as_posix()
+        if name in OWNED_BY_ISSUE_16:
+            continue
+        text = path.read_text()
+        if len(text.splitlines()) > MAX_MODULE_LINES:
+            too_long.append(f"{name}: {len(text.splitlines())} lines")
+        if not ast.get_docstring(ast.parse(text)):
+            undocumented.append(name)
+    assert not too_long and not undocumented, (too_long, undocumented)
+
+
+def test_every_function_is_short():
+    long = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        name = path.relative_to(PACKAGE).as_posix()
+        if name in OWNED_BY_ISSUE_16:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                lines = node.end_lineno - node.lineno + 1
+                if lines > MAX_FUNCTION_LINES:
+                    long.append(f"{name}: {node.name} {lines} lines")
+    assert not long, long

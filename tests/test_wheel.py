@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import site
 import subprocess
 import sys
@@ -25,6 +26,10 @@ def installed(tmp_path_factory) -> Path:
     through a .pth file, so the test needs no network; the package itself only from the
     wheel: this venv's editable install is not visible there)."""
     tmp = tmp_path_factory.mktemp("wheel")
+    # built from a clean copy: a build/ folder left in the checkout keeps moved modules
+    source = tmp / "source"
+    skip = (".git", ".venv", "results", "build", "*.egg-info", "__pycache__", "*_cache")
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*skip, "ur5_meshes"))
     subprocess.run(
         [
             sys.executable,
@@ -35,7 +40,7 @@ def installed(tmp_path_factory) -> Path:
             "--no-deps",
             "-w",
             str(tmp / "dist"),
-            str(ROOT),
+            str(source),
         ],
         check=True,
         capture_output=True,

@@ -91,24 +91,36 @@ def ur5_ik(T_base_flange: np.ndarray, residual_tol: float = 1e-8) -> tuple[np.nd
     ok = ok1[..., None, None, None] & ok5[..., :, None, None] & ok6[..., None] & ok3[..., None]
     valid = np.broadcast_to(ok, shape).reshape(*batch, N_BRANCHES).copy()
     q = wrap_angle(q)
-    # Near a domain edge (an argument of acos/asin at +-1, sin theta5 or r - |d4| near 0)
-    # rounding can push a formula off its exact value: FK-check those solutions only.
+    near = _near_edge(r - abs(d4), arg5, s5, c3, arg2)
+    _fk_check(q, valid, T, np.broadcast_to(near, shape).reshape(*batch, N_BRANCHES), residual_tol)
+    q[~valid] = np.nan
+    return q, valid
+
+
+def _near_edge(r_margin, arg5, s5, c3, arg2) -> np.ndarray:
+    """(..., 2, 2, 2) the solutions near a domain edge of the formulas (an argument of
+    acos/asin at +-1, sin theta5 or r - |d4| near 0), where rounding can push a formula
+    off its exact value: those are FK-checked."""
     with np.errstate(invalid="ignore"):
-        near = (
-            (r - abs(d4) < _EDGE)[..., None, None, None]
+        return (
+            (r_margin < _EDGE)[..., None, None, None]
             | (np.abs(arg5) > 1 - _EDGE)[..., :, None, None]
             | (np.abs(s5) < _EDGE)[..., None]
             | (np.abs(c3) > 1 - _EDGE)[..., None]
             | (np.abs(arg2) > 1 - _EDGE)
         )
-    check = valid & np.broadcast_to(near, shape).reshape(*batch, N_BRANCHES)
+
+
+def _fk_check(q, valid, T, near, residual_tol: float) -> None:
+    """Mark invalid, in ``valid`` (..., 8), the solutions q (..., 8, 6) flagged ``near``
+    (..., 8) a domain edge whose FK misses their pose T (..., 4, 4) by more than
+    ``residual_tol``."""
+    check = valid & near
     if check.any():
         T_check = forward(q[check])
-        target = np.broadcast_to(T[..., None, :, :], (*batch, N_BRANCHES, 4, 4))[check]
+        target = np.broadcast_to(T[..., None, :, :], (*q.shape[:-1], 4, 4))[check]
         residual = np.abs(T_check[:, :3, :] - target[:, :3, :]).max(axis=(-1, -2))
         valid[check] = residual < residual_tol
-    q[~valid] = np.nan
-    return q, valid
 
 
 def equivalent_solutions(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:

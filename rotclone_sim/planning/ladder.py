@@ -29,12 +29,12 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
 from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.planning.costs import Cost, CostContext
+from rotclone_sim.planning.ladder_dp import forward_pass
 from rotclone_sim.planning.plan import Verdict
 from rotclone_sim.planning.planner import Planner
 from rotclone_sim.planning.prechecks import fit_joint_limits
@@ -119,122 +119,6 @@ class Obstruction:
     edge: bool
 
 
-@numba.njit(cache=True, error_model="numpy")
-def _forward(
-    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, measure, cost,
-    back,
-):  # fmt: skip
-    """Forward DP. cost (L, S, 8, V) and back (L, S, 8, V, 2) (the predecessor's sample
-    and variant) are filled in; V = 2 ** len(vary) variants (vary: the joints whose lifts are
-    states; none: the relaxation, limits unchecked). measure: (aggregate, step_norm,
-    step_weights, node_cost) of ``PathMeasure``. Returns the number of feasible edges."""
-    aggregate, step_norm, weights, node_cost = measure
-    L, S = valid.shape[0], valid.shape[1]
-    V = cost.shape[3]
-    n_vary = vary.shape[0]
-    cost[:] = np.inf
-    lift = np.empty(6)
-    for s in range(S):
-        for b in range(N_BRANCHES):
-            if not valid[0, s, b] or forbid_node[0, s, b]:
-                continue
-            start = node_cost[0, s, b] if aggregate == 1 else 0.0
-            for v in range(V):
-                if _lift(angles[0, s, b], v, vary, n_vary, lift, lower, upper):
-                    cost[0, s, b, v] = start
-    d = np.empty(6)
-    edges = 0
-    for i in range(L - 1):
-        for p in range(pairs.shape[0]):
-            s, s2 = pairs[p, 0], pairs[p, 1]
-            for b in range(N_BRANCHES):
-                if not (valid[i, s, b] and valid[i + 1, s2, b]) or forbid_edge[i, p, b]:
-                    continue
-                if forbid_node[i + 1, s2, b]:
-                    continue
-                a, a2 = angles[i, s, b], angles[i + 1, s2, b]
-                ok = True
-                step = 0.0
-                for j in range(6):
-                    dj = a2[j] - a[j]
-                    dj -= _TWO_PI * np.floor((dj + math.pi) / _TWO_PI)
-                    if abs(dj) > step_max[i, j]:
-                        ok = False
-                        break
-                    d[j] = dj
-                    if step_norm == 0:
-                        step += dj * dj
-                    else:
-                        step = max(step, abs(dj) * weights[j])
-                if not ok:
-                    continue
-                edges += 1
-                if aggregate == 1:
-                    step = node_cost[i + 1, s2, b]
-                elif step_norm == 0:
-                    step = math.sqrt(step)
-                for v in range(V):
-                    c = cost[i, s, b, v]
-                    if c == np.inf:
-                        continue
-                    v2 = _next_variant(a, a2, d, v, vary, n_vary, lower, upper)
-                    total = max(c, step) if aggregate == 1 else c + step
-                    if v2 >= 0 and total < cost[i + 1, s2, b, v2]:
-                        cost[i + 1, s2, b, v2] = total
-                        back[i + 1, s2, b, v2, 0] = s
-                        back[i + 1, s2, b, v2, 1] = v
-    return edges
-
-
-@numba.njit(cache=True, inline="always")
-def _lifted(a, bit):
-    """Lift 0 of a wrapped angle is itself, lift 1 the 2 pi-equivalent of the other sign."""
-    if bit == 0:
-        return a
-    return a - _TWO_PI if a >= 0 else a + _TWO_PI
-
-
-@numba.njit(cache=True)
-def _lift(a, v, vary, n_vary, out, lower, upper):
-    """Joint angles of variant v of wrapped angles a (6,) into out; False if outside the
-    limits (the relaxation, n_vary = 0, checks no limits)."""
-    out[:] = a
-    for k in range(n_vary):
-        out[vary[k]] = _lifted(a[vary[k]], (v >> k) & 1)
-    if n_vary == 0:
-        return True
-    for j in range(6):
-        if out[j] < lower[j] or out[j] > upper[j]:
-            return False
-    return True
-
-
-@numba.njit(cache=True)
-def _next_variant(a, a2, d, v, vary, n_vary, lower, upper):
-    """The variant at the next layer reached from variant v by the step d, or -1 if the
-    step leaves the limits or reaches no enumerated lift."""
-    if n_vary == 0:
-        return 0
-    v2 = 0
-    for j in range(6):
-        bit = -1
-        for k in range(n_vary):
-            if vary[k] == j:
-                bit = k
-        x = (_lifted(a[j], (v >> bit) & 1) if bit >= 0 else a[j]) + d[j]
-        if x < lower[j] or x > upper[j]:
-            return -1
-        if bit < 0:
-            continue
-        if abs(x - a2[j]) < 1e-6:
-            continue
-        if abs(x - _lifted(a2[j], 1)) < 1e-6:
-            v2 |= 1 << bit
-        else:
-            return -1
-    return v2
-
-
 class LadderSolver:
     """Solves one ladder graph, with forbidden nodes and edges added as contacts are found.
 
@@ -275,7 +159,7 @@ class LadderSolver:
         back = np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64)
         m = g.measure
         measure = (m.aggregate, m.step_norm, np.asarray(m.step_weights, float), m.node_cost)
-        edges = _forward(
+        edges = forward_pass(
             g.angles, g.valid, g.pairs, g.step_max, self.forbid_node, self.forbid_edge,
             self.lower, self.upper, vary, measure, cost, back,
         )  # fmt: skip

@@ -150,7 +150,7 @@ def _planner(depth_mm: float):
     demo = TaskTrajectory.from_file(DEFAULT_DEMO)
     poses = demo.T_slice_tip.copy()
     poses[:, 2, 3] += DEMO_DEPTH_M - depth_mm / 1000
-    return Planner(TaskTrajectory(demo.t, poses), PlannerConfig(rotations=16))
+    return Planner(TaskTrajectory(demo.t, poses), PlannerConfig())
 
 
 @functools.cache

@@ -51,18 +51,7 @@ def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
     """Rows (``config.rows_per_cell`` per cell) for a task of cells; runs in a worker."""
     planner = sweep_planner(config)
     return [
-        SweepRow(
-            ix=ix,
-            iy=iy,
-            x=x,
-            y=y,
-            rotation_index=s.rotation_index,
-            rotation_rad=s.rotation_rad,
-            feasible=s.feasible,
-            reason=s.reason,
-            cost=s.cost,
-            start_index=s.start_index,
-        )
+        SweepRow.at(ix, iy, x, y, s)
         for ix, iy, x, y in cells
         for s in cell_summaries(planner, (x, y))
     ]

@@ -50,34 +50,25 @@ def plan_summary(plan: Plan) -> RotationSummary:
     )
 
 
-@dataclass(frozen=True)
-class SweepRow:
-    """The best candidate of one rotation at one cell (a line of ``rows.jsonl``); for a
-    planner other than ``grid``, the plan's best at the cell (``plan_summary``).
+@dataclass(frozen=True, kw_only=True)
+class SweepRow(RotationSummary):
+    """A ``RotationSummary`` at one cell (a line of ``rows.jsonl``): the best candidate of
+    one rotation; for a planner other than ``grid``, the plan's best at the cell
+    (``plan_summary``).
 
     Attributes:
         ix, iy: grid indices of the cell.
         x, y: slice centre [m].
-        rotation_index, rotation_rad: k and theta_k [rad].
-        feasible: some start of this rotation passed every check.
-        reason: '' or the failure reason of the candidate that got furthest.
-        cost: best cost [rad] when feasible, else None.
-        start_index: IK branch of the best start when feasible, else None.
     """
 
     ix: int
     iy: int
     x: float
     y: float
-    rotation_index: int
-    rotation_rad: float
-    feasible: bool
-    reason: str
-    cost: float | None
-    start_index: int | None
 
     def to_json(self) -> dict:
-        return asdict(self)
+        """The row's fields, the cell first (the order of ``rows.jsonl``)."""
+        return {name: getattr(self, name) for name in _ROW_TYPES}
 
     @classmethod
     def from_json(cls, doc: object) -> SweepRow:
@@ -94,6 +85,11 @@ class SweepRow:
             if isinstance(value, bool) != (bool in types) or not isinstance(value, types):
                 raise ValueError(f"{name}: {value!r} is not {' or '.join(_type_names(types))}")
         return cls(**doc)
+
+    @classmethod
+    def at(cls, ix: int, iy: int, x: float, y: float, summary: RotationSummary) -> SweepRow:
+        """The row of ``summary`` at cell (ix, iy), slice centre (x, y) [m]."""
+        return cls(ix=ix, iy=iy, x=x, y=y, **asdict(summary))
 
 
 @dataclass(frozen=True)
