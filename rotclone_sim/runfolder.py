@@ -298,8 +298,7 @@ def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
     rows_path = out_dir / "rows.jsonl"
     if rows_path.exists() and rows_path.stat().st_size:
         raise ConfigError(
-            f"{out_dir}: holds rows of another {kind} config; use another --out folder or "
-            "delete it"
+            f"{out_dir}: holds rows of another {kind} config; use another --out folder or delete it"
         )
     return []
 

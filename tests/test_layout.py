@@ -21,7 +21,16 @@ FLOW = (
     "cli",
 )
 """Subpackages in flow order; a subpackage may import only those before it."""
-LIGHT = {"errors", "transforms", "constants", "glbackend", "progress", "runfolder", "pool"}
+LIGHT = {
+    "errors",
+    "transforms",
+    "constants",
+    "glbackend",
+    "progress",
+    "runfolder",
+    "pool",
+    "jsonio",
+}
 """Root modules that every subpackage may import (no MuJoCo)."""
 FORBIDDEN = {
     "models": set(FLOW[1:]),

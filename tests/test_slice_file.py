@@ -86,7 +86,7 @@ def test_not_json_and_missing_file(tmp_path):
     path.write_text('{"young": 8e4,')
     with pytest.raises(ConfigError, match="cut.json: not JSON"):
         load_slice(path)
-    with pytest.raises(ConfigError, match="cannot read the slice file"):
+    with pytest.raises(ConfigError, match="none.json: cannot read it"):
         load_slice(tmp_path / "none.json")
     with pytest.raises(ConfigError, match="neither a preset"):
         resolve_slice("crisp")

@@ -24,6 +24,7 @@ import warnings
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.jsonio import read_json
 from rotclone_sim.models.tomato import PRESETS, TomatoPreset
 
 RANGES: dict[str, tuple[float, float, str]] = {
@@ -115,14 +116,7 @@ def load_slice(path: str | Path) -> TomatoPreset:
     """The slice of a slice file (module docstring); ConfigError naming the file, the field
     and the fix for a bad one."""
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except OSError as exc:
-        raise ConfigError(
-            f"{path}: cannot read the slice file ({exc.strerror}); give a .json slice file"
-        ) from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path}: not JSON ({exc}); give a JSON object of slice fields") from None
+    doc = read_json(path, str(path), "give a .json slice file: an object of slice fields")
     return slice_from_json(doc, str(path), path.stem)
 
 

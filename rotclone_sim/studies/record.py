@@ -10,7 +10,6 @@ fields' types, so a record holds nothing but the config.
 from __future__ import annotations
 
 import dataclasses
-import json
 import types
 import typing
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import Any, TypeVar
 
 from rotclone_sim.constants import VERSION
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.jsonio import read_json
 from rotclone_sim.studies.outputs import write_json
 
 STUDY_FILE = "study.json"
@@ -102,14 +102,7 @@ def write_study(out_dir: Path, study: str, config: Any) -> Path:
 def read_study(path: str | Path, study: str, cls: type[C]) -> C:
     """The config of a study record (``write_study``) of study ``study``."""
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except OSError as exc:
-        raise ConfigError(
-            f"--config {path}: cannot read it ({exc.strerror}); give a study's study.json"
-        ) from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"--config {path}: not JSON ({exc}); give a study.json") from None
+    doc = read_json(path, f"--config {path}", "give a study's study.json")
     if not isinstance(doc, dict) or not isinstance(doc.get("config"), dict):
         raise ConfigError(f"--config {path}: no 'config' object; give a study's study.json")
     if doc.get("study") != study:

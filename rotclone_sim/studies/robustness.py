@@ -32,7 +32,7 @@ from rotclone_sim.models.tomato import PRESETS, TomatoPreset
 from rotclone_sim.models.ur5_visuals import visual_source
 from rotclone_sim.runfolder import run_jobs
 from rotclone_sim.studies.outputs import save_figure, write_text
-from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.rates import held_tally
 from rotclone_sim.studies.record import StudyInterrupted, write_study
 from rotclone_sim.studies.robustness_runs import (
     FACTORS,
@@ -218,14 +218,12 @@ def rates(config: RobustnessConfig, rows: list[RobustRow]) -> list[LevelRate]:
     out = []
     for factor, level, preset, specs in config.cells():
         group = [by_key[s] for s in specs if s in by_key]
-        planned = [r for r in group if r.outcome != "unplanned"]
-        k = sum(r.outcome == "held" for r in planned)
-        low, high = wilson_interval(k, len(planned))
-        outcomes: dict[str, int] = {}
-        for r in group:
-            outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
-        accel = float(np.mean([r.tip_peak_accel_mps2 for r in planned])) if planned else 0.0
-        out.append(LevelRate(factor, level, preset, k, len(planned), low, high, outcomes, accel))
+        t = held_tally([r.outcome for r in group])
+        accel = [r.tip_peak_accel_mps2 for r in group if r.outcome != "unplanned"]
+        mean = float(np.mean(accel)) if accel else 0.0
+        out.append(
+            LevelRate(factor, level, preset, t.successes, t.n, t.low, t.high, t.outcomes, mean)
+        )
     return out
 
 

@@ -24,7 +24,7 @@ from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
 from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
-from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.rates import held_tally
 from rotclone_sim.studies.regress import LOCATIONS as REGRESSION_LOCATIONS
 from rotclone_sim.studies.regress import PRESETS
 
@@ -151,23 +151,18 @@ def planner_rates(
     for s in specs:
         for tomato in PRESETS:
             group = [r for r in rows if r.spec == s.key and r.tomato == tomato]
-            planned = [r for r in group if r.outcome != "unplanned"]
-            k = sum(r.outcome == "held" for r in planned)
-            low, high = wilson_interval(k, len(planned))
-            outcomes: dict[str, int] = {}
-            for r in group:
-                outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
-            costs = [r.cost for r in planned if r.cost is not None]
+            t = held_tally([r.outcome for r in group])
+            costs = [r.cost for r in group if r.outcome != "unplanned" and r.cost is not None]
             out.append(
                 PlannerRate(
                     s.key,
                     tomato,
-                    k,
-                    len(planned),
-                    round(low, 4),
-                    round(high, 4),
-                    len(group) - len(planned),
-                    outcomes,
+                    t.successes,
+                    t.n,
+                    round(t.low, 4),
+                    round(t.high, 4),
+                    len(group) - t.n,
+                    t.outcomes,
                     round(statistics.fmean(costs), 4) if costs else None,
                 )
             )
