@@ -1,6 +1,7 @@
-"""Plan one slice, run the pickup in physics and save a two-view MP4 of it.
+"""A pickup from Python: plan one slice, run it in physics and save a two-view MP4 (the
+study that ``rotclone pickup`` runs).
 
-Run: python examples/pickup_video.py [OUT.mp4] [--width 640] [--height 480]
+Run: python examples/pickup_video.py [OUT.mp4] [--width 640] [--height 480] [--tomato firm]
 """
 
 from __future__ import annotations
@@ -8,9 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rotclone_sim import PlannerConfig, build_planner, pickup
-from rotclone_sim.constants import DEFAULT_DEMO
-from rotclone_sim.show.render import PickupFilm, write_video
+from rotclone_sim.studies import FilmConfig, PickupConfig, run_pickup_study
 
 
 def main() -> None:
@@ -18,20 +17,14 @@ def main() -> None:
     parser.add_argument("out", nargs="?", default="results/examples/pickup.mp4", help="MP4")
     parser.add_argument("--width", type=int, default=640, help="width of each view [px]")
     parser.add_argument("--height", type=int, default=480, help="height of each view [px]")
-    parser.add_argument("--tomato", default="firm", help="tomato preset")
+    parser.add_argument("--tomato", default="firm", help="a preset or a .json slice file")
     args = parser.parse_args()
 
-    plan = build_planner(DEFAULT_DEMO, PlannerConfig()).plan((0.45, 0.10))
-    film = PickupFilm(width=args.width, height=args.height)
-    try:
-        result = pickup(plan, tomato=args.tomato, on_frame=film)
-    finally:
-        film.close()
-    path = write_video(Path(args.out), film.frames, fps=30)
-    print(
-        f"pickup: {result.outcome}, {100 * result.carried_fraction:.0f} % of the weight "
-        f"carried; wrote {path} ({len(film.frames)} frames)"
-    )
+    config = PickupConfig(x=0.45, y=0.10, tomato=args.tomato)
+    film = FilmConfig(width=args.width, height=args.height)
+    result = run_pickup_study(config, video=Path(args.out), film=film)
+    print(result.text)
+    print(f"pickup: {result.result.outcome}; wrote {result.written[0]}")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""A small sweep of the planner over a grid of slice locations, and its cost heatmap.
+"""A small sweep from Python: the planner over a coarse grid, with its maps (the study that
+``rotclone sweep`` runs).
 
 Run: python examples/small_sweep.py [--step 0.2] [--rotations 4] [--out results/examples/sweep]
 """
@@ -8,8 +9,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rotclone_sim import SweepConfig, run_sweep
-from rotclone_sim.show.plots import plot_cost_map, save
+from rotclone_sim import SweepConfig
+from rotclone_sim.studies import SweepStudyConfig, run_sweep_study
 
 
 def main() -> None:
@@ -19,12 +20,10 @@ def main() -> None:
     parser.add_argument("--out", default="results/examples/sweep", help="sweep folder")
     args = parser.parse_args()
 
-    config = SweepConfig(step=args.step, rotations=args.rotations)
-    result = run_sweep(config, Path(args.out), workers=1, backend="inline", progress=False)
-    feasible = sum(c.feasible for c in result.cells)
-    print(f"{len(result.cells)} cells, {feasible} feasible")
-    fig = plot_cost_map(result.cells, f"min joint path length, best of {args.rotations}")
-    print(f"wrote {save(fig, Path(args.out) / 'cost_map.png')}")
+    config = SweepStudyConfig(SweepConfig(step=args.step, rotations=args.rotations))
+    result = run_sweep_study(config, Path(args.out), workers=1, backend="inline", progress=False)
+    print(result.text)
+    print("wrote", ", ".join(p.name for p in result.written))
 
 
 if __name__ == "__main__":

@@ -45,6 +45,7 @@ def test_pickup_video(tmp_path):
 def test_small_sweep(tmp_path):
     out = _run("small_sweep.py", "--step", "0.4", "--rotations", "2", "--out", str(tmp_path))
     assert "36 cells" in out and (tmp_path / "cost_map.png").stat().st_size > 1000
+    assert (tmp_path / "study.json").is_file()
 
 
 def _first_import(tree: ast.Module, package: str) -> int | None:

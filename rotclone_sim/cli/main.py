@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import inspect
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -296,9 +297,20 @@ def run(args: argparse.Namespace, base: Any) -> Any:
     return command.run(args, *configs)
 
 
+def _warning_line(message, category, *args, **kwargs) -> str:
+    """A warning (e.g. a light slice's ``SliceWarning``) as one line."""
+    return f"rotclone: warning: {message}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; a user error prints one line and returns 2, Ctrl-C 130 (with the
-    command that resumes), a regression 1."""
+    command that resumes), a regression 1; a warning prints one line."""
+    with warnings.catch_warnings():
+        warnings.formatwarning = _warning_line  # restored on leaving
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     try:
         args = build_parser().parse_args(argv)
         args, base = rebase(args, argv)
