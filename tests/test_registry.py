@@ -51,3 +51,12 @@ def test_every_planner_names_itself_and_takes_its_own_settings(planners):
         build_planner(
             PICKUP_DEMO, PlannerConfig(rotations=4), "freeyaw", PLANNERS["tube"].Settings()
         )
+
+
+@pytest.mark.parametrize(("cost", "unit"), [("duration", "[s]"), ("gravity_torque", "[-]")])
+def test_the_plan_table_and_the_comparison_name_the_cost_unit(planners, cost, unit):
+    from rotclone_sim.studies.texts import format_plan_table
+
+    table = format_plan_table(planners["grid", cost].plan(CELLS[cost])).splitlines()
+    assert f"best cost {unit}" in table[1] and table[-1].endswith(unit)
+    assert "rad" not in "\n".join(table)

@@ -159,7 +159,7 @@ def add_config_flags(
         if element is bool:
             if flag.default is True:
                 names = ("--no-" + flag.dest.replace("_", "-"),)
-                kwargs.update(action="store_false", help=f"do not: {flag.doc}")
+                kwargs.update(action="store_false", help=f"{flag.doc} (on unless this flag)")
             else:
                 kwargs.update(action="store_true")
             kwargs["default"] = bool(flag.default)

@@ -214,7 +214,8 @@ def _add_command(
     for cls in command.configs:
         add_config_flags(p, cls, CHOICES, base if isinstance(base, cls) else None)
     for o in command.outputs:
-        p.add_argument(o.flag, type=path_text, default=o.default, help=o.help or o.kind)
+        shown = f" (default: {o.default})" if o.default else ""
+        p.add_argument(o.flag, type=path_text, default=o.default, help=(o.help or o.kind) + shown)
     if command.study:
         p.add_argument("--config", type=path_text, help="rerun the study of this study.json")
     if command.workers_of is not None:

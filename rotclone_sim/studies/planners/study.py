@@ -56,7 +56,7 @@ class PlannersConfig:
     locations: int = len(LOCATIONS)
     """physics locations (the first of every second one of the regression set)"""
     physics: bool = True
-    """run each planner's plans in physics"""
+    """run each planner's plans in physics (off: plans and maps only)"""
     curve_step_deg: float = 1.0
     """spacing of the cost-against-rotation curves [deg]"""
 
