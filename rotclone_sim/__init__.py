@@ -1,8 +1,10 @@
 """rotclone_sim: a MuJoCo benchmark of rotating a cloned fork-pickup trajectory.
 
 The subpackages follow the data flow: ``models`` -> ``kinematics`` -> ``motion`` ->
-``planning`` -> ``physics``; ``sweep``, ``show`` and ``cli`` sit on top and ``authoring``
-regenerates the shipped data. The names users start from are re-exported here.
+``planning`` -> ``physics``; ``sweep`` and ``show`` sit on top, ``authoring`` regenerates
+the shipped data, ``studies`` runs each study (what the ``rotclone`` commands of ``cli``
+call). The names users start from are re-exported here; the studies are in
+``rotclone_sim.studies``.
 
 MuJoCo binds its offscreen GL backend when it is first imported, so the backend is chosen
 here, before any subpackage imports MuJoCo (``glbackend``); a machine without one can still

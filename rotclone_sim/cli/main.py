@@ -116,13 +116,16 @@ def _workers(args) -> dict:
     return {} if args.workers is None else {"workers": args.workers}
 
 
-def _files(paths: list[Path]):
-    return argparse.Namespace(text="", written=tuple(paths))
+@dataclass(frozen=True)
+class Files:
+    """What a command that only writes files returns: no text, the files written."""
+
+    written: tuple[Path, ...]
+    text: str = ""
 
 
-def _stills_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--width", type=positive_int, default=640, help="image width [px]")
-    p.add_argument("--height", type=positive_int, default=480, help="image height [px]")
+def _files(paths: list[Path]) -> Files:
+    return Files(tuple(paths))
 
 
 def _regress_flags(p: argparse.ArgumentParser) -> None:
@@ -153,9 +156,9 @@ COMMANDS: dict[str, Command] = {
     "record-demos": Command("re-record the shipped Niryo One demonstrations",
                             lambda a: _files(shipped.record_demos())),
     "stills": Command("render a picture of each composed scene",
-                      lambda a: _files(shipped.write_stills(a.out, a.width, a.height)),
-                      outputs=(Output("--out", FOLDER, "results/stills"),), renders=True,
-                      extra=_stills_flags),
+                      lambda a, f: _files(shipped.write_stills(a.out, f.width, f.height)),
+                      (studies.FilmConfig,), (Output("--out", FOLDER, "results/stills"),),
+                      renders=True),
     "plan": Command("plan the cloned pickup for one slice location", _plan, (studies.PlanConfig,),
                     (Output("--out", "file", help="the plan's JSON"),
                      Output("--plot", "file", help="a picture of the paths",

@@ -345,19 +345,21 @@ def plot_level_rates(label: str, levels: list[float], rates: dict[str, list], pe
             ]
         )
         line = ax.errorbar(xs, rate, yerr=err, fmt="o-", capsize=3, label=preset)
-        for xi, r in zip(xs, group, strict=True):
+        for xi, xl, r in zip(xs, x, group, strict=True):
             notes = [f"{r.outcomes[k]} {k}" for k in ("unstable", "unplanned") if r.outcomes.get(k)]
-            if notes:
-                y = 0.5 - 0.12 * j if not r.n else r.successes / r.n
-                ax.annotate(
-                    f"{preset}: " + ", ".join(notes),
-                    (xi, y),
-                    textcoords="offset points",
-                    xytext=(4, -12),
-                    fontsize=7,
-                    color=line[0].get_color(),
-                )
+            if not notes:
+                continue
+            text = f"{preset}: " + ", ".join(notes)
+            if r.n:  # beside its point
+                where, offset, ha = (xi, r.successes / r.n), (4, -12), "left"
+            else:  # no point: centred on the level, one line per preset
+                where, offset, ha = (xl, 0.5), (0, -12 * j), "center"
+            ax.annotate(
+                text, where, textcoords="offset points", xytext=offset, fontsize=7, ha=ha,
+                color=line[0].get_color(),
+            )  # fmt: skip
     ax.set_xticks(x, [f"{v:g}" for v in levels])
+    ax.set_xlim(-0.5, len(levels) - 0.5)
     ax.set_xlabel(label)
     ax.set_ylabel("success rate (held, of the planned runs)")
     ax.set_ylim(-0.05, 1.05)

@@ -50,12 +50,12 @@ class PickupConfig:
 
 @dataclass(frozen=True)
 class FilmConfig:
-    """The size of a pickup video's two views."""
+    """The size of a rendered view (each of a pickup video's two, a still)."""
 
     width: int = 640
-    """video view width [px]"""
+    """view width [px]"""
     height: int = 480
-    """video view height [px]"""
+    """view height [px]"""
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):

@@ -48,8 +48,9 @@ def fetch_ur5_meshes(download_dir: Path, overlay: Path | None = None) -> list[Pa
     return paths + ([] if overlay is None else list(render_overlay(Path(overlay))))
 
 
-def write_stills(out: Path, width: int = 640, height: int = 480) -> list[Path]:
-    """A picture of each composed scene mid-pickup (``show.stills``)."""
+def write_stills(out: Path, width: int, height: int) -> list[Path]:
+    """A picture of each composed scene mid-pickup (``show.stills``), ``width`` x
+    ``height`` px."""
     from rotclone_sim.show.stills import write_stills as stills
 
     return list(stills(Path(out), width, height))

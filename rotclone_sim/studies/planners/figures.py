@@ -149,7 +149,7 @@ def plot_cost_curves(out_dir: Path, curves: list[dict], rotations: int) -> list[
         legend.update(zip(labels, handles, strict=True))
     fig.legend(
         handles=list(legend.values()), labels=list(legend), loc="lower center", ncol=3,
-        fontsize=8, bbox_to_anchor=(0.5, -0.06),
+        fontsize=8, bbox_to_anchor=(0.5, -0.14),
     )  # fmt: skip
     return [save(fig, Path(out_dir) / "cost_curves.png")]
 
