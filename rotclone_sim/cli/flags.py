@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import ast
 import dataclasses
+import functools
 import inspect
 import math
 import textwrap
@@ -73,9 +74,10 @@ def path_text(text: str) -> str:
     return text
 
 
+@functools.cache
 def field_docs(cls: type) -> dict[str, str]:
     """The docstring of every field of a dataclass and its bases (the string literal after
-    the field in the class body), one line each."""
+    the field in the class body), one line each; read once per class."""
     docs: dict[str, str] = {}
     for klass in reversed(cls.__mro__):
         if not dataclasses.is_dataclass(klass):
