@@ -2,7 +2,10 @@
 at a time, the others nominal (the shipped demo, the slice's own flex, a 3 mm position
 error), on each slice; a level of a slice is ``per_level`` runs (``robustness_runs``). A run
 is identified by its settings: the nominal run, a level of every factor, is run once and
-counted for each.
+counted for each. The factors set a slice's diameter, thickness, toughness and steel
+friction (at their nominal levels 66 mm, 8 mm, 130 N/m, 0.18, also for a slice file of
+other figures) and scale its mass; a slice file sets the rest (its flex, friction, flesh
+modulus).
 
 The folder: ``rows.jsonl`` (one line per finished run, tagged with the config hash),
 ``manifest.json`` (the config and one entry per session with its environment), and once
