@@ -27,10 +27,10 @@ import time
 import numpy as np
 
 from rotclone_sim.models.tomato import resolve_preset
-from rotclone_sim.physics import regression as regress
 from rotclone_sim.physics.pickup import build_pickup_model, run_pickup
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
+from rotclone_sim.studies import regress
 from rotclone_sim.sweep import SweepConfig, sweep_planner
 
 SETTLE_S = 0.3
@@ -95,7 +95,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--no-regress", action="store_true", help="skip the regression timing")
     args = parser.parse_args()
-    planner = sweep_planner(SweepConfig(rotations=16))
+    planner = sweep_planner(SweepConfig())
     plan = planner.plan((0.45, 0.10))
     for tomato in ("firm", "ripe"):
         rtf = measure(plan, tomato, args.repeat)

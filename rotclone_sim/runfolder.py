@@ -21,7 +21,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Generic, TypeVar
 
-from rotclone_sim.constants import DATA_DIR, VERSION
+from rotclone_sim.constants import ASSETS_DIR, DATA_ROOT, VERSION
 from rotclone_sim.errors import ConfigError
 
 T = TypeVar("T")
@@ -97,9 +97,10 @@ def _manifest_problem(doc: object, config_problem) -> str:
 
 
 def demo_identity(path: Path) -> tuple[str, str]:
-    """A demo file's name in a manifest (relative to the package data when shipped, else
-    absolute) and the sha256 of the file and its JSON sidecar."""
-    demo, data = Path(path).resolve(), DATA_DIR.resolve()
+    """A demo file's name in a manifest (relative to ``assets/`` when shipped, e.g.
+    'demos/niryo_tomato_pickup.csv', the same in a checkout and a wheel; else absolute) and
+    the sha256 of the file and its JSON sidecar."""
+    demo, data = Path(path).resolve(), ASSETS_DIR.resolve()
     h = hashlib.sha256(demo.read_bytes())
     sidecar = demo.with_suffix(".json")
     if sidecar.exists():
@@ -111,15 +112,21 @@ def demo_identity(path: Path) -> tuple[str, str]:
 def environment(**extra: object) -> dict:
     """Versions, git sha (None outside a git checkout, e.g. a wheel install), CPU, host,
     and the ``extra`` items the caller adds."""
-    import mink
+    from importlib.metadata import PackageNotFoundError, version
+
     import mujoco
     import numpy
+
+    try:
+        mink = version("mink")  # mink has no __version__
+    except PackageNotFoundError:
+        mink = None
 
     try:
         sha = (
             subprocess.run(
                 ["git", "rev-parse", "HEAD"],
-                cwd=DATA_DIR,
+                cwd=DATA_ROOT,
                 text=True,
                 capture_output=True,
                 check=False,
@@ -140,7 +147,7 @@ def environment(**extra: object) -> dict:
         "python": sys.version.split()[0],
         "mujoco": mujoco.__version__,
         "numpy": numpy.__version__,
-        "mink": getattr(mink, "__version__", "unknown"),
+        "mink": mink,
         "rotclone_sim": VERSION,
         "git_sha": sha,
         "cpu": cpu,
@@ -238,17 +245,7 @@ def run_jobs(
     key = config_hash(identity)
     manifest_path, rows_path = out_dir / "manifest.json", out_dir / "rows.jsonl"
     with folder_lock(out_dir):
-        previous = read_manifest(
-            manifest_path, lambda c: "" if c.get("kind") == kind else f"not a {kind} manifest"
-        )
-        sessions = []
-        if previous is not None and previous["config"] == identity:
-            sessions = previous["sessions"]
-        elif rows_path.exists() and rows_path.stat().st_size:
-            raise ConfigError(
-                f"{out_dir}: holds rows of another {kind} config; use another --out folder "
-                "or delete it"
-            )
+        sessions = _previous_sessions(out_dir, identity)
         stored, torn = read_tagged_lines(rows_path, key, row_of, kind)
         by_job = {job_of(r): r for r in stored}
         if torn or len(by_job) != len(stored):
@@ -286,6 +283,24 @@ def run_jobs(
         session.update(finished=now(), wall_s=wall, computed=len(todo))
         manifest_path.write_text(json.dumps(manifest, indent=1))
     return JobRun([by_job[j] for j in jobs], len(todo), wall)
+
+
+def _previous_sessions(out_dir: Path, identity: dict) -> list[dict]:
+    """The sessions of ``out_dir``'s manifest when it holds ``identity``; [] for a new
+    folder; ConfigError for a manifest of another kind or rows of another config."""
+    kind = identity["kind"]
+    previous = read_manifest(
+        out_dir / "manifest.json",
+        lambda c: "" if c.get("kind") == kind else f"not a {kind} manifest",
+    )
+    if previous is not None and previous["config"] == identity:
+        return previous["sessions"]
+    rows_path = out_dir / "rows.jsonl"
+    if rows_path.exists() and rows_path.stat().st_size:
+        raise ConfigError(
+            f"{out_dir}: holds rows of another {kind} config; use another --out folder or delete it"
+        )
+    return []
 
 
 @dataclasses.dataclass(frozen=True)
