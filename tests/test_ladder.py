@@ -204,7 +204,7 @@ def test_tube_radii_from_the_shipped_phases(pickup_trajectory):
     z_eps, z_delta = _z_rule(tube)
     assert (eps <= z_eps).all() and (delta <= z_delta).all()
     assert eps[0] == 0.01 and delta[0] == pytest.approx(math.radians(10.0))
-    assert (eps[tw > 5.2] == 0.01).all()  # the lift well above the slice: eps
+    assert (eps[tw > 6.0] == 0.01).all()  # the peel 3 cm up, the lift: eps
 
 
 def test_without_phases_the_z_rule_stands_in(pickup_trajectory, tmp_path):

@@ -102,10 +102,11 @@ def test_a_late_waypoint_without_ik_makes_the_cell_unreachable(planner1):
 
 
 def test_contact_between_waypoints_rules_out_the_old_best(planner1):
-    """(-0.55, 0.35): a candidate free at every waypoint puts wrist 1 into the table between
-    waypoints 30 and 31 of its executed path; the planner does not pick it. (With the
-    earlier, smaller collision geoms the case was (-0.35, 0): upper arm against wrist 2.)"""
-    xy = (-0.55, 0.35)
+    """(-0.6, 0.35): a candidate free at every waypoint puts wrist 1 into the table between
+    waypoints 30 and 31 of its executed path; the planner does not pick it. (The take of
+    physics model 2 had the case at (-0.55, 0.35); with the earlier, smaller collision
+    geoms at (-0.35, 0): upper arm against wrist 2.)"""
+    xy = (-0.6, 0.35)
     old = next(v for v in planner1.plan(xy).candidates if v.waypoint == 30)
     assert old.reason == "table_collision" and "wrist_1" in old.detail
     assert planner1.checker.first_collision(old.q) is None  # the waypoint-only verdict

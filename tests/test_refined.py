@@ -71,11 +71,14 @@ def _assert_as_good_as_brute_force(planner, cells, step_deg=0.1):
 
 
 def test_the_branch_the_2_percent_rule_skipped_is_found(refined):
-    """The review's cell: the grid's best is 2.5697 rad; a branch whose grid costs were more
-    than 2 % above it holds 2.5314 rad at 28.1 deg (a dense brute force at 0.1 deg)."""
-    plan = refined.plan((-0.426, 0.437))
-    assert plan.grid_best_cost == pytest.approx(2.5697, abs=1e-4)
-    assert plan.best.cost <= 2.5314 + 1e-3
+    """The review's cell, where the 2 % rule skipped the branch holding the optimum (the
+    take of physics model 2: grid 2.5697, the optimum 2.5314 rad at 28.1 deg). With the
+    re-authored take the grid's best is 2.5761 rad and a dense brute force at 0.1 deg finds
+    2.5424 rad at 27.5 deg: refined reaches it."""
+    xy = (-0.426, 0.437)
+    plan, brute = refined.plan(xy), _dense_brute_force(refined, xy, 0.1)
+    assert brute.cost < 0.99 * plan.grid_best_cost  # the branch is worth finding
+    assert plan.best.cost <= brute.cost + 1e-3
 
 
 def test_as_good_as_a_dense_brute_force_on_random_cells(refined):

@@ -50,8 +50,8 @@ def test_lift_acceleration_of_a_minimum_jerk_move():
 
 
 def test_the_takes_lift_accelerations_are_their_keyframes():
-    """The vertical take lifts 0.15 m in 1.5 s; the tilt take 9 cm in 1.5 s after its peel
+    """Both takes peel 6 cm in 2 s, then lift 9 cm in 1.5 s: the peak is the lift's
     (recorded at 50 Hz: within 2 %)."""
     a = 10 * math.sqrt(3) / 3 / 1.5**2
-    assert take_lift_acceleration("vertical") == pytest.approx(0.15 * a, rel=0.02)
+    assert take_lift_acceleration("vertical") == pytest.approx(0.09 * a, rel=0.02)
     assert take_lift_acceleration("tilt") == pytest.approx(0.09 * a, rel=0.02)
