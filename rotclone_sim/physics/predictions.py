@@ -219,13 +219,10 @@ def thresholds(rows: list[Row]) -> list[dict]:
             ),
             key=lambda r: r.depth_mm,
         )
-        held = [r.depth_mm for r in runs if r.outcome == "held"]
-        first = held[0] if held else None
-        not_held = [
-            r.depth_mm
-            for r in runs
-            if r.outcome != "held" and (first is None or r.depth_mm < first)
-        ]
+        held = [r for r in runs if r.outcome == "held"]
+        first = held[0].depth_mm if held else None
+        below = [r for r in runs if r.outcome != "held" and (first is None or r.depth_mm < first)]
+        not_held = [r.depth_mm for r in below]
         out.append(
             {
                 "variant": variant,
@@ -234,6 +231,8 @@ def thresholds(rows: list[Row]) -> list[dict]:
                 "predicted_mm": predicted(variant, preset, take),
                 "shallowest_held_mm": first,
                 "deepest_not_held_mm": not_held[-1] if not_held else None,
+                "channel_held_mm": held[0].channel_mm if held else None,
+                "channel_not_held_mm": below[-1].channel_mm if below else None,
                 "monotone": first is not None
                 and all(r.outcome == "held" for r in runs if r.depth_mm >= first),
                 "runs": {str(r.depth_mm): r.outcome for r in runs},

@@ -139,7 +139,7 @@ class Skewer:
         if self._fork < 0 or self._tip_site < 0:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
-        self._node_mass = model.body_mass[self.material.nodes].copy()
+        self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         self._stable = STABLE_STIFFNESS * self._node_mass / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
@@ -348,6 +348,7 @@ class Skewer:
                     self._entry[i] = None
             return []
         tip_u = self.material.locate(tips, nodes)
+        axis_rest = self.material.rigid_fit(nodes)[0].T @ R_tip[:, 2]  # the tines, at rest
         events = []
         for i in range(len(TINE_OFFSETS)):
             now = tip_u[i]
@@ -361,23 +362,23 @@ class Skewer:
                 if not (self.tine == i).any():
                     self._entry[i] = now  # a new channel would start here
                 continue
-            added = self._extend(i, now, tips[i], R_tip, nodes)
+            added = self._extend(i, now, tips[i], R_tip, nodes, axis_rest)
             if added > 0:
                 events.append(SkewerEvent(data.time, "capture", i, added, 0.0))
         return events
 
-    def _extend(self, i, now, tip, R_tip, nodes) -> float:
+    def _extend(self, i, now, tip, R_tip, nodes, axis_rest) -> float:
         """Channel points of tine ``i`` from its front (or where it entered) to the tip's
-        material point ``now``; the length added [m]."""
+        material point ``now``; the length added [m]. The advance is measured in the flesh
+        (its rest metric) along the tine (``axis_rest``: the tine's direction in the rest
+        frame): flesh bulging sideways past a tine is not channel."""
         front_u = self._entry[i]
-        axis = R_tip[:, 2]
-        span = self.material.positions(np.stack([front_u, now]), nodes)
-        forward = (span[1] - span[0]) @ axis  # the tip's advance along the tine, world [m]
         rest = self.material.rest_point(np.stack([front_u, now]))
-        advance = float(np.linalg.norm(rest[1] - rest[0]))  # in the flesh's own metric [m]
-        if forward <= 0.0 or advance < LINK_SPACING:
+        step = rest[1] - rest[0]
+        advance = float(step @ axis_rest)
+        if advance < LINK_SPACING:
             return 0.0
-        if np.linalg.norm((span[1] - span[0]) - forward * axis) > TINE_RADIUS:
+        if np.linalg.norm(step - advance * axis_rest) > TINE_RADIUS:
             self._entry[i] = now  # the tip moved across the flesh: a cut, not a channel
             return 0.0
         n = int(advance // LINK_SPACING)

@@ -50,10 +50,18 @@ class SliceMaterial:
         """(n_nodes,) body ids of the nodes, x-major (i, j, k) order."""
         self.cells = np.array(model.flex_cellnum[flex])
         self.shape = self.cells + 1
-        wrapper = model.body_parentid[self.nodes[0]]
+        dofs = model.body_dofnum[self.nodes]
+        if np.any((dofs != 3) & (dofs != 0)):
+            raise SceneError("SliceMaterial: slice nodes must have x, y, z slide joints")
+        self._moving = np.flatnonzero(dofs == 3)
+        """Nodes with slide joints: a refined grid pins the nodes of cells no vertex is in
+        (MuJoCo gives them the wrapper body)."""
+        wrapper = model.body_parentid[self.nodes[self._moving[0]]]
         self.R_rest = data.xmat[wrapper].reshape(3, 3).copy()
-        """(3, 3) the grid's axes in the world at rest (the wrapper's)."""
-        rest = (data.xpos[self.nodes] - data.xpos[wrapper]) @ self.R_rest
+        """(3, 3) the grid's axes in the world (the wrapper's, which does not move)."""
+        rest = model.flex_node0[first : first + model.flex_nodenum[flex]].copy()
+        self._pinned_world = data.xpos[wrapper] + rest @ self.R_rest.T
+        """(n_nodes, 3) where every node is at rest in the world (the pinned stay there)."""
         self.lo = rest.min(axis=0)
         self.size = rest.max(axis=0) - self.lo
         self.rest = rest
@@ -64,16 +72,21 @@ class SliceMaterial:
         self._strides = np.array([self.shape[1] * self.shape[2], self.shape[2], 1])
         self._rest_centred_t = (rest - rest.mean(axis=0)).T
         self._rest_mean = rest.mean(axis=0)
-        dofs = model.body_dofnum[self.nodes]
-        if np.any((dofs != 3) & (dofs != 0)):
-            raise SceneError("SliceMaterial: slice nodes must have x, y, z slide joints")
-        self._moving = np.flatnonzero(dofs == 3)
-        """Nodes with slide joints (a refined grid pins the nodes of cells no vertex is in)."""
         self._dofs = model.body_dofadr[self.nodes[self._moving]][:, None] + np.arange(3)
+
+    def node_masses(self, model: mujoco.MjModel) -> np.ndarray:
+        """(n_nodes,) the nodes' masses [kg]; a pinned node's is infinite."""
+        mass = np.full(len(self.nodes), np.inf)
+        mass[self._moving] = model.body_mass[self.nodes[self._moving]]
+        return mass
 
     def node_positions(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world positions of the nodes now [m]."""
-        return data.xpos[self.nodes]
+        if len(self._moving) == len(self.nodes):
+            return data.xpos[self.nodes]
+        positions = self._pinned_world.copy()
+        positions[self._moving] = data.xpos[self.nodes[self._moving]]
+        return positions
 
     def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run

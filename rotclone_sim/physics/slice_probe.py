@@ -63,7 +63,9 @@ class SliceProbe:
             model.flex_vertadr[flex], model.flex_vertadr[flex] + model.flex_vertnum[flex]
         )
         self.nodes = self.material.nodes
-        self.node_mass = model.body_mass[self.nodes]
+        self.node_mass = np.where(
+            np.isfinite(self.material.node_masses(model)), model.body_mass[self.nodes], 0.0
+        )
         self._fork = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "fork/fork")
         self._body_geoms = {
             mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in BODY_GEOMS
