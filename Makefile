@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 UR5_MESHES := assets/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	robustness strategies planners planners-quick stills strip bench sysdeps report examples clean
+	robustness strategies predictions planners planners-quick stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -77,6 +77,11 @@ regress: $(STAMP) sysdeps
 # Success rate against one factor at a time (docs/physics.md); about 30 min on 2 cores.
 robustness: $(STAMP) sysdeps
 	$(ROTCLONE) robustness --out results/robustness
+
+# The static model's thresholds (d_tilt, d_vert, m*) against the fork rig, with other
+# constants and the convergence check (docs/physics.md, "Predictions"); resumable.
+predictions: $(STAMP) sysdeps
+	$(ROTCLONE) predictions --out results/predictions
 
 strategies: $(STAMP) sysdeps
 	$(ROTCLONE) strategies --out results/strategies --workers 2

@@ -21,10 +21,10 @@ import pytest
 
 from rotclone_sim.models import tomato
 from rotclone_sim.physics import skewer
-from rotclone_sim.physics.predictions import Case, failing_mass, predicted, variant_run
 from rotclone_sim.physics.rig import RigRun, take_lift_acceleration
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
+from rotclone_sim.studies.predictions import Case, failing_mass, predicted, variant_run
 
 
 class AnyDepthSkewer(skewer.Skewer):
@@ -167,7 +167,7 @@ def test_tilt_needs_depth_with_other_constants(rig, variant, preset):
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
 def test_vertical_law_with_other_constants(rig, variant, preset):
     p = tomato.get_preset(preset)
-    from rotclone_sim.physics.predictions import variant_preset
+    from rotclone_sim.studies.predictions import variant_preset
 
     slice_ = variant_preset(variant, p)
     depths = (5.5, 7.5) if slice_.thickness < 0.01 else (7.5, 9.0, 11.0)

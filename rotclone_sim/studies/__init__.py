@@ -19,6 +19,11 @@ from rotclone_sim.studies.pickup import (
 )
 from rotclone_sim.studies.plan import PlanConfig, PlanResult, plan_slice
 from rotclone_sim.studies.planners.study import PlannersConfig, PlannersResult, run_planners
+from rotclone_sim.studies.predictions import (
+    PredictionsConfig,
+    PredictionsResult,
+    run_predictions,
+)
 from rotclone_sim.studies.record import StudyInterrupted, read_study
 from rotclone_sim.studies.regress import RegressConfig, RegressResult, run_regress
 from rotclone_sim.studies.robustness import RobustnessConfig, RobustnessResult, run_robustness
@@ -43,6 +48,9 @@ __all__ = [
     "PlannersConfig",
     "PlannersResult",
     "run_planners",
+    "PredictionsConfig",
+    "PredictionsResult",
+    "run_predictions",
     "StudyInterrupted",
     "read_study",
     "RegressConfig",

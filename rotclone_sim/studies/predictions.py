@@ -1,4 +1,5 @@
-"""The static model's predictions beside the rig's measurements (``rotclone predictions``).
+"""The static model's predictions beside the fork rig's measurements
+(``rotclone predictions``).
 
 Series, each on the fork rig (``physics.rig``) with the shipped takes:
 
@@ -15,7 +16,8 @@ Series, each on the fork rig (``physics.rig``) with the shipped takes:
   with twice the cells across the slice.
 
 A resumable study (``runfolder.run_jobs``): ``rows.jsonl`` (a line per run), ``manifest.json``,
-then ``predictions.json`` (the thresholds, predicted and measured) and ``predictions.md``.
+then ``predictions.json`` (the thresholds, predicted and measured), ``predictions.md`` and
+``study.json`` (``rotclone predictions --config DIR/study.json`` resumes it).
 """
 
 from __future__ import annotations
@@ -241,35 +243,74 @@ def thresholds(rows: list[Row]) -> list[dict]:
     return out
 
 
-def run_predictions(out_dir: Path, quick: bool = False, workers: int = 2, progress: bool = True):
-    """Run (or resume) the study into ``out_dir``; returns the rows and writes the tables."""
-    identity = {
-        "kind": "predictions",
-        "quick": quick,
-        "cases": [dataclasses.asdict(c) for c in cases(quick)],
-    }
-    run = run_jobs(
-        Path(out_dir),
-        identity,
-        cases(quick),
-        run_case,
-        lambda doc: row_from_json(Row, doc),
-        lambda row: row.case,
-        workers=workers,
-        progress="predictions" if progress else None,
-        describe=lambda r: (
-            f"{r.variant} {r.preset} {r.take} {r.depth_mm} mm x{r.load}: {r.outcome}"
-        ),
-    )
+STUDY = "predictions"
+
+
+@dataclass(frozen=True)
+class PredictionsConfig:
+    """Which runs."""
+
+    quick: bool = False
+    """the nominal depth and load series only, at four depths (about 20 runs)"""
+
+    def identity(self) -> dict:
+        """What a folder's rows belong to (``runfolder.run_jobs``)."""
+        return {"kind": STUDY, "cases": [dataclasses.asdict(c) for c in cases(self.quick)]}
+
+
+@dataclass(frozen=True)
+class PredictionsResult:
+    """The rows, the thresholds predicted and measured, the text and the files written."""
+
+    out_dir: Path
+    rows: list[Row]
+    doc: dict
+    text: str
+    written: tuple[Path, ...]
+
+
+def run_predictions(
+    config: PredictionsConfig, out_dir: Path, workers: int = 2, progress: bool = True
+) -> PredictionsResult:
+    """Run (or resume) the study into ``out_dir``; write ``predictions.json`` and
+    ``predictions.md``. Ctrl-C raises ``StudyInterrupted`` once the finished runs and
+    ``study.json`` are stored."""
+    from rotclone_sim.studies.outputs import write_text
+    from rotclone_sim.studies.record import StudyInterrupted, write_study
+
+    out_dir = Path(out_dir)
+    try:
+        run = run_jobs(
+            out_dir,
+            config.identity(),
+            cases(config.quick),
+            run_case,
+            lambda doc: row_from_json(Row, doc),
+            lambda row: row.case,
+            workers=workers,
+            progress=STUDY if progress else None,
+            describe=lambda r: (
+                f"{r.variant} {r.preset} {r.take} {r.depth_mm} mm x{r.load}: {r.outcome}"
+            ),
+        )
+    except KeyboardInterrupt:
+        write_study(out_dir, STUDY, config)
+        raise StudyInterrupted(
+            STUDY, out_dir, f"interrupted; finished runs are in {out_dir}"
+        ) from None
     doc = {
         "thresholds": thresholds(run.rows),
         "failing_mass_kg": {p: failing_mass(p) for p in ("firm", "ripe")},
         "loads": [dataclasses.asdict(r) for r in run.rows if r.load != 1.0],
         "held_balance": _balance(run.rows),
     }
-    (Path(out_dir) / "predictions.json").write_text(json.dumps(doc, indent=1))
-    (Path(out_dir) / "predictions.md").write_text(markdown(doc))
-    return run.rows
+    text = markdown(doc)
+    written = [
+        write_text(out_dir / "predictions.json", json.dumps(doc, indent=1) + "\n"),
+        write_text(out_dir / "predictions.md", text),
+        write_study(out_dir, STUDY, config),
+    ]
+    return PredictionsResult(out_dir, run.rows, doc, text, tuple(written))
 
 
 def _balance(rows: list[Row]) -> dict:
