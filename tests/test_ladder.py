@@ -231,7 +231,7 @@ def test_a_phase_capped_at_zero_keeps_the_demo_there(tmp_path):
     meta["phases"] = [
         {"name": "before", "until_s": 1.0},
         {"name": "held", "until_s": 2.0, "max_eps_m": 0, "max_delta_deg": 0},
-        {"name": "after", "until_s": 6.7},
+        {"name": "after", "until_s": 9.2},
     ]
     csv.with_suffix(".json").write_text(json.dumps(meta))
     trajectory = TaskTrajectory.from_file(csv)

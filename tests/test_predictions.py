@@ -1,8 +1,9 @@
 """The static model's predictions against the fork rig (docs/physics.md, "Predictions"):
 each computed before the runs, each with a negative control that a wrong model fails.
 
-1. tilt needs depth: the shallowest tilt that holds lies within 1 mm of ``d_tilt``, runs
-   below the prediction are not held, runs 1 mm past it are;
+1. tilt needs depth: the shallowest tilt that holds lies within 1 mm of the predicted range
+   (``d_hang`` to ``d_flap``), no run shallower than ``d_hang`` holds, every run 1 mm past
+   the range does;
 2. the vertical take follows its law: a run holds exactly when its channels' grip
    ``f_l sum(L)`` at the lift beats ``m (g + a_z)``; the shipped vertical take releases;
 3. mass: 0.5 m* holds, 2 m* does not;
@@ -28,13 +29,15 @@ from rotclone_sim.studies.predictions import Case, failing_mass, predicted, vari
 
 
 class AnyDepthSkewer(skewer.Skewer):
-    """Negative control: once a tip is in the flesh its channel is the whole thickness below
-    it (model 2's node boxes: the depth of the pierce does not matter)."""
+    """Negative control: tines that reach through the whole slice wherever the real tips
+    are (virtual tips ``REACH`` past them), so any pierce engages the full column below it,
+    as model 2's node boxes did: flesh the tines never went through holds them."""
 
-    def _extend(self, i, now, tip, R_tip, nodes):
-        deep = now.copy()
-        deep[2] = 0.01  # near the bottom face, under the tip (the pierce is vertical)
-        return super()._extend(i, deep, tip, R_tip, nodes)
+    REACH = 0.0075  # [m] the 8 mm slice less 0.5 mm: a 0.25 mm prick reaches inside it
+
+    def tip_frame(self, data):
+        tip, R_tip = super().tip_frame(data)
+        return tip + self.REACH * R_tip[:, 2], R_tip
 
 
 class UncutSkewer(skewer.Skewer):
@@ -54,18 +57,20 @@ def _series(rig, variant, preset, take, depths, cls=skewer.Skewer):
     return out
 
 
-def tilt_criterion(results: dict, predicted_mm: float) -> bool:
-    """Prediction 1 met: the shallowest held depth is within 1 mm of the prediction, no run
-    shallower than the prediction holds, every run 1 mm or more past it holds."""
+def tilt_criterion(results: dict, predicted_mm: tuple[float, float]) -> bool:
+    """Prediction 1 met: the shallowest held depth is within 1 mm of the predicted range
+    (low, high), no run shallower than its low end holds, every run 1 mm or more past its
+    high end holds."""
+    low, high = predicted_mm
     held = sorted(d for d, r in results.items() if r.outcome == "held")
-    if not held or abs(held[0] - predicted_mm) > 1.0:
+    if not held or not low - 1.0 <= held[0] <= high + 1.0:
         return False
-    below_ok = all(r.outcome != "held" for d, r in results.items() if d < predicted_mm)
-    above_ok = all(r.outcome == "held" for d, r in results.items() if d >= predicted_mm + 1.0)
+    below_ok = all(r.outcome != "held" for d, r in results.items() if d < low)
+    above_ok = all(r.outcome == "held" for d, r in results.items() if d >= high + 1.0)
     return below_ok and above_ok
 
 
-TILT_DEPTHS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0)
+TILT_DEPTHS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5)
 
 
 def test_tilt_needs_depth_firm(rig):
@@ -85,7 +90,7 @@ def test_a_model_that_captures_at_any_depth_fails_the_tilt_test(rig):
 def vertical_law(result, preset, lift_accel) -> bool | None:
     """Prediction 2 for one run: held exactly when the grip of the channels that lift the
     slice beats its weight and inertia (None: within 10 % of the threshold, undecided)."""
-    p = predict(preset, lift_accel)
+    p = predict(preset, lift_accel, 0.0)  # the grip per metre: where it pierces is moot
     length = (
         result.embedded_at_lift_m
         if result.embedded_at_lift_m is not None
@@ -113,7 +118,7 @@ def test_a_model_that_captures_at_any_depth_breaks_the_vertical_law(rig):
     r = _series(rig, "nominal", "firm", "vertical", (3.0,), AnyDepthSkewer)[3.0]
     a = take_lift_acceleration("vertical")
     real_length = 4 * 0.003  # the control's reported channels are longer than the pierce
-    grip = predict(preset, a).grip_n_per_m * real_length
+    grip = predict(preset, a, 0.0).grip_n_per_m * real_length
     assert r.outcome == "held" and grip < preset.mass * (STANDARD_GRAVITY + a)
 
 
@@ -157,7 +162,7 @@ def test_the_old_take_drives_the_palm_into_the_slice(rig):
 @pytest.mark.parametrize("variant", ["nominal", "toughness x2", "mass x1.5", "slice 12 mm"])
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
 def test_tilt_needs_depth_with_other_constants(rig, variant, preset):
-    depths = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+    depths = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
     d = predicted(variant, preset, "tilt")
     assert tilt_criterion(_series(rig, variant, preset, "tilt", depths), d)
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, get_preset
-from rotclone_sim.motion.takes import PEEL_S
+from rotclone_sim.motion.takes import PEEL_S, START_X
 from rotclone_sim.physics.rig import (
     LOAD_RAMP_S,
     RigRun,
@@ -135,16 +135,24 @@ def variant_run(case: Case) -> RigRun:
     )
 
 
-def predicted(case_variant: str, preset: str, take: str) -> float:
-    """The predicted threshold depth of a series [mm]: d_tilt or d_vert."""
-    p = predict(variant_preset(case_variant, get_preset(preset)), take_lift_acceleration(take))
-    return 1e3 * (p.d_tilt_m if take == "tilt" else p.d_vert_m)
+def predictions(variant: str, preset: str, take: str):
+    """The static model's ``Predictions`` for a series (its slice, the take's lift and
+    where it pierces)."""
+    slice_ = variant_preset(variant, get_preset(preset))
+    return predict(slice_, take_lift_acceleration(take), START_X)
+
+
+def predicted(variant: str, preset: str, take: str) -> tuple[float, float]:
+    """The predicted threshold of a series [mm]: d_tilt's range (``d_hang``, the larger of
+    ``d_hang`` and ``d_flap``) or d_vert (twice)."""
+    p = predictions(variant, preset, take)
+    low, high = p.d_tilt_range_m if take == "tilt" else (p.d_vert_m, p.d_vert_m)
+    return 1e3 * low, 1e3 * high
 
 
 def failing_mass(preset: str) -> float:
     """m* of a preset at the demo depth [kg]."""
-    p = predict(get_preset(preset), take_lift_acceleration("tilt"))
-    return p.failing_mass(DEMO_DEPTH_MM / 1e3)
+    return predictions("nominal", preset, "tilt").failing_mass(DEMO_DEPTH_MM / 1e3)
 
 
 def cases(quick: bool = False) -> list[Case]:
@@ -175,13 +183,13 @@ def _inside(variant: str, preset: str) -> list[float]:
 
 
 def _around(variant: str, preset: str, take: str) -> tuple[float, ...]:
-    """Series depths of a variant: the deepest below its predicted threshold, those up to
-    1.5 mm past it, and the first 2 mm or more past it (only depths inside the slice)."""
-    d = predicted(variant, preset, take)
+    """Series depths of a variant: the deepest below its predicted range, those in it and up
+    to 1.5 mm past it, and the first 2 mm or more past it (only depths inside the slice)."""
+    low, high = predicted(variant, preset, take)
     inside = _inside(variant, preset)
-    below = [x for x in inside if x < d][-1:]
-    near = [x for x in inside if d <= x <= d + 1.5]
-    far = [x for x in inside if x >= d + 2.0][:1]
+    below = [x for x in inside if x < low][-1:]
+    near = [x for x in inside if low <= x <= high + 1.5]
+    far = [x for x in inside if x >= high + 2.0][:1]
     return tuple(below + near + far)
 
 
@@ -231,6 +239,9 @@ def thresholds(rows: list[Row]) -> list[dict]:
                 "preset": preset,
                 "take": take,
                 "predicted_mm": predicted(variant, preset, take),
+                "within": within(
+                    held[0].depth_mm if held else None, predicted(variant, preset, take)
+                ),
                 "shallowest_held_mm": first,
                 "deepest_not_held_mm": not_held[-1] if not_held else None,
                 "channel_held_mm": held[0].channel_mm if held else None,
@@ -313,6 +324,14 @@ def run_predictions(
     return PredictionsResult(out_dir, run.rows, doc, text, tuple(written))
 
 
+def within(held_mm: float | None, predicted_mm: tuple[float, float]) -> bool | None:
+    """Whether the shallowest held depth lies within 1 mm of the predicted range (None:
+    nothing held)."""
+    if held_mm is None:
+        return None
+    return predicted_mm[0] - 1.0 <= held_mm <= predicted_mm[1] + 1.0
+
+
 def _balance(rows: list[Row]) -> dict:
     """The worst force balance and penetration over the held runs."""
     held = [r for r in rows if r.outcome == "held"]
@@ -324,20 +343,26 @@ def _balance(rows: list[Row]) -> dict:
     }
 
 
+def _mm(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
 def markdown(doc: dict) -> str:
     """The study's tables as Markdown."""
     lines = [
-        "| series | preset | take | predicted [mm] | shallowest held [mm] "
-        "| deepest not held [mm] | within 1 mm | runs |",
+        "| series | preset | take | predicted [mm] | shallowest held [mm] (channel) "
+        "| deepest not held [mm] (channel) | within 1 mm | runs |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for t in doc["thresholds"]:
-        held = t["shallowest_held_mm"]
-        within = "-" if held is None else ("yes" if abs(held - t["predicted_mm"]) <= 1.0 else "no")
+        low, high = t["predicted_mm"]
+        span = f"{low:.2f}" if high == low else f"{low:.2f}-{high:.2f}"
+        verdict = {None: "-", True: "yes", False: "no"}[t["within"]]
         runs = ", ".join(f"{d}: {o}" for d, o in t["runs"].items())
         lines.append(
-            f"| {t['variant']} | {t['preset']} | {t['take']} | {t['predicted_mm']:.2f} | {held} | "
-            f"{t['deepest_not_held_mm']} | {within} | {runs} |"
+            f"| {t['variant']} | {t['preset']} | {t['take']} | {span} | "
+            f"{t['shallowest_held_mm']} ({_mm(t['channel_held_mm'])}) | "
+            f"{t['deepest_not_held_mm']} ({_mm(t['channel_not_held_mm'])}) | {verdict} | {runs} |"
         )
     lines += [
         "",
