@@ -173,17 +173,12 @@ def test_every_subpackage_exports_what_it_lists():
 
 MAX_MODULE_LINES = 400
 MAX_FUNCTION_LINES = 80
-OWNED_BY_ISSUE_16 = {"physics/skewer.py", "physics/pickup.py"}
-"""The pickup physics, being rewritten on its own branch (issue 16): its size limits are
-that rewrite's to meet."""
 
 
 def test_every_module_is_short_and_states_its_responsibility():
     too_long, undocumented = [], []
     for path in sorted(PACKAGE.rglob("*.py")):
         name = path.relative_to(PACKAGE).as_posix()
-        if name in OWNED_BY_ISSUE_16:
-            continue
         text = path.read_text()
         if len(text.splitlines()) > MAX_MODULE_LINES:
             too_long.append(f"{name}: {len(text.splitlines())} lines")
@@ -196,8 +191,6 @@ def test_every_function_is_short():
     long = []
     for path in sorted(PACKAGE.rglob("*.py")):
         name = path.relative_to(PACKAGE).as_posix()
-        if name in OWNED_BY_ISSUE_16:
-            continue
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 lines = node.end_lineno - node.lineno + 1

@@ -63,7 +63,8 @@ def test_a_baseline_of_another_model_or_population_is_refused(tmp_path):
     doc = json.loads(path.read_text())
     assert doc["physics_model_version"] == PHYSICS_MODEL_VERSION
     path.write_text(json.dumps(dict(doc, physics_model_version=PHYSICS_MODEL_VERSION - 1)))
-    with pytest.raises(ConfigError, match="physics_model_version: 1, but this is physics model 2"):
+    old = f"physics_model_version: {PHYSICS_MODEL_VERSION - 1}, but this is physics model "
+    with pytest.raises(ConfigError, match=old + str(PHYSICS_MODEL_VERSION)):
         regress.load_baseline(path)
     doc["set"]["population"]["sigma_m"] = 0.01
     path.write_text(json.dumps(doc))

@@ -54,9 +54,9 @@ class RecordingSkewer(skewer.Skewer):
             self.worst_stiffness = max(self.worst_stiffness, float((load / self._stable).max()))
         return events
 
-    def _extend(self, i, now, tip, R_tip, nodes):
+    def _extend(self, i, *args):
         before = len(self.tine)
-        added = super()._extend(i, now, tip, R_tip, nodes)
+        added = super()._extend(i, *args)
         if added and self._cut[i].size:  # no new channel point in flesh this tine cut
             rest = self.material.rest_point(self.u[before:])
             cut = self.material.rest_point(self._cut[i])

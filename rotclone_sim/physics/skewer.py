@@ -10,7 +10,7 @@ the slice's own material coordinates (``physics.slice_material``), resolved insi
   tine has not cut, material points are added to its channel every ``LINK_SPACING`` between
   the channel's front and the tip. Moving or turning a tine sideways never lengthens it.
 - **A link** joins each channel point to the point of the tine it sits on: a spring-damper
-  (``LINK_STIFFNESS`` per metre of channel, compliant) whose force is capped by the laws
+  (the flesh's stiffness per metre of channel, compliant) whose force is capped by the laws
   (``physics.tissue``): along the tine by the grip ``f_l`` per metre (beyond it the flesh
   slides: the link's place on the tine moves), across it by the fracture toughness
   ``G_c`` per metre (beyond it the tine cuts through that flesh: the link is gone and the
@@ -187,16 +187,6 @@ class Skewer:
         """Channel points engaged now."""
         return len(self.tine)
 
-    @property
-    def s(self) -> np.ndarray:
-        """(n_links,) distance of each channel point's place on its tine from the tip [m]."""
-        return -self.anchor[:, 2]
-
-    @property
-    def hold_n(self) -> float:
-        """Axial hold of the flesh on the tines now, ``f_l * sum(L_i)`` [N]."""
-        return float(self.grip_per_length * self.length.sum())
-
     def tip_frame(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """World position (3,) and rotation (3, 3) of the fork tip frame (z along the tines,
         out of the tips)."""
@@ -304,10 +294,14 @@ class Skewer:
         keep = ~(torn | slipped)
         if not keep.all():
             self._select(keep)
-            for i in range(len(TINE_OFFSETS)):
-                if not (self.tine == i).any():
-                    self._entry[i] = None  # a new channel starts where the tip is next
+            self._restart_empty_channels()
         return events
+
+    def _restart_empty_channels(self) -> None:
+        """A tine with no channel points starts a new channel where its tip is next."""
+        for i in range(len(TINE_OFFSETS)):
+            if not (self.tine == i).any():
+                self._entry[i] = None
 
     def _select(self, keep: np.ndarray) -> None:
         """Keep only the links ``keep`` (n_links,) bool."""
@@ -343,9 +337,7 @@ class Skewer:
         """Add channel points where the fork drives a tip along its tine into uncut flesh."""
         driven = motion(tips) @ R_tip[:, 2] > DRIVE_SPEED
         if not driven.any():  # nothing can grow: a channel starts anew where driving does
-            for i in range(len(TINE_OFFSETS)):
-                if not (self.tine == i).any():
-                    self._entry[i] = None
+            self._restart_empty_channels()
             return []
         tip_u = self.material.locate(tips, nodes)
         axis_rest = self.material.rigid_fit(nodes)[0].T @ R_tip[:, 2]  # the tines, at rest
