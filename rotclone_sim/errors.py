@@ -21,3 +21,8 @@ class ConfigError(RotcloneError):
 
 class RenderError(RotcloneError):
     """No offscreen OpenGL backend (EGL or OSMesa) could be started."""
+
+
+class OutputError(RotcloneError):
+    """A result cannot be written: the disk is full, a symbolic link or a special file is in
+    its place, or its folder cannot be written (the message names the file and the bytes)."""

@@ -1,22 +1,115 @@
-"""Physics runs over a spawn process pool, results yielded in order as they are done."""
+"""The one worker pool of every long run: spawned processes, results yielded as they are
+done, and stopped at once when the consumer stops (Ctrl-C, SIGTERM, an error, ``close``).
+
+Workers ignore SIGINT (the parent stops them), run BLAS on one thread, and on Linux die
+with their parent (``PR_SET_PDEATHSIG``), so even a parent killed by SIGKILL leaves no
+worker computing. Stopping terminates the workers (SIGTERM), waits ``STOP_GRACE_S`` and
+kills what is left: no child process outlives the pool.
+"""
 
 from __future__ import annotations
 
+import collections
+import itertools
 import multiprocessing
+import os
+import signal
+import time
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import TypeVar
 
 T = TypeVar("T")
 R = TypeVar("R")
 
+WINDOW_PER_WORKER = 2
+"""Tasks submitted and not yet returned, per worker: enough to keep the workers busy, few
+enough that a stopped run has little queued work to cancel."""
+STOP_GRACE_S = 1.0
+"""How long stopped workers get to exit on SIGTERM before they are killed [s]."""
+BLAS_THREADS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
-def ordered_map(func: Callable[[T], R], tasks: Sequence[T], workers: int) -> Iterator[R]:
-    """``func`` of each task, in task order, each yielded once it and those before it are
-    done; on ``workers`` spawned processes, or in this process for one worker or task
-    (``func`` must then be importable by the workers: a module-level function)."""
+
+def limit_blas_threads() -> None:
+    """One BLAS thread in this process and the processes it starts (one per core)."""
+    for var in BLAS_THREADS:
+        os.environ[var] = "1"
+
+
+def _die_with_parent() -> None:
+    """Ask Linux to kill this process when its parent dies (no-op elsewhere)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def init_worker(parent: int) -> None:
+    """A pool worker of process ``parent``: BLAS at one thread, Ctrl-C left to the parent
+    (which stops it), and dead with its parent."""
+    limit_blas_threads()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent()
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
+
+
+def stop_processes(processes: Sequence[multiprocessing.process.BaseProcess]) -> None:
+    """Terminate ``processes``, give them ``STOP_GRACE_S`` to exit, kill the rest, reap all."""
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    deadline = time.monotonic() + STOP_GRACE_S
+    for p in processes:
+        p.join(max(0.0, deadline - time.monotonic()))
+    for p in processes:
+        if p.is_alive():
+            p.kill()
+        p.join()
+
+
+def map_tasks(
+    func: Callable[[T], R], tasks: Sequence[T], workers: int, ordered: bool = True
+) -> Iterator[R]:
+    """``func`` of each task, in task order (``ordered``) or as each is done, on
+    ``workers`` spawned processes (``func`` importable by them: a module-level function or
+    a ``functools.partial`` of one), or in this process for one worker or task. Leaving
+    the loop early (an error, Ctrl-C, ``close()``) stops the workers at once."""
     if workers <= 1 or len(tasks) <= 1:
         yield from map(func, tasks)
         return
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
-        yield from ex.map(func, tasks)
+    limit_blas_threads()
+    pool = ProcessPoolExecutor(
+        max_workers=min(workers, len(tasks)),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=init_worker,
+        initargs=(os.getpid(),),
+    )
+    try:
+        queue = iter(tasks)
+        pending = collections.deque(
+            pool.submit(func, task) for task in itertools.islice(queue, WINDOW_PER_WORKER * workers)
+        )
+        while pending:
+            if ordered:
+                done = pending.popleft()
+            else:
+                done = next(iter(wait(pending, return_when=FIRST_COMPLETED)[0]))
+                pending.remove(done)
+            result = done.result()
+            pending.extend(pool.submit(func, task) for task in itertools.islice(queue, 1))
+            yield result
+    except BaseException:
+        _stop(pool)
+        raise
+    pool.shutdown()
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued tasks and stop the running ones (``stop_processes``)."""
+    processes = list((pool._processes or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    stop_processes(processes)

@@ -30,6 +30,11 @@ LIGHT = {
     "runfolder",
     "pool",
     "jsonio",
+    "writer",
+    "rowfile",
+    "interrupts",
+    "provenance",
+    "runlock",
 }
 """Root modules that every subpackage may import (no MuJoCo)."""
 FORBIDDEN = {

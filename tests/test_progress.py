@@ -45,14 +45,14 @@ def test_bar_on_a_terminal():
     assert "regress" in text and "1/3" in text and "[1/3] location" not in text
 
 
-def test_run_set_reports_each_row(monkeypatch):
+def test_run_set_reports_each_row(monkeypatch, tmp_path, capsys):
     def fake_case(task):
         index, tomato = task
         return regression.RegressionRow(
             index=index,
             x=0.0,
             y=0.0,
-            tomato=str(tomato),
+            tomato=tomato.name,
             outcome="held",
             success=True,
             carried_fraction=1.0,
@@ -63,10 +63,12 @@ def test_run_set_reports_each_row(monkeypatch):
         )
 
     monkeypatch.setattr(regression, "run_case", fake_case)
-    seen = []
-    rows = regression.run_set([0, 1], workers=1, on_row=lambda r, n: seen.append((r.index, n)))
+    slices = tuple(regression.resolve_slice(p) for p in regression.PRESETS)
+    rows = regression.run_set(tmp_path / "set", [0, 1], slices, workers=1)
     n = 2 * len(regression.PRESETS)
-    assert len(rows) == n and len(seen) == n and {t for _, t in seen} == {n}
+    lines = capsys.readouterr().err.splitlines()
+    assert len(rows) == n and len(lines) == n
+    assert lines[0] == "[1/4] location 0 (firm): held" and lines[-1].startswith("[4/4] ")
 
 
 def test_disabled_progress_counts_silently():

@@ -55,7 +55,7 @@ def test_a_folder_of_another_config_is_refused(tmp_path):
     other = rb.RobustnessConfig(factors=("mass_factor",), per_level=1, quick=True)
     (out / "manifest.json").write_text(json.dumps({"config": other.identity(), "sessions": []}))
     (out / "rows.jsonl").write_text('{"config": "x"}\n')
-    with pytest.raises(ConfigError, match="another robustness config"):
+    with pytest.raises(ConfigError, match=r"rows.jsonl:1: field config: a row of another config"):
         rb.run_robustness(TINY, out, workers=1, progress=False)
 
 

@@ -26,6 +26,7 @@ RUN_TO_RUN = {
     "wall_s",
     "cpu_s",
     "cells_per_s",
+    "per_s",
     "real_time_factor",
     "host",
     "pid",

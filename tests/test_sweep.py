@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.runfolder import config_hash
+from rotclone_sim.provenance import config_hash
 from rotclone_sim.sweep import SweepConfig, load_rows, read_cells_csv, run_sweep
 
 SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3)  # 5 x 5 cells
@@ -37,7 +37,7 @@ def test_outputs(reference):
         assert key in manifest["sessions"][-1]["environment"]
     assert manifest["finished"] and manifest["wall_s"] > 0
     session = manifest["sessions"][-1]
-    assert session["started"] and session["finished"] and session["computed_cells"] == 25
+    assert session["started"] and session["finished"] and session["computed"] == 25
     assert any(c.feasible for c in cells) and not all(c.feasible for c in cells)
 
 
@@ -59,16 +59,20 @@ def test_killed_sweep_resumes_without_losing_rows(reference, tmp_path):
     )
     assert resumed.computed_cells == 15
     assert resumed.cells == reference.cells
-    rows = [json.loads(x) for x in (out / "rows.jsonl").read_text().splitlines()]
-    assert len(rows) == 100 and len({(r["ix"], r["iy"], r["rotation_index"]) for r in rows}) == 100
+    # Never rewritten: the 41 complete rows stay as they were (the torn line cut off), the
+    # resumed cells follow; the cell stored in part is stored again whole, read once.
+    text = (out / "rows.jsonl").read_text()
+    assert text.startswith("\n".join(lines[:41]) + "\n")
+    rows = [json.loads(x) for x in text.splitlines()]
+    assert len(rows) == 101 and len({(r["ix"], r["iy"], r["rotation_index"]) for r in rows}) == 100
     sessions = json.loads((out / "manifest.json").read_text())["sessions"]
-    assert [s["computed_cells"] for s in sessions] == [25, 15]
+    assert [s["computed"] for s in sessions] == [25, 15]
 
 
 def test_folder_of_another_config_is_refused(reference, tmp_path):
     out = tmp_path / "other"
     shutil.copytree(reference.out_dir, out)
-    with pytest.raises(ConfigError, match="another config"):
+    with pytest.raises(ConfigError, match="another sweep config .field rotations: 4 there, 8 now"):
         run_sweep(SweepConfig(**SMALL, rotations=8), out, backend="inline", progress=False)
 
 

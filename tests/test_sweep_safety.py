@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -16,7 +17,7 @@ import pytest
 from rotclone_sim.cli.main import main
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError, DemoError
-from rotclone_sim.runfolder import folder_lock
+from rotclone_sim.runlock import folder_lock
 from rotclone_sim.sweep import SweepConfig, load_rows, run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,12 +61,31 @@ def _copy(small, tmp_path) -> Path:
     return out
 
 
+@contextlib.contextmanager
+def _held_elsewhere(out: Path):
+    """``folder_lock(out)`` held by another process (its pid) while the block runs."""
+    code = "import sys; from rotclone_sim.runlock import folder_lock\n"
+    code += "with folder_lock(sys.argv[1]):\n    print('held', flush=True); sys.stdin.read()"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, str(out)], env=env, stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert proc.stdout.readline() == "held\n"
+        yield proc.pid
+    finally:
+        proc.communicate("", timeout=60)
+
+
 def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
     out = _copy(small, tmp_path)
-    with folder_lock(out):
-        with pytest.raises(ConfigError, match=f"another run \\(pid {os.getpid()}\\)"):
+    with _held_elsewhere(out) as pid:
+        with pytest.raises(ConfigError, match=f"another run \\(pid {pid}\\)"):
             _run(out)
     assert _run(out).computed_cells == 0  # released
+    with folder_lock(out), folder_lock(out):  # the writer itself may lock it again
+        assert _run(out).computed_cells == 0
 
 
 def test_two_sweeps_at_once(clean_big, tmp_path):
@@ -101,20 +121,20 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
     assert (out / "cells.csv").read_bytes() == clean_big
     sessions = json.loads((out / "manifest.json").read_text())["sessions"]
-    assert sessions[0]["interrupted"] and sessions[0]["computed_cells"] == n
-    assert sessions[1]["computed_cells"] == 289 - n
+    assert sessions[0]["interrupted"] and sessions[0]["computed"] == n
+    assert sessions[1]["computed"] == 289 - n
 
 
 def test_rows_of_another_config_are_refused(small, tmp_path):
     out = _copy(small, tmp_path)
     (out / "manifest.json").unlink()  # the rows alone still tell their config
-    with pytest.raises(ConfigError, match=r"rows.jsonl:1: a row of another config"):
+    with pytest.raises(ConfigError, match=r"rows.jsonl:1: field config: a row of another config"):
         _run(out, rotations=2)
     line = json.loads((out / "rows.jsonl").read_text().splitlines()[0])
     del line["config"]
     with (out / "rows.jsonl").open("a") as f:
         f.write(json.dumps(line) + "\n")
-    with pytest.raises(ConfigError, match=r"rows.jsonl:101: .* \(no config hash"):
+    with pytest.raises(ConfigError, match=r"rows.jsonl:101: field config: .* \(no config hash"):
         _run(out)
 
 

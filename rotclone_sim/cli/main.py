@@ -64,7 +64,8 @@ class Command:
     """A subcommand: its help, what it calls (``args, configs -> a study's result``), the
     configs whose fields are its flags, its output flags, the study function whose
     ``workers`` it takes (``--workers``, ``--no-progress``), whether that study records its
-    config (``--config``), whether it renders, its other flags and its ``--quick`` config."""
+    config (``--config``), whether it is a long run that resumes its folder (``--fresh``,
+    ``--dry-run``), whether it renders, its other flags and its ``--quick`` config."""
 
     help: str
     run: Callable[..., Any]
@@ -72,6 +73,7 @@ class Command:
     outputs: tuple[Output, ...] = ()
     workers_of: Callable[..., Any] | None = None
     study: bool = False
+    resumes: bool = False
     renders: bool = False
     extra: Callable[[argparse.ArgumentParser], None] | None = None
     quick: Callable[[], Any] | None = None
@@ -139,7 +141,10 @@ def _sweep_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _report_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("dir", type=path_text, help="a sweep, regress, compare, demo or planners folder")
+    p.add_argument("dir", type=path_text, help="a results folder (any rotclone output folder)")
+    p.add_argument(
+        "--anonymous", action="store_true", help="leave out host, CPU and git sha (mailed pages)"
+    )
 
 
 FOLDER = "folder"
@@ -168,7 +173,7 @@ COMMANDS: dict[str, Command] = {
                      (Output("--out", FOLDER, help="sweep folder (resumed if it exists; locked "
                              "while a sweep writes it; Ctrl-C keeps the finished cells and exits "
                              "130)", required=True),),
-                     studies.run_sweep_study, study=True, extra=_sweep_flags),
+                     studies.run_sweep_study, study=True, resumes=True, extra=_sweep_flags),
     "pickup": Command("plan one location and run the pickup in physics", _pickup,
                       (studies.PickupConfig, studies.FilmConfig),
                       (Output("--out", "file", help="the result's JSON"),
@@ -179,11 +184,11 @@ COMMANDS: dict[str, Command] = {
                        studies.compare_location),
     "regress": Command("success-rate regression set against the baseline", _regress,
                        (studies.RegressConfig,), (Output("--out", FOLDER),),
-                       studies.run_regress, study=True, extra=_regress_flags),
+                       studies.run_regress, study=True, resumes=True, extra=_regress_flags),
     "robustness": Command("success rate against one factor at a time",
                           _study(studies.run_robustness), (studies.RobustnessConfig,),
                           (Output("--out", FOLDER, "results/robustness"),),
-                          studies.run_robustness, study=True),
+                          studies.run_robustness, study=True, resumes=True),
     "demo": Command("the main job: plan, compare rotations in physics, video",
                     _study(studies.run_demo), (studies.DemoConfig,),
                     (Output("--out", FOLDER, "results/demo"),), studies.run_demo, study=True,
@@ -195,17 +200,17 @@ COMMANDS: dict[str, Command] = {
     "predictions": Command("the static model's thresholds against the fork rig",
                            _study(studies.run_predictions), (studies.PredictionsConfig,),
                            (Output("--out", FOLDER, "results/predictions"),),
-                           studies.run_predictions, study=True),
+                           studies.run_predictions, study=True, resumes=True),
     "strategies": Command("VS / TV / TA / pierce-tilt-lift against Feng et al.",
                           _study(studies.run_strategies), (studies.StrategiesConfig,),
                           (Output("--out", FOLDER, "results/strategies"),),
-                          studies.run_strategies, study=True),
+                          studies.run_strategies, study=True, resumes=True),
     "planners": Command("every planner on the same cells: maps, series, physics",
                         _study(studies.run_planners), (studies.PlannersConfig,),
                         (Output("--out", FOLDER, "results/planners"),), studies.run_planners,
-                        study=True, quick=studies.PlannersConfig.quick),
+                        study=True, resumes=True, quick=studies.PlannersConfig.quick),
     "report": Command("one self-contained HTML page of a results folder",
-                      lambda a: _files([write_report(Path(a.dir), a.out)]),
+                      lambda a: _files([write_report(Path(a.dir), a.out, a.anonymous)]),
                       outputs=(Output("--out", "file", help="the page (default DIR/report.html)"),),
                       extra=_report_flags),
 }  # fmt: skip
@@ -235,6 +240,17 @@ def _add_command(
         )
         p.add_argument(
             "--no-progress", dest="progress", action="store_false", help="no progress lines"
+        )
+    if command.resumes:
+        p.add_argument(
+            "--fresh",
+            action="store_true",
+            help="discard the folder's stored rows first and start over",
+        )
+        p.add_argument(
+            "--dry-run",
+            action="store_true",
+            help="print the jobs, those stored and an estimate of the work; run nothing",
         )
     if command.quick is not None:
         p.add_argument("--quick", action="store_true", help=inspect.getdoc(command.quick))
@@ -300,8 +316,13 @@ def run(args: argparse.Namespace, base: Any) -> Any:
         config_from_args(cls, args, base if isinstance(base, cls) else None)
         for cls in command.configs
     ]
+    if getattr(args, "dry_run", False):
+        return Files((), studies.workload(args.command, configs[0], args.out))
     if command.renders or getattr(args, "video", None) or getattr(args, "overlay", None):
         ensure_gl_backend()  # fail before any work when nothing can render
+    if getattr(args, "fresh", False):
+        for path in studies.discard_rows(args.out):
+            print(f"removed {path}", file=sys.stderr)
     return command.run(args, *configs)
 
 
@@ -311,14 +332,15 @@ def _warning_line(message, category, *args, **kwargs) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; a user error prints one line and returns 2, Ctrl-C 130 (with the
-    command that resumes), a regression 1; a warning prints one line."""
-    with warnings.catch_warnings():
+    """Entry point; a user error prints one line and returns 2, Ctrl-C 130 and SIGTERM 143
+    (once the workers are stopped, with the command that resumes), a regression 1; a
+    warning prints one line. An internal error shows its traceback."""
+    with warnings.catch_warnings(), studies.Interrupts() as signals:
         warnings.formatwarning = _warning_line  # restored on leaving
-        return _main(argv)
+        return _main(argv, signals)
 
 
-def _main(argv: Sequence[str] | None) -> int:
+def _main(argv: Sequence[str] | None, signals: studies.Interrupts) -> int:
     try:
         args = build_parser().parse_args(argv)
         args, base = rebase(args, argv)
@@ -334,7 +356,10 @@ def _main(argv: Sequence[str] | None) -> int:
         return 2
     except studies.StudyInterrupted as exc:
         print(f"{exc.detail}; resume with: {exc.resume}", file=sys.stderr)
-        return 130
+        return signals.exit_code
+    except KeyboardInterrupt:
+        print(f"rotclone {args.command}: interrupted", file=sys.stderr)
+        return signals.exit_code
     if result.text:
         print(result.text)
     for path in result.written:

@@ -7,6 +7,8 @@ A study that writes a folder records its config there (``study.json``), so that
 
 from __future__ import annotations
 
+from rotclone_sim.interrupts import Interrupts
+from rotclone_sim.runfolder import discard_rows
 from rotclone_sim.studies.compare import CompareResult, compare_location
 from rotclone_sim.studies.demo import DemoConfig, DemoResult, run_demo
 from rotclone_sim.studies.pickup import (
@@ -29,8 +31,12 @@ from rotclone_sim.studies.regress import RegressConfig, RegressResult, run_regre
 from rotclone_sim.studies.robustness import RobustnessConfig, RobustnessResult, run_robustness
 from rotclone_sim.studies.strategies import StrategiesConfig, StrategiesResult, run_strategies
 from rotclone_sim.studies.sweep import SweepStudyConfig, SweepStudyResult, run_sweep_study
+from rotclone_sim.studies.workload import workload
 
 __all__ = [
+    "Interrupts",
+    "discard_rows",
+    "workload",
     "CompareResult",
     "compare_location",
     "DemoConfig",

@@ -1,25 +1,31 @@
 """The one writer of every study's files, and the checks of output paths before any work.
 
-``atomic_path`` gives a temporary name in the target's folder and moves it onto the target
-(``os.replace``: a link there is replaced, never written through) only when writing
-succeeded and the data reached the disk (fsync), so an interrupted run never leaves a
-half-written result; ``write_text``, ``write_json`` and ``save_figure`` go through it.
+Every file goes through ``rotclone_sim.writer`` (a temporary file in the target's folder,
+fsync, ``os.replace``; never through a link), so an interrupted run never leaves a
+half-written result; ``save_figure`` is its figure writer.
 ``check_file`` and ``check_folder`` refuse, with a ConfigError naming the flag and the fix,
 a path whose kind is wrong (a folder where a file is expected, or the reverse), whose
 parent is a file, or whose folder cannot be written (probed by creating a temporary file,
-since ``os.access`` says yes to root everywhere).
+since ``os.access`` says yes to root everywhere); and, with an ``OutputError`` naming the
+entry, a file that is a symbolic link or a folder holding one (``writer``).
 """
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.writer import (
+    atomic_path,
+    check_output_folder,
+    check_target,
+    write_json,
+    write_text,
+)
+
+__all__ = ["atomic_path", "check_file", "check_folder", "save_figure", "write_json", "write_text"]
 
 
 def check_file(path: str | Path, flag: str, suffixes: tuple[str, ...] = ()) -> Path:
@@ -33,6 +39,7 @@ def check_file(path: str | Path, flag: str, suffixes: tuple[str, ...] = ()) -> P
     if path.is_dir():
         raise ConfigError(f"{flag} {path}: is a folder; give a file name")
     _check_writable_folder(path.parent, flag, path)
+    check_target(path)
     return path
 
 
@@ -42,6 +49,7 @@ def check_folder(path: str | Path, flag: str) -> Path:
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{flag} {path}: is a file; give a folder")
     _check_writable_folder(path, flag, path)
+    check_output_folder(path)
     return path
 
 
@@ -63,44 +71,6 @@ def _check_writable_folder(folder: Path, flag: str, target: Path) -> None:
         ) from None
     os.close(fd)
     os.unlink(probe)
-
-
-@contextmanager
-def atomic_path(path: str | Path) -> Iterator[Path]:
-    """A temporary path next to ``path`` (same suffix, so writers pick the same format);
-    on a clean exit it replaces ``path``, on an error it is removed."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
-    os.close(fd)
-    tmp = Path(name)
-    tmp.chmod(0o666 & ~_umask())  # mkstemp makes it 0600; give the usual mode
-    try:
-        yield tmp
-        with tmp.open("rb") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
-def _umask() -> int:
-    """The process umask (read by setting and restoring it)."""
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically; returns the path."""
-    with atomic_path(path) as tmp:
-        tmp.write_text(text)
-    return Path(path)
-
-
-def write_json(path: str | Path, doc: object) -> Path:
-    """Write ``doc`` as indented JSON to ``path`` atomically; returns the path."""
-    return write_text(path, json.dumps(doc, indent=1))
 
 
 def save_figure(fig, path: str | Path) -> Path:

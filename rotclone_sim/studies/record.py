@@ -12,13 +12,17 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, TypeVar
 
 from rotclone_sim.constants import VERSION
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.jsonio import read_json
-from rotclone_sim.studies.outputs import write_json
+from rotclone_sim.runfolder import JobsInterrupted
+from rotclone_sim.runlock import folder_lock
+from rotclone_sim.writer import check_output_folder, write_json
 
 STUDY_FILE = "study.json"
 """The record's file name in a study's folder."""
@@ -43,6 +47,25 @@ class StudyInterrupted(Exception):
     def resume(self) -> str:
         """The command that resumes it."""
         return f"rotclone {self.study} --config {self.out_dir / STUDY_FILE}"
+
+
+@contextmanager
+def recorded(study: str, out: Path, config: Any) -> Iterator[Path]:
+    """A long study's work in its folder ``out``: created (a folder holding a link refused),
+    locked, ``study.json`` written first, so that an interruption anywhere (Ctrl-C or
+    SIGTERM, in the jobs or while the figures draw) leaves a folder the printed command
+    resumes: it raises ``StudyInterrupted``. Yields the path of ``study.json``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    check_output_folder(out)
+    with folder_lock(out):
+        record = write_study(out, study, config)
+        try:
+            yield record
+        except KeyboardInterrupt as exc:
+            jobs = isinstance(exc, JobsInterrupted)
+            detail = str(exc) if jobs else f"interrupted; finished work is kept in {out}"
+            raise StudyInterrupted(study, out, detail) from None
 
 
 def config_to_json(config: Any) -> Any:

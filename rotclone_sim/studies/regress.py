@@ -9,16 +9,19 @@ when the upper bound of its 95 % Wilson interval falls below the baseline rate: 
 drop, never noise. A slice file of one's own runs the same set (its population draws about
 its own flesh modulus); it has no baseline.
 
-The folder (with ``out``): ``regress.json`` (every run, the rates and their verdicts) and
-``study.json`` (``rotclone regress --config DIR/study.json`` runs the same set again).
+The folder (with ``out``; ``runfolder.run_jobs``): ``rows.jsonl`` (a line per finished run:
+a kill or Ctrl-C loses none, a rerun resumes), ``manifest.json``, ``lock``, then
+``regress.json`` (every run, the rates and their verdicts) and ``study.json`` (``rotclone
+regress --config DIR/study.json`` resumes or runs the same set again).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import math
-from collections.abc import Callable
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,9 +29,14 @@ import numpy as np
 
 from rotclone_sim.constants import BASELINES_DIR, DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.jsonio import read_json
 from rotclone_sim.models.slice_file import resolve_slice
 from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.rowfile import RunFormat
+from rotclone_sim.runfolder import row_from_json, run_jobs
 from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.record import recorded
+from rotclone_sim.writer import write_json, write_text
 
 RADII = (0.30, 0.40, 0.50, 0.60, 0.70)
 ANGLES_DEG = tuple(range(0, 360, 45))
@@ -108,27 +116,66 @@ def run_case(args: tuple[int, str | TomatoPreset]) -> RegressionRow:
     )
 
 
+def _run_job(slices: dict[str, TomatoPreset], job: tuple[int, str]) -> RegressionRow:
+    """The run of job (location index, slice name) of the set (a worker task)."""
+    index, name = job
+    return run_case((index, slices[name]))
+
+
+def _job_of(row: RegressionRow) -> tuple[int, str]:
+    return (row.index, row.tomato)
+
+
+REGRESS_FORMAT = RunFormat("regress", functools.partial(row_from_json, RegressionRow), _job_of)
+"""The set's rows (``runfolder.run_jobs``): one per location and slice."""
+
+
+def set_identity(slices: tuple[TomatoPreset, ...]) -> dict:
+    """What the rows of a folder belong to: the set's locations, the slices' figures, the
+    shipped demo, the physics model and the population (a subset reuses them)."""
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+    from rotclone_sim.physics.population import POPULATION
+    from rotclone_sim.provenance import demo_identity
+
+    demo, sha = demo_identity(DEFAULT_DEMO)
+    return {
+        "kind": STUDY,
+        "locations": [list(xy) for xy in LOCATIONS],
+        "slices": [dataclasses.asdict(s) for s in slices],
+        "demo": demo,
+        "demo_sha256": sha,
+        "physics_model_version": PHYSICS_MODEL_VERSION,
+        "population": POPULATION.identity(),
+    }
+
+
 def run_set(
+    out_dir: Path,
     indices: list[int],
+    slices: tuple[TomatoPreset, ...],
     workers: int = 2,
-    on_row: Callable[[RegressionRow, int], None] | None = None,
-    slices: tuple[str | TomatoPreset, ...] = PRESETS,
+    progress: bool = True,
 ) -> list[RegressionRow]:
-    """Every (location, slice) of ``indices`` and ``slices``, on a process pool; sorted by
-    slice name and location.
+    """Run (or resume) every (location, slice) of ``indices`` and ``slices`` into the run
+    folder ``out_dir`` (``runfolder.run_jobs``: a kill or Ctrl-C loses no finished run);
+    the rows sorted by slice name and location."""
 
-    ``on_row`` is called with each row, in task order, as soon as it and the ones before it
-    are done, and the number of tasks (for progress).
-    """
-    from rotclone_sim.pool import ordered_map
+    def describe(row: RegressionRow) -> str:
+        return f"location {row.index} ({row.tomato}): {row.outcome}"
 
-    tasks = [(i, t) for i in indices for t in slices]
-    rows = []
-    for row in ordered_map(run_case, tasks, workers):
-        rows.append(row)
-        if on_row is not None:
-            on_row(row, len(tasks))
-    return sorted(rows, key=lambda r: (r.tomato, r.index))
+    jobs = [(i, s.name) for i in indices for s in slices]
+    run = run_jobs(
+        out_dir,
+        set_identity(slices),
+        jobs,
+        functools.partial(_run_job, {s.name: s for s in slices}),
+        fmt=REGRESS_FORMAT,
+        workers=workers,
+        progress=STUDY if progress else None,
+        describe=describe,
+        unit="run",
+    )
+    return sorted(run.rows, key=lambda r: (r.tomato, r.index))
 
 
 @dataclass(frozen=True)
@@ -162,35 +209,39 @@ class PresetRate:
 def load_baseline(path: Path = BASELINE_PATH) -> dict[str, float]:
     """Baseline success rate per preset; a baseline of another physics model version
     (``PHYSICS_MODEL_VERSION``) or slice population (``POPULATION.identity()``) is refused,
-    not compared."""
+    not compared; a malformed one names its field."""
     from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
     from rotclone_sim.physics.population import POPULATION
 
-    try:
-        doc = json.loads(Path(path).read_text())
-        version = doc.get("physics_model_version")
-        if version != PHYSICS_MODEL_VERSION:
-            raise ConfigError(
-                f"{path}: field physics_model_version: {version!r}, but this is physics "
-                f"model {PHYSICS_MODEL_VERSION}; regenerate it with `rotclone regress "
-                "--update-baseline` (an old baseline is not comparable)"
-            )
-        if doc.get("set", {}).get("population") != POPULATION.identity():
-            raise ConfigError(
-                f"{path}: field set.population differs from this slice population; "
-                "regenerate it with `rotclone regress --update-baseline` (a baseline of "
-                "other slices is not comparable)"
-            )
-        return {t: float(doc["rates"][t]) for t in PRESETS}
-    except FileNotFoundError:
+    fix = "regenerate it with `rotclone regress --update-baseline`"
+    if not Path(path).is_file():
+        raise ConfigError(f"{path}: no baseline; run `rotclone regress --update-baseline`")
+    doc = read_json(path, str(path), fix)
+    if not isinstance(doc, dict):
+        raise ConfigError(f"{path}: not a JSON object; {fix}")
+    version = doc.get("physics_model_version")
+    if version != PHYSICS_MODEL_VERSION:
         raise ConfigError(
-            f"{path}: no baseline; run `rotclone regress --update-baseline`"
-        ) from None
-    except (KeyError, TypeError, ValueError, json.JSONDecodeError) as exc:
+            f"{path}: field physics_model_version: {version!r}, but this is physics "
+            f"model {PHYSICS_MODEL_VERSION}; {fix} (an old baseline is not comparable)"
+        )
+    base_set = doc.get("set")
+    if not isinstance(base_set, dict) or base_set.get("population") != POPULATION.identity():
         raise ConfigError(
-            f"{path}: field rates.<preset> unreadable ({exc}); write "
-            '{"rates": {"firm": r, "ripe": r}}'
-        ) from None
+            f"{path}: field set.population differs from this slice population; {fix} (a "
+            "baseline of other slices is not comparable)"
+        )
+    rates = doc.get("rates")
+    out = {}
+    for t in PRESETS:
+        value = rates.get(t) if isinstance(rates, dict) else None
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(
+                f"{path}: field rates.{t}: {value!r} is not a rate; write "
+                '{"rates": {"firm": r, "ripe": r}}'
+            )
+        out[t] = float(value)
+    return out
 
 
 def rates(rows: list[RegressionRow], baseline: dict[str, float] | None) -> list[PresetRate]:
@@ -222,8 +273,7 @@ def write_baseline(rows: list[RegressionRow], path: Path = BASELINE_PATH) -> Pat
         },
         "rates": {p.tomato: p.rate for p in rates(rows, None)},
     }
-    Path(path).write_text(json.dumps(doc, indent=1) + "\n")
-    return Path(path)
+    return write_text(path, json.dumps(doc, indent=1) + "\n")
 
 
 def subset_indices(count: int) -> list[int]:
@@ -275,32 +325,38 @@ def run_regress(
     progress: bool = True,
     update_baseline: bool = False,
 ) -> RegressResult:
-    """Run the set (``workers`` processes), rate it against the baseline; with
+    """Run (or resume) the set into ``out`` (``workers`` processes; without ``out`` in a
+    temporary folder, not resumable), rate it against the baseline; with
     ``update_baseline`` write its rates as the new baseline first (the shipped presets
-    only), with ``out`` write ``regress.json`` and ``study.json`` there."""
-    from rotclone_sim.progress import Progress
-    from rotclone_sim.studies.outputs import write_json
-    from rotclone_sim.studies.record import write_study
-
+    only); write ``regress.json`` and ``study.json`` into ``out``. Ctrl-C or SIGTERM raises
+    ``StudyInterrupted`` (``record.recorded``) with every finished run kept."""
     slices = tuple(resolve_slice(p) for p in config.presets)
     if update_baseline and tuple(s.name for s in slices) != PRESETS:
         raise ConfigError(
             f"--update-baseline: the baseline is of the presets {list(PRESETS)}; run it "
             "without --presets/--slice"
         )
-    with Progress("regress", unit="run", enabled=progress) as bar:
-
-        def report(row: RegressionRow, total: int) -> None:
-            bar.advance(f"location {row.index} ({row.tomato}): {row.outcome}", total=total)
-
-        rows = run_set(config.indices(), workers=workers, on_row=report, slices=slices)
-    written = [write_baseline(rows)] if update_baseline else []
-    table = rates(rows, load_baseline())
-    if out is not None:
+    if out is None:
+        with tempfile.TemporaryDirectory(prefix="rotclone-regress-") as tmp:
+            rows = run_set(Path(tmp), config.indices(), slices, workers, progress)
+        return _rated(rows, update_baseline, [])
+    with recorded(STUDY, Path(out), config) as record:
+        rows = run_set(Path(out), config.indices(), slices, workers, progress)
+        result = _rated(rows, update_baseline, [record])
         doc = {
             "rows": [r.__dict__ for r in rows],
-            "rates": [dict(p.__dict__, rate=p.rate, regressed=p.regressed) for p in table],
+            "rates": [dict(p.__dict__, rate=p.rate, regressed=p.regressed) for p in result.rates],
         }
-        written += [write_json(Path(out) / "regress.json", doc), write_study(out, STUDY, config)]
+        write_json(Path(out) / "regress.json", doc)
+    return dataclasses.replace(result, written=(Path(out) / "regress.json", *result.written))
+
+
+def _rated(rows: list[RegressionRow], update_baseline: bool, written: list[Path]) -> RegressResult:
+    """The result of the set's ``rows``: the baseline written first with
+    ``update_baseline``, then the rates against it."""
+    if update_baseline:
+        written.insert(0, write_baseline(rows))
+    table = rates(rows, load_baseline())
     regressed = any(r.regressed for r in table)
-    return RegressResult(rows, table, regressed, "\n".join(r.line() for r in table), tuple(written))
+    text = "\n".join(r.line() for r in table)
+    return RegressResult(rows, table, regressed, text, tuple(written))

@@ -33,10 +33,11 @@ from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.slice_file import resolve_slice
 from rotclone_sim.models.tomato import PRESETS, TomatoPreset
 from rotclone_sim.models.ur5_visuals import visual_source
+from rotclone_sim.rowfile import RunFormat
 from rotclone_sim.runfolder import run_jobs
 from rotclone_sim.studies.outputs import save_figure, write_text
 from rotclone_sim.studies.rates import held_tally
-from rotclone_sim.studies.record import StudyInterrupted, write_study
+from rotclone_sim.studies.record import recorded
 from rotclone_sim.studies.robustness_runs import (
     FACTORS,
     LOCATION_STRIDE,
@@ -156,13 +157,21 @@ class RobustnessResult:
     written: tuple[Path, ...]
 
 
+def _key_of(row: RobustRow) -> RunSpec:
+    return row.key
+
+
+ROBUST_FORMAT = RunFormat(STUDY, RobustRow.from_json, _key_of)
+"""The sweep's rows (``runfolder.run_jobs``): one per distinct run."""
+
+
 def run_robustness(
     config: RobustnessConfig, out_dir: Path, workers: int = 2, progress: bool = True
 ) -> RobustnessResult:
     """Run (or resume) the sweep into ``out_dir`` (``runfolder.run_jobs``: its lock,
     manifest and resuming; a folder of another config raises ConfigError); then write the
-    rates and figures (module docstring). Ctrl-C raises ``StudyInterrupted`` once the
-    finished runs and ``study.json`` are stored."""
+    rates and figures (module docstring). Ctrl-C or SIGTERM raises ``StudyInterrupted``
+    (``record.recorded``) with every finished run kept."""
 
     def describe(row: RobustRow) -> str:
         s = row.key
@@ -170,26 +179,21 @@ def run_robustness(
 
     out_dir = Path(out_dir)
     slices = {s.name: s for s in config.slices()}
-    try:
+    with recorded(STUDY, out_dir, config) as record:
         run = run_jobs(
             out_dir,
             config.identity(),
             config.runs(),
             functools.partial(run_one, slices=slices, hold_s=config.hold_s),
-            RobustRow.from_json,
-            lambda row: row.key,
+            fmt=ROBUST_FORMAT,
             workers=workers,
             progress="robustness" if progress else None,
             describe=describe,
             session_extra={"ur5_visuals": visual_source("ur5")},
+            unit="run",
         )
-    except KeyboardInterrupt:
-        write_study(out_dir, STUDY, config)
-        detail = f"interrupted; finished runs are in {out_dir}"
-        raise StudyInterrupted(STUDY, out_dir, detail) from None
-    table = rates(config, run.rows)
-    written = [*write_rates(out_dir, table), *draw_rates(out_dir, config, table)]
-    written.append(write_study(out_dir, STUDY, config))
+        table = rates(config, run.rows)
+        written = [*write_rates(out_dir, table), *draw_rates(out_dir, config, table), record]
     lines = [_line(r) for r in table]
     lines.append(f"computed {run.computed} runs in {run.wall_s:.0f} s")
     text = "\n".join(lines)

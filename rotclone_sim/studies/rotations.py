@@ -17,8 +17,9 @@ from typing import TYPE_CHECKING
 
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
-from rotclone_sim.pool import ordered_map
+from rotclone_sim.pool import map_tasks
 from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.writer import Appender
 
 if TYPE_CHECKING:
     from rotclone_sim.planning.plan import Plan
@@ -97,7 +98,7 @@ def compare_rotations(
         runs.append((best, plan.planner_name))
         tasks.append((plan.path_q, plan.path_t, slice_xy, tomato))
     outcomes = []
-    for (v, name), r in zip(runs, ordered_map(_run, tasks, workers), strict=True):
+    for (v, name), r in zip(runs, map_tasks(_run, tasks, workers), strict=True):
         assert v.cost is not None  # feasible candidates have a cost
         outcome = RotationOutcome(
             v.rotation_index, v.rotation_rad, v.start_index, v.cost, r, planner=name
@@ -160,8 +161,8 @@ def run_rotation_set(
                 )
             ]
             if path is not None:
-                with Path(path).open("a") as f:
-                    f.writelines(json.dumps(r) + "\n" for r in new)
+                with Appender(path) as f:
+                    f.append("".join(json.dumps(r) + "\n" for r in new).encode())
             for r in new:
                 if on_row is not None:
                     on_row(r)

@@ -20,17 +20,16 @@ Every strategy lifts straight up by ``LIFT_HEIGHT`` (the takes: ``strategy_takes
 population is a seeded slice position error (``trial_slice_error``), not the population
 model of ``rotclone_sim.physics.population``.
 
-The folder (``rotclone strategies``): ``trials.jsonl`` (a line per finished trial; a rerun
-skips them), ``comparison.md`` (the table) and ``study.json`` (``rotclone strategies
+The folder (``rotclone strategies``, ``runfolder.run_jobs``): ``trials.jsonl`` (a line per
+finished trial, tagged with its config's hash; a rerun skips them), ``manifest.json``,
+``lock``, ``comparison.md`` (the table) and ``study.json`` (``rotclone strategies
 --config DIR/study.json`` resumes it).
 """
 
 from __future__ import annotations
 
 import functools
-import json
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,8 +38,12 @@ import numpy as np
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.slice_file import resolve_slice
 from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.rowfile import RunFormat
+from rotclone_sim.runfolder import run_jobs
 from rotclone_sim.studies.rates import wilson_interval
+from rotclone_sim.studies.record import recorded
 from rotclone_sim.studies.strategy_takes import STRATEGIES, get_strategy
+from rotclone_sim.writer import write_text
 
 STRATEGY_XY = (0.45, 0.10)
 """Where the strategies are planned on the UR5 table [m]."""
@@ -112,24 +115,37 @@ def _key(row: dict) -> tuple[str, str, int]:
     return (row["strategy"], row["tomato"], int(row["trial"]))
 
 
-def load_rows(path: Path, hold_s: float) -> dict[tuple[str, str, int], dict]:
-    """Finished trials of a results file (one JSON line each) made with ``hold_s``; a cut
-    last line is ignored, a row of another hold refused."""
-    rows: dict[tuple[str, str, int], dict] = {}
-    if not path.exists():
-        return rows
-    for n, line in enumerate(path.read_text().splitlines(), 1):
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            continue  # a line cut by an interrupted run: that trial runs again
-        if row.get("hold_s") != hold_s:
-            raise ConfigError(
-                f"{path}:{n}: field hold_s: {row.get('hold_s')!r}, this run holds {hold_s}; "
-                "use another --out folder"
-            )
-        rows[_key(row)] = row
-    return rows
+TRIAL_FIELDS = ("strategy", "tomato", "trial", "hold_s", "outcome", "on_fork")
+"""The fields of a stored trial that the study reads."""
+
+
+def _trial_row(doc: dict) -> dict:
+    """A stored trial; ValueError names a missing field."""
+    missing = [k for k in TRIAL_FIELDS if k not in doc]
+    if missing:
+        raise ValueError(f"field {missing[0]} missing")
+    return doc
+
+
+def _stored(row: dict) -> dict:
+    return row
+
+
+TRIALS_FORMAT = RunFormat("strategies", _trial_row, _key, to_json=_stored, file="trials.jsonl")
+"""The study's rows (``runfolder.run_jobs``): a trial a line in ``trials.jsonl``."""
+
+
+def _run_job(slices: dict[str, TomatoPreset], hold_s: float, job: tuple[str, str, int]) -> dict:
+    """The trial of job (strategy, slice name, trial) (a worker task)."""
+    name, tomato, trial = job
+    return run_trial((name, slices[tomato], trial, hold_s))
+
+
+def trials_identity(hold_s: float) -> dict:
+    """What a folder's trials belong to: the hold and the physics model (``run_jobs``)."""
+    from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
+
+    return {"kind": STUDY, "hold_s": hold_s, "physics_model_version": PHYSICS_MODEL_VERSION}
 
 
 def run_population(
@@ -139,34 +155,32 @@ def run_population(
     strategies: tuple[str, ...] = tuple(STRATEGIES),
     presets: tuple[str, ...] = PRESETS,
     workers: int = 1,
-    on_row: Callable[[dict, int, int], None] | None = None,
+    progress: bool = True,
 ) -> list[dict]:
-    """Run every (strategy, slice, trial) not yet in ``out/trials.jsonl``, appending one
-    line per finished trial; returns every row of the set, in task order (trial by trial,
-    each over the strategies and slices: ``presets``, names or slice files).
-
-    ``on_row(row, done, total)`` is called as each new trial finishes.
-    """
-    from rotclone_sim.pool import ordered_map
-
+    """Run (or resume) every (strategy, slice, trial) into the run folder ``out``
+    (``runfolder.run_jobs``: a line per finished trial in ``trials.jsonl``, a kill loses
+    none); returns every row of the set, in task order (trial by trial, each over the
+    strategies and slices: ``presets``, names or slice files)."""
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise ConfigError(f"trials: {trials!r}; give an integer >= 1")
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "trials.jsonl"
-    done = load_rows(path, hold_s)
-    slices = [resolve_slice(p) for p in presets]
+    slices = {p.name: p for p in (resolve_slice(p) for p in presets)}
     # trial-major: an interrupted set has about as many trials of every strategy
-    tasks = [(s, p, i, hold_s) for i in range(trials) for s in strategies for p in slices]
-    keys = [(s, p.name, i) for s, p, i, _ in tasks]
-    todo = [t for t, k in zip(tasks, keys, strict=True) if k not in done]
-    with path.open("a") as f:
-        for row in ordered_map(run_trial, todo, workers):
-            f.write(json.dumps(row) + "\n")
-            f.flush()
-            done[_key(row)] = row
-            if on_row is not None:
-                on_row(row, sum(k in done for k in keys), len(tasks))
-    return [done[k] for k in keys]
+    jobs = [(s, p, i) for i in range(trials) for s in strategies for p in slices]
+
+    def describe(row: dict) -> str:
+        return f"{row['strategy']} {row['tomato']} trial {row['trial']}: {row['outcome']}"
+
+    return run_jobs(
+        out,
+        trials_identity(hold_s),
+        jobs,
+        functools.partial(_run_job, slices, hold_s),
+        fmt=TRIALS_FORMAT,
+        workers=workers,
+        progress=STUDY if progress else None,
+        describe=describe,
+        unit="trial",
+    ).rows
 
 
 @dataclass(frozen=True)
@@ -280,28 +294,14 @@ def run_strategies(
     config: StrategiesConfig, out: Path, workers: int = 1, progress: bool = True
 ) -> StrategiesResult:
     """Run (or resume) the trials into ``out`` and write the comparison (module
-    docstring). Ctrl-C raises ``StudyInterrupted`` once the finished trials and
-    ``study.json`` are stored."""
-    from rotclone_sim.progress import Progress
-    from rotclone_sim.studies.outputs import write_text
-    from rotclone_sim.studies.record import StudyInterrupted, write_study
-
+    docstring). Ctrl-C or SIGTERM raises ``StudyInterrupted`` (``record.recorded``) with
+    every finished trial kept."""
     out = Path(out)
-    with Progress("strategies", unit="trial", enabled=progress) as bar:
-
-        def report(row: dict, done: int, total: int) -> None:
-            label = f"{row['strategy']} {row['tomato']} trial {row['trial']}: {row['outcome']}"
-            bar.advance(label, n=done - bar.count, total=total)  # a resumed run starts ahead
-
-        try:
-            rows = run_population(
-                out, config.trials, config.hold_s, config.strategies, config.presets,
-                workers, report,
-            )  # fmt: skip
-        except KeyboardInterrupt:
-            write_study(out, STUDY, config)
-            detail = f"interrupted; finished trials are in {out}"
-            raise StudyInterrupted(STUDY, out, detail) from None
-    table = comparison_markdown(rows)
-    written = (out / "trials.jsonl", write_text(out / "comparison.md", table))
-    return StrategiesResult(rows, table, (*written, write_study(out, STUDY, config)))
+    with recorded(STUDY, out, config) as record:
+        rows = run_population(
+            out, config.trials, config.hold_s, config.strategies, config.presets, workers,
+            progress,
+        )  # fmt: skip
+        table = comparison_markdown(rows)
+        written = (out / TRIALS_FORMAT.file, write_text(out / "comparison.md", table), record)
+    return StrategiesResult(rows, table, written)

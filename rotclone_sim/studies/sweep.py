@@ -12,7 +12,6 @@ one rotation or a planner other than the grid, ``rotation_map.png``; with a base
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,9 +20,9 @@ import numpy as np
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning import get_cost
 from rotclone_sim.studies.outputs import save_figure, write_json, write_text
-from rotclone_sim.studies.record import StudyInterrupted, write_study
+from rotclone_sim.studies.record import recorded
 from rotclone_sim.studies.texts import sweep_label
-from rotclone_sim.sweep import SweepConfig, SweepInterrupted, read_cells_csv, run_sweep
+from rotclone_sim.sweep import SweepConfig, read_cells_csv, run_sweep
 from rotclone_sim.sweep.backends import sweep_planner
 from rotclone_sim.sweep.records import Cell
 from rotclone_sim.sweep.summary import SymmetryRing
@@ -70,15 +69,16 @@ def run_sweep_study(
     progress: bool = True,
 ) -> SweepStudyResult:
     """Run (or resume) the sweep into ``out``, then draw and summarise it (module
-    docstring); ``workers`` and ``backend`` as ``run_sweep``. Ctrl-C raises
-    ``StudyInterrupted`` once the finished cells and ``study.json`` are stored."""
+    docstring); ``workers`` and ``backend`` as ``run_sweep``. Ctrl-C or SIGTERM, during the
+    sweep or the figures, raises ``StudyInterrupted`` (``record.recorded``)."""
     out = Path(out)
-    try:
+    sweep_planner(config.grid)  # a bad demo fails here, before the folder is touched
+    with recorded(STUDY, out, config) as record:
         result = run_sweep(config.grid, out, workers=workers, backend=backend, progress=progress)
-    except SweepInterrupted as exc:
-        write_study(out, STUDY, config)
-        raise StudyInterrupted(STUDY, out, str(exc)) from None
-    cells = result.cells
+        cells = result.cells
+        lines, written = draw_sweep(config, out, cells)
+        if lines:
+            written.append(write_text(out / "summary.txt", "\n".join(lines) + "\n"))
     n_ok = sum(c.feasible for c in cells)
     if result.computed_cells:
         rate = result.computed_cells / result.wall_s
@@ -88,11 +88,8 @@ def run_sweep_study(
         )
     else:
         head = f"{len(cells)} cells, {n_ok} feasible; all were done already (resumed)"
-    lines, written = draw_sweep(config, out, cells)
-    if lines:
-        written.append(write_text(out / "summary.txt", "\n".join(lines) + "\n"))
-    written.append(write_study(out, STUDY, config))
     text = "\n".join([head, *lines])
+    written.append(record)
     return SweepStudyResult(cells, result.computed_cells, result.wall_s, text, tuple(written))
 
 
@@ -146,10 +143,16 @@ def _compare_with_baseline(config, out, cells, base, cost_map, limits):
     """The summary against the baseline sweep (written as ``summary.json``), its lines,
     and the figures: the difference map here and the baseline's cost map redrawn there."""
     from rotclone_sim.show import plots
+    from rotclone_sim.sweep.store import read_sweep_manifest
     from rotclone_sim.sweep.summary import saved_by, summarize, sweep_name
 
     baseline = Path(config.baseline)
-    base_config = json.loads((baseline / "manifest.json").read_text())["config"]
+    base_manifest = read_sweep_manifest(baseline / "manifest.json")
+    if base_manifest is None:
+        raise ConfigError(
+            f"--baseline {baseline}: no manifest.json; give a finished sweep's folder"
+        )
+    base_config = base_manifest["config"]
     summary = summarize(base, cells, config.grid.step)
     before, after = sweep_name(base_config), sweep_name(config.grid.identity())
     by = saved_by(before, after)

@@ -6,7 +6,7 @@ from __future__ import annotations
 from rotclone_sim.sweep.backends import BACKENDS, sweep_planner
 from rotclone_sim.sweep.config import SweepConfig
 from rotclone_sim.sweep.records import Cell, SweepRow
-from rotclone_sim.sweep.run import SweepInterrupted, SweepResult, run_sweep
+from rotclone_sim.sweep.run import SweepResult, run_sweep
 from rotclone_sim.sweep.store import cell_table, load_rows, read_cells_csv, write_cells_csv
 from rotclone_sim.sweep.summary import SweepSummary, SymmetryRing, summarize, symmetry_rings
 
@@ -20,7 +20,6 @@ __all__ = [
     "load_rows",
     "read_cells_csv",
     "write_cells_csv",
-    "SweepInterrupted",
     "SweepResult",
     "run_sweep",
     "SweepSummary",

@@ -4,27 +4,22 @@ from __future__ import annotations
 
 import itertools
 import os
-import signal
-from collections.abc import Callable, Generator, Iterator
-from typing import TypeVar
+from collections.abc import Callable, Iterator
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.plan import RotationSummary
 from rotclone_sim.planning.planner import Planner
+from rotclone_sim.pool import WINDOW_PER_WORKER, map_tasks
 from rotclone_sim.sweep.config import SweepConfig
 from rotclone_sim.sweep.records import SweepRow, plan_summary
 
 Task = list[tuple[int, int, float, float]]
 """Cells (ix, iy, x, y) planned together: the unit of work and of resuming."""
 
-Rows = Generator[list[SweepRow], None, None]
+Work = Callable[[Task], list[SweepRow]]
+"""A task's planning (``functools.partial(plan_cells, config)``)."""
+Rows = Iterator[list[SweepRow]]
 """Each task's rows as it finishes; ``close()`` stops the tasks still running."""
-
-WINDOW_PER_WORKER = 2
-"""Tasks submitted and not yet returned, per worker: enough to keep the workers busy, few
-enough that an interrupted sweep has little queued work to cancel."""
-
-Handle = TypeVar("Handle")
 
 _WORKER_PLANNER: tuple[SweepConfig, Planner] | None = None
 
@@ -57,66 +52,16 @@ def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
     ]
 
 
-def _limit_blas_threads() -> None:
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = "1"
+def _run_process_pool(work: Work, tasks: list[Task], workers: int) -> Rows:
+    return map_tasks(work, tasks, workers, ordered=False)
 
 
-def _init_worker() -> None:
-    """A pool worker: BLAS at 1 thread, and Ctrl-C left to the parent, which stops it."""
-    _limit_blas_threads()
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _call(work: Work, task: Task) -> list[SweepRow]:
+    """A task in a Ray worker."""
+    return work(task)
 
 
-def _windowed(
-    tasks: list[Task],
-    window: int,
-    submit: Callable[[Task], Handle],
-    next_done: Callable[[list[Handle]], tuple[list[SweepRow], list[Handle]]],
-) -> Iterator[list[SweepRow]]:
-    """Task rows as they finish, with at most ``window`` tasks submitted and not yet
-    returned: ``submit`` starts a task, ``next_done`` waits for one of the pending and
-    returns its rows and the others."""
-    queue = iter(tasks)
-    pending = [submit(task) for task in itertools.islice(queue, window)]
-    while pending:
-        rows, pending = next_done(pending)
-        pending += [submit(task) for task in itertools.islice(queue, 1)]
-        yield rows
-
-
-def _run_process_pool(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-
-    if not tasks:
-        return
-
-    def next_done(pending: list[Future]) -> tuple[list[SweepRow], list[Future]]:
-        first = next(iter(wait(pending, return_when=FIRST_COMPLETED)[0]))
-        return first.result(), [f for f in pending if f is not first]
-
-    _limit_blas_threads()
-    pool = ProcessPoolExecutor(
-        max_workers=min(workers, len(tasks)),
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_worker,
-    )
-    try:
-        window = WINDOW_PER_WORKER * workers
-        yield from _windowed(tasks, window, lambda t: pool.submit(plan_cells, config, t), next_done)
-    except BaseException:  # Ctrl-C, the consumer closing early, or a task's error
-        processes = list((pool._processes or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:  # stop the running tasks too
-            process.terminate()
-        for process in processes:
-            process.join()
-        raise
-    pool.shutdown()
-
-
-def _run_ray(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
+def _run_ray(work: Work, tasks: list[Task], workers: int) -> Rows:
     try:
         import ray
     except ImportError:
@@ -131,36 +76,32 @@ def _run_ray(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
             log_to_driver=False,
             runtime_env={"env_vars": {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}},
         )
+    remote = ray.remote(num_cpus=1)(_call)
+    queue = iter(tasks)
     pending: list = []
-
-    def submit(task: Task):
-        pending.append(remote.remote(config, task))
-        return pending[-1]
-
-    def next_done(refs: list) -> tuple[list[SweepRow], list]:
-        done, rest = ray.wait(refs, num_returns=1)
-        pending.remove(done[0])
-        return ray.get(done[0]), rest
-
     try:
-        remote = ray.remote(num_cpus=1)(plan_cells)
-        yield from _windowed(tasks, WINDOW_PER_WORKER * workers, submit, next_done)
+        for task in itertools.islice(queue, WINDOW_PER_WORKER * workers):
+            pending.append(remote.remote(work, task))
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            pending += [remote.remote(work, task) for task in itertools.islice(queue, 1)]
+            yield ray.get(done[0])
     finally:
-        for ref in pending:  # left by Ctrl-C or an error
+        for ref in pending:  # left by Ctrl-C, SIGTERM or an error
             ray.cancel(ref, force=True)
         if started_here:
             ray.shutdown()
 
 
-def _run_inline(config: SweepConfig, tasks: list[Task], workers: int) -> Rows:
-    for task in tasks:
-        yield plan_cells(config, task)
+def _run_inline(work: Work, tasks: list[Task], workers: int) -> Rows:
+    yield from map(work, tasks)
 
 
-Backend = Callable[[SweepConfig, list[Task], int], Rows]
+Backend = Callable[[Work, list[Task], int], Rows]
 BACKENDS: dict[str, Backend] = {
     "process": _run_process_pool,
     "ray": _run_ray,
     "inline": _run_inline,
 }
-"""Sweep backends by name: ``--backend`` choices."""
+"""Sweep backends by name (``--backend`` choices): ``backend(work, tasks, workers)``, the
+``runfolder.run_jobs`` backend protocol."""

@@ -8,7 +8,11 @@ from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.registry import PlannerChoice
-from rotclone_sim.runfolder import demo_identity
+from rotclone_sim.provenance import demo_identity
+
+MAX_CELLS = 1_000_000
+"""The most cells a sweep plans (a 1 mm grid over 1 m x 1 m); more is refused before any
+work (``--step`` too fine for the bounds)."""
 
 PLANNER_FIELDS: dict[str, object] = {"planner": "grid", "eps_m": None, "delta_deg": None}
 """The planner fields of a config and the value at which ``identity`` leaves each out: a
@@ -31,7 +35,7 @@ class SweepConfig(PlannerChoice):
     ymax: float = 1.0
     """grid ymax [m]"""
     step: float = 0.025
-    """grid spacing [m]"""
+    """grid spacing [m]; at most 1000000 cells a sweep"""
 
     def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax", "step"):
@@ -41,7 +45,23 @@ class SweepConfig(PlannerChoice):
             raise ConfigError(f"step: {self.step}; give a positive grid spacing [m]")
         if self.xmax < self.xmin or self.ymax < self.ymin:
             raise ConfigError("xmax/ymax: below xmin/ymin; give min <= max")
+        nx, ny = (
+            self._count(lo, hi) for lo, hi in ((self.xmin, self.xmax), (self.ymin, self.ymax))
+        )
+        if nx * ny > MAX_CELLS:
+            raise ConfigError(
+                f"step: {self.step!r} m gives {nx} x {ny} = {nx * ny:.3g} cells, more than "
+                f"{MAX_CELLS}; give a coarser --step or smaller bounds"
+            )
         super().__post_init__()
+
+    def _count(self, lo: float, hi: float) -> int:
+        """Grid points from lo to hi inclusive (``axis``), counted without listing them."""
+        return int(math.floor((hi - lo) / self.step + 1e-9)) + 1
+
+    def cell_count(self) -> int:
+        """The number of cells (``cells``), without listing them."""
+        return self._count(self.xmin, self.xmax) * self._count(self.ymin, self.ymax)
 
     @property
     def rows_per_cell(self) -> int:
@@ -50,8 +70,7 @@ class SweepConfig(PlannerChoice):
 
     def axis(self, lo: float, hi: float) -> list[float]:
         """Grid coordinates from lo to hi inclusive [m]."""
-        n = int(math.floor((hi - lo) / self.step + 1e-9)) + 1
-        return [round(lo + i * self.step, 10) for i in range(n)]
+        return [round(lo + i * self.step, 10) for i in range(self._count(lo, hi))]
 
     def cells(self) -> list[tuple[int, int, float, float]]:
         """(ix, iy, x, y) of every cell, row by row."""

@@ -1,35 +1,33 @@
 """A sweep folder on disk: ``rows.jsonl``, ``cells.csv``, ``manifest.json`` and ``lock``.
 
 ``rows.jsonl`` holds one JSON object per cell x rotation (per cell for planners other than
-``grid``), appended and flushed as tasks
-finish, each with the short hash of its config (``config_hash``); ``cells.csv`` the best
-over rotations per cell; ``manifest.json`` the config identity and one entry per session
-(start, end, wall time, cells/s and the environment it ran in: versions, git sha, CPU);
+``grid``), appended and fsynced as tasks finish, each with the short hash of its config
+(``config_hash``), never rewritten (``SWEEP_FORMAT``, ``runfolder.run_jobs``);
+``cells.csv`` the best over rotations per cell; ``manifest.json`` the config identity and
+one entry per session (start, end, wall time, cells/s and the environment it ran in:
+versions, git sha, CPU);
 ``lock`` the pid of the sweep writing the folder, which holds an exclusive ``flock`` on it.
 """
 
 from __future__ import annotations
 
 import csv
+import io
+from collections.abc import Iterable
 from pathlib import Path
 
-from rotclone_sim.models.ur5_visuals import visual_source
-from rotclone_sim.runfolder import append_tagged, read_manifest, read_tagged_lines
-from rotclone_sim.runfolder import environment as run_environment
-from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.rowfile import RunFormat, scan_rows
+from rotclone_sim.runfolder import read_manifest
+from rotclone_sim.sweep.config import PLANNER_FIELDS, rows_per_cell
+from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow, best_rotation
+from rotclone_sim.writer import write_text
 
 
 def read_sweep_manifest(path: Path) -> dict | None:
     """A sweep folder's ``manifest.json`` (``runfolder.read_manifest``): its config must
     have an integer ``rotations``."""
     return read_manifest(path, _sweep_config_problem)
-
-
-def environment() -> dict:
-    """``runfolder.environment`` plus ``ur5_visuals``: what the UR5's pictures on this
-    machine wear (the real ur_description meshes of ``make meshes`` or the procedural
-    shells); collision geometry, and so every planned figure, is the same either way."""
-    return run_environment(ur5_visuals=visual_source("ur5"))
 
 
 def _sweep_config_problem(config: dict) -> str:
@@ -42,76 +40,105 @@ def _sweep_config_problem(config: dict) -> str:
     return ""
 
 
+def _job(row: SweepRow) -> tuple[int, int, float, float]:
+    """A row's cell, as ``SweepConfig.cells`` names it: (ix, iy, x, y)."""
+    return (row.ix, row.iy, row.x, row.y)
+
+
+def _rotation(row: SweepRow) -> int:
+    return row.rotation_index
+
+
+SWEEP_FORMAT = RunFormat(
+    what="sweep",
+    parse=SweepRow.from_json,
+    job_of=_job,
+    to_json=SweepRow.to_json,
+    part_of=_rotation,
+    parts=rows_per_cell,
+    config_problem=_sweep_config_problem,
+    defaults=PLANNER_FIELDS,
+)
+"""A sweep's rows (``runfolder.run_jobs``): one per cell and rotation for ``grid`` (a
+cell complete with ``rows_per_cell`` distinct rotations), one per cell otherwise."""
+
+
 def load_rows(out_dir: Path, rows_per_cell: int, config: str) -> list[SweepRow]:
-    """Rows of complete cells in ``rows.jsonl``, all of config hash ``config``.
+    """Rows of complete cells in ``rows.jsonl``, all of config hash ``config``
+    (``rowfile.scan_rows``: a torn last line, the rows of cells that lack some rotation and
+    second copies are left out; the file is never changed); any other line that is not a
+    row of this config raises ConfigError naming the file and line."""
+    return list(scan_rows(Path(out_dir) / SWEEP_FORMAT.file, SWEEP_FORMAT, config, rows_per_cell))
 
-    A cell is complete with ``rows_per_cell`` distinct rotations (``SweepConfig
-    .rows_per_cell``: the rotations for ``grid``, else 1). A torn last line and rows of
-    cells that lack some rotation are dropped (the file is rewritten without them); any
-    other line that is not a row of this config raises ConfigError naming the file and
-    line.
-    """
-    path = Path(out_dir) / "rows.jsonl"
-    rows, torn = read_tagged_lines(path, config, SweepRow.from_json, "sweep")
-    per_cell: dict[tuple[int, int], set[int]] = {}
+
+def cell_table(rows: Iterable[SweepRow]) -> list[Cell]:
+    """Per cell (row by row), the best rotation (``Cell.best_of``), folded as the rows
+    stream by: only the best row of each cell so far is held."""
+    best: dict[tuple[int, int], SweepRow] = {}
     for r in rows:
-        per_cell.setdefault((r.ix, r.iy), set()).add(r.rotation_index)
-    complete = {c for c, ks in per_cell.items() if len(ks) == rows_per_cell}
-    seen: set[tuple[int, int, int]] = set()
-    unique: list[SweepRow] = []
-    for r in rows:
-        key = (r.ix, r.iy, r.rotation_index)
-        if (r.ix, r.iy) in complete and key not in seen:
-            seen.add(key)
-            unique.append(r)
-    if torn or len(unique) != len(rows):
-        with path.open("w") as f:
-            append_rows(f, unique, config)
-    return unique
-
-
-def append_rows(f, rows: list[SweepRow], config: str) -> None:
-    """Append rows, each tagged with config hash ``config``, to an open ``rows.jsonl`` and
-    flush them to disk."""
-    append_tagged(f, [r.to_json() for r in rows], config)
-
-
-def cell_table(rows: list[SweepRow]) -> list[Cell]:
-    """Per cell (row by row), the best rotation (``Cell.best_of``)."""
-    per_cell: dict[tuple[int, int], list[SweepRow]] = {}
-    for r in rows:
-        per_cell.setdefault((r.iy, r.ix), []).append(r)
-    return [Cell.best_of(per_cell[key]) for key in sorted(per_cell)]
+        key = (r.iy, r.ix)
+        best[key] = best_rotation([best[key], r]) if key in best else r
+    return [Cell.best_of([best[key]]) for key in sorted(best)]
 
 
 def write_cells_csv(path: Path, cells: list[Cell]) -> Path:
-    """Write ``cells.csv`` (floats at full precision, None as empty)."""
-    with Path(path).open("w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(CELL_COLUMNS)
-        for c in cells:
-            values = [getattr(c, k) for k in CELL_COLUMNS]
-            writer.writerow(
-                ["" if v is None else (repr(v) if isinstance(v, float) else v) for v in values]
-            )
-    return Path(path)
+    """Write ``cells.csv`` atomically (floats at full precision, None as empty)."""
+    text = io.StringIO(newline="")
+    writer = csv.writer(text)
+    writer.writerow(CELL_COLUMNS)
+    for c in cells:
+        values = [getattr(c, k) for k in CELL_COLUMNS]
+        writer.writerow(
+            ["" if v is None else (repr(v) if isinstance(v, float) else v) for v in values]
+        )
+    return write_text(path, text.getvalue())
+
+
+INT_COLUMNS = ("feasible", "best_rotation_index", "best_start")
 
 
 def read_cells_csv(path: Path) -> list[Cell]:
-    """Cells back from ``cells.csv`` (numbers as floats/ints, empty as None)."""
-    out = []
-    with Path(path).open(newline="") as f:
-        for row in csv.DictReader(f):
-            values: dict = {}
-            for k in CELL_COLUMNS:
-                v = row[k]
-                if k == "reason":
-                    values[k] = v
-                elif v == "":
-                    values[k] = None
-                elif k in ("feasible", "best_rotation_index", "best_start"):
-                    values[k] = int(v)
-                else:
-                    values[k] = float(v)
-            out.append(Cell(**values))
-    return out
+    """Cells back from ``cells.csv`` (``parse_cells_csv``)."""
+    from rotclone_sim.jsonio import read_text
+
+    path = Path(path)
+    return parse_cells_csv(read_text(path, str(path), "give a sweep's cells.csv"), str(path))
+
+
+def parse_cells_csv(text: str, label: str) -> list[Cell]:
+    """Cells of the text of a ``cells.csv`` (numbers as floats/ints, empty as None);
+    ConfigError naming ``label`` (the file), the line and the column for a missing column
+    or a bad value."""
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    missing = [k for k in CELL_COLUMNS if k not in (reader.fieldnames or ())]
+    if missing:
+        raise ConfigError(
+            f"{label}: column {missing[0]} missing; a sweep's cells.csv has the columns "
+            f"{','.join(CELL_COLUMNS)}"
+        )
+    try:
+        return [_cell(label, n, row) for n, row in enumerate(reader, 2)]
+    except csv.Error as exc:
+        fix = "regenerate it with rotclone sweep"
+        raise ConfigError(f"{label}: not a CSV file ({exc}); {fix}") from None
+
+
+def _cell(label: str, line: int, row: dict) -> Cell:
+    """The cell of line ``line`` of ``cells.csv``."""
+    values: dict = {}
+    for k in CELL_COLUMNS:
+        v = row[k]
+        if k == "reason" and v is not None:
+            values[k] = v
+        elif v == "" and k != "feasible":
+            values[k] = None
+        else:
+            try:
+                values[k] = int(v) if k in INT_COLUMNS else float(v)
+            except (TypeError, ValueError):
+                kind = "an integer" if k in INT_COLUMNS else "a number"
+                raise ConfigError(
+                    f"{label}:{line}: column {k}: {v!r} is not {kind}; regenerate the file "
+                    "with rotclone sweep"
+                ) from None
+    return Cell(**values)

@@ -23,7 +23,9 @@ from pathlib import Path
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
-from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
+from rotclone_sim.provenance import demo_identity
+from rotclone_sim.rowfile import RunFormat
+from rotclone_sim.runfolder import row_from_json, run_jobs
 from rotclone_sim.studies.rates import held_tally
 from rotclone_sim.studies.regress import LOCATIONS as REGRESSION_LOCATIONS
 from rotclone_sim.studies.regress import PRESETS
@@ -90,6 +92,41 @@ def run_planner_pickups(
 ) -> list[PlannerPickupRow]:
     """Run (or resume) every planner x location x preset into ``out_dir``; the rows in job
     order. ``locations``: the first that many of ``LOCATIONS`` (fewer for a quick run)."""
+    identity, jobs = pickup_jobs(specs, locations, demo, rotations)
+
+    def describe(row: PlannerPickupRow) -> str:
+        return (
+            f"{row.spec} {row.tomato} location {row.index}: {row.outcome} "
+            f"({row.carried_fraction:.2f} carried)"
+        )
+
+    return run_jobs(
+        Path(out_dir),
+        identity,
+        jobs,
+        functools.partial(run_job, tuple(specs), demo, rotations),
+        fmt=PICKUPS_FORMAT,
+        workers=workers,
+        progress="planner pickups" if progress else None,
+        describe=describe,
+        unit="run",
+    ).rows
+
+
+def _job_of(row: PlannerPickupRow) -> PickupJob:
+    return row.job
+
+
+PICKUPS_FORMAT = RunFormat(
+    "planner_pickups", functools.partial(row_from_json, PlannerPickupRow), _job_of
+)
+"""The rows of the physics part (``runfolder.run_jobs``)."""
+
+
+def pickup_jobs(
+    specs: tuple[PlannerSpec, ...], locations: int, demo: str, rotations: int
+) -> tuple[dict, list[PickupJob]]:
+    """The identity of the physics part (what its rows belong to) and its jobs."""
     from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
     from rotclone_sim.physics.population import POPULATION
 
@@ -106,24 +143,7 @@ def run_planner_pickups(
         "population": POPULATION.identity(),
     }
     jobs = [PickupJob(s.key, i, t) for s in specs for i in range(locations) for t in PRESETS]
-
-    def describe(row: PlannerPickupRow) -> str:
-        return (
-            f"{row.spec} {row.tomato} location {row.index}: {row.outcome} "
-            f"({row.carried_fraction:.2f} carried)"
-        )
-
-    return run_jobs(
-        Path(out_dir),
-        identity,
-        jobs,
-        functools.partial(run_job, tuple(specs), demo, rotations),
-        functools.partial(row_from_json, PlannerPickupRow),
-        lambda row: row.job,
-        workers=workers,
-        progress="planner pickups" if progress else None,
-        describe=describe,
-    ).rows
+    return identity, jobs
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,9 @@ from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning.plan import summarize_rotations
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
-from rotclone_sim.runfolder import demo_identity, row_from_json, run_jobs
+from rotclone_sim.provenance import demo_identity
+from rotclone_sim.rowfile import RunFormat
+from rotclone_sim.runfolder import row_from_json, run_jobs
 from rotclone_sim.sweep.records import plan_summary
 
 SERIES_RADII = (0.25, 0.85)
@@ -211,12 +213,20 @@ def run_plans(
         config.identity(),
         config.jobs(),
         functools.partial(plan_job, config),
-        functools.partial(row_from_json, PlanRow),
-        lambda row: row.job,
+        fmt=PLANS_FORMAT,
         workers=workers,
         progress="planners" if progress else None,
         describe=describe,
+        unit="plan",
     ).rows
+
+
+def _job_of(row: PlanRow) -> Job:
+    return row.job
+
+
+PLANS_FORMAT = RunFormat("planners", functools.partial(row_from_json, PlanRow), _job_of)
+"""The rows of the plans part (``runfolder.run_jobs``)."""
 
 
 @dataclass(frozen=True)

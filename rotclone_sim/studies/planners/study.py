@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.jsonio import read_json
 from rotclone_sim.studies.outputs import write_text
 from rotclone_sim.studies.planners.pickups import (
     LOCATIONS,
@@ -38,7 +39,7 @@ from rotclone_sim.studies.planners.plans import (
     run_plans,
     study_table,
 )
-from rotclone_sim.studies.record import StudyInterrupted, write_study
+from rotclone_sim.studies.record import recorded
 
 STUDY = "planners"
 CURVE_CELLS = ((0.45, 0.10), (0.30, -0.40), (-0.50, 0.20))
@@ -89,14 +90,14 @@ class PlannersResult:
 def run_planners(
     config: PlannersConfig, out: Path, workers: int = 2, progress: bool = True
 ) -> PlannersResult:
-    """Run (or resume) the benchmark into ``out`` (module docstring). Ctrl-C raises
-    ``StudyInterrupted`` once the finished work and ``study.json`` are stored."""
+    """Run (or resume) the benchmark into ``out`` (module docstring). Ctrl-C or SIGTERM
+    raises ``StudyInterrupted`` (``record.recorded``) with the finished work kept."""
     from rotclone_sim.studies.planners import figures
 
     out = Path(out)
     plans = config.plans
     t0 = time.perf_counter()
-    try:
+    with recorded(STUDY, out, config) as record:
         rows = run_plans(plans, out / "plans", workers=workers, progress=progress)
         t_plans = time.perf_counter() - t0
         curves = _curves(out / "curves.json", plans, config.curve_step_deg)
@@ -111,19 +112,16 @@ def run_planners(
                 demo=plans.demo,
                 rotations=plans.rotations,
             )
-    except KeyboardInterrupt:
-        write_study(out, STUDY, config)
-        raise StudyInterrupted(STUDY, out, f"interrupted; finished work is in {out}") from None
-    table = study_table(plans, rows)
-    rates = planner_rates(plans.map_specs, pickups)
-    written = [_write_csv(out / "table.csv", table), _write_csv(out / "pickups.csv", rates)]
-    written += figures.plot_maps(out, plans, rows)
-    written += figures.plot_eps_series(out, table)
-    written += figures.plot_cost_curves(out, curves, plans.rotations)
-    written += figures.plot_grid_gap(out, rows)
-    written += figures.plot_cost_success(out, rates)
-    doc = planners_markdown(plans, rows, table, rates)
-    written += [write_text(out / "planners.md", doc), write_study(out, STUDY, config)]
+        table = study_table(plans, rows)
+        rates = planner_rates(plans.map_specs, pickups)
+        written = [_write_csv(out / "table.csv", table), _write_csv(out / "pickups.csv", rates)]
+        written += figures.plot_maps(out, plans, rows)
+        written += figures.plot_eps_series(out, table)
+        written += figures.plot_cost_curves(out, curves, plans.rotations)
+        written += figures.plot_grid_gap(out, rows)
+        written += figures.plot_cost_success(out, rates)
+        doc = planners_markdown(plans, rows, table, rates)
+        written += [write_text(out / "planners.md", doc), record]
     text = f"{doc}\nplans in {t_plans:.0f} s, everything in {time.perf_counter() - t0:.0f} s"
     return PlannersResult(rows, table, rates, text, tuple(written))
 
@@ -133,8 +131,8 @@ def _curves(path: Path, config: StudyConfig, step_deg: float) -> list[dict]:
     (recomputed when the refined planner's search changed: ``format``)."""
     key = {"config": config.identity(), "step_deg": step_deg, "format": 4}
     if path.exists():
-        doc = json.loads(path.read_text())
-        if doc.get("key") == key:
+        doc = read_json(path, str(path), "delete it (the curves are computed again)")
+        if isinstance(doc, dict) and doc.get("key") == key and isinstance(doc.get("curves"), list):
             return doc["curves"]
     curves = [cost_curve(config, xy, step_deg) for xy in CURVE_CELLS]
     write_text(path, json.dumps({"key": key, "curves": curves}))
