@@ -28,7 +28,12 @@ from rotclone_sim.progress import Progress
 from rotclone_sim.provenance import config_hash, environment
 from rotclone_sim.rowfile import RunFormat, scan_rows, torn_tail
 from rotclone_sim.runlock import folder_lock
-from rotclone_sim.writer import Appender, check_output_folder, truncate_tail
+from rotclone_sim.writer import (
+    Appender,
+    check_output_folder,
+    remove_stale_temps,
+    truncate_tail,
+)
 from rotclone_sim.writer import write_json as _write_json
 
 J = TypeVar("J", bound=Hashable)
@@ -172,6 +177,7 @@ def run_jobs(
     out_dir.mkdir(parents=True, exist_ok=True)
     check_output_folder(out_dir)
     with folder_lock(out_dir):
+        remove_stale_temps(out_dir)  # what a writer killed mid-write left
         state = _resume(out_dir, identity, fmt, keep_rows)
         state.manifest["unit"] = unit
         extra = session_extra or {}

@@ -22,6 +22,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import stat
 import tempfile
 from collections.abc import Callable, Iterator
@@ -38,6 +39,9 @@ OUTPUT_ERRNOS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EAC
 """The errors of writing that are the machine's, not the program's: one line, no
 traceback."""
 SPECIAL_FILES = {stat.S_IFIFO: "a FIFO", stat.S_IFSOCK: "a socket", stat.S_IFCHR: "a device"}
+TEMP_MARK = ".tmp-"
+"""What names a temporary file of ``atomic_path``: ``.<stem>.tmp-XXXXXXXX<suffix>``."""
+_TEMP = re.compile(r"\..*\.tmp-[a-z0-9_]{8}(\.[A-Za-z0-9]+)?")
 
 
 def checkpoint(name: str, path: Path) -> None:
@@ -90,6 +94,17 @@ def check_output_folder(folder: Path) -> None:
                 check_target(Path(inner.path))
 
 
+def remove_stale_temps(folder: Path) -> list[Path]:
+    """Remove the temporary files that a killed writer left in ``folder`` (regular files
+    named as ``atomic_path`` names them; call it holding the folder's lock); returns them."""
+    removed = []
+    for entry in os.scandir(folder):
+        if _TEMP.fullmatch(entry.name) and entry.is_file(follow_symlinks=False):
+            os.unlink(entry.path)
+            removed.append(Path(entry.path))
+    return removed
+
+
 def _fsync_folder(folder: Path) -> None:
     fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
     try:
@@ -114,7 +129,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     check_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     try:
-        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
+        fd, name = tempfile.mkstemp(
+            dir=path.parent, prefix=f".{path.stem}{TEMP_MARK}", suffix=path.suffix
+        )
     except OSError as exc:
         raise output_error(exc, path, 0) from None
     os.close(fd)

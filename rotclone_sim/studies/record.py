@@ -22,7 +22,7 @@ from rotclone_sim.errors import ConfigError
 from rotclone_sim.jsonio import read_json
 from rotclone_sim.runfolder import JobsInterrupted
 from rotclone_sim.runlock import folder_lock
-from rotclone_sim.writer import check_output_folder, write_json
+from rotclone_sim.writer import check_output_folder, remove_stale_temps, write_json
 
 STUDY_FILE = "study.json"
 """The record's file name in a study's folder."""
@@ -59,6 +59,7 @@ def recorded(study: str, out: Path, config: Any) -> Iterator[Path]:
     out.mkdir(parents=True, exist_ok=True)
     check_output_folder(out)
     with folder_lock(out):
+        remove_stale_temps(out)
         record = write_study(out, study, config)
         try:
             yield record
