@@ -48,6 +48,8 @@ class Folder:
 
     def _kind(self, name: str) -> str:
         """'file', 'missing' or why ``name`` is not read ('a symbolic link', ...)."""
+        if "/" in name and not self.is_part(name.rsplit("/", 1)[0]):
+            return "inside a link, not a folder" if self._exists(name) else "missing"
         try:
             mode = os.lstat(self.path / name).st_mode
         except FileNotFoundError:
@@ -56,14 +58,15 @@ class Folder:
             return f"unreadable ({exc.strerror})"
         if stat.S_ISREG(mode):
             return "file"
-        if "/" in name and not self.is_part(name.rsplit("/", 1)[0]):
-            return "inside a link, not a folder"
         return {
             stat.S_IFLNK: "a symbolic link",
             stat.S_IFDIR: "a folder",
             stat.S_IFIFO: "a FIFO",
             stat.S_IFSOCK: "a socket",
         }.get(stat.S_IFMT(mode), "a device")
+
+    def _exists(self, name: str) -> bool:
+        return os.path.lexists(self.path / name)
 
     def is_part(self, name: str) -> bool:
         """Whether ``name`` is a real subfolder (not a link)."""
