@@ -95,3 +95,115 @@ def test_a_slice_of_ones_own_runs_the_set_without_a_baseline(tmp_path):
         regress.run_regress(
             regress.RegressConfig(subset=1, presets=(str(path),)), update_baseline=True
         )
+
+
+REGRESS_ARGV = ["regress", "--subset", "3", "--workers", "1", "--no-progress"]  # 6 runs
+
+
+@pytest.fixture
+def fake_physics(monkeypatch):
+    """The set's runs without physics (a row a job, the same every time), counted; a
+    baseline of this model; ``stop_at`` makes the n-th run press Ctrl-C."""
+    calls: list[tuple[int, str]] = []
+    stop_at: list[int] = []
+
+    def run_case(args):
+        index, preset = args
+        calls.append((index, preset.name))
+        if len(calls) in stop_at:
+            raise KeyboardInterrupt
+        return _row(index, preset.name, index % 3 != 0)
+
+    monkeypatch.setattr(regress, "run_case", run_case)
+    monkeypatch.setattr(regress, "load_baseline", lambda: {"firm": 0.5, "ripe": 0.5})
+    return calls, stop_at
+
+
+def test_regress_resumes_after_ctrl_c_byte_equal(tmp_path, fake_physics, capsys):
+    from rotclone_sim.cli.main import main
+
+    calls, stop_at = fake_physics
+    assert main([*REGRESS_ARGV, "--out", str(tmp_path / "clean")]) == 0
+    reference = (tmp_path / "clean" / "regress.json").read_bytes()
+    calls.clear()
+    out = tmp_path / "stopped"
+    stop_at.append(4)  # Ctrl-C in the 4th run: three are finished
+    assert main([*REGRESS_ARGV, "--out", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert err == (
+        f"interrupted: 3 of 6 runs stored in {out}; resume with: rotclone regress --config "
+        f"{out / 'study.json'}\n"
+    )
+    stored = (out / "rows.jsonl").read_bytes()
+    assert len(stored.splitlines()) == 3 and not (out / "regress.json").exists()
+    calls.clear()
+    resume = ["regress", "--config", str(out / "study.json"), "--workers", "1"]
+    assert main([*resume, "--no-progress"]) == 0
+    assert len(calls) == 3  # only the runs not stored
+    assert (out / "rows.jsonl").read_bytes().startswith(stored)
+    assert (out / "regress.json").read_bytes() == reference
+
+
+def test_update_baseline_is_atomic(tmp_path, monkeypatch):
+    from rotclone_sim import writer
+
+    path = tmp_path / "regress_baseline.json"
+    path.write_text("old")
+
+    def killed(point, where):
+        if point == "write.synced":
+            raise KeyboardInterrupt  # stopped between writing and replacing
+
+    monkeypatch.setattr(writer, "on_checkpoint", killed)
+    with pytest.raises(KeyboardInterrupt):
+        regress.write_baseline([_row(0, "firm", True), _row(0, "ripe", True)], path)
+    assert path.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == [path.name]
+    monkeypatch.setattr(writer, "on_checkpoint", None)
+    regress.write_baseline([_row(0, "firm", True), _row(0, "ripe", True)], path)
+    assert json.loads(path.read_text())["rates"] == {"firm": 1.0, "ripe": 1.0}
+
+
+KILLED_REGRESS = """
+import os, sys
+from rotclone_sim import writer
+from rotclone_sim.studies import regress
+def run_case(args):
+    index, preset = args
+    outcome = "held" if index % 3 else "dropped"
+    return regress.RegressionRow(index, 0, 0, preset.name, outcome, index % 3 != 0, 0, 0,
+                                 None, None, {})
+regress.run_case = run_case
+regress.load_baseline = lambda: {"firm": 0.5, "ripe": 0.5}
+seen = []
+def kill(point, path):
+    if point == "append.synced" and path.name == "rows.jsonl":
+        seen.append(point)
+        if len(seen) == int(sys.argv[1]):
+            os._exit(9)
+writer.on_checkpoint = kill
+from rotclone_sim.cli.main import main
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def test_a_killed_regress_keeps_its_finished_runs(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+
+    def regress_cli(out, kill_at: int) -> int:
+        cmd = [sys.executable, "-c", KILLED_REGRESS, str(kill_at), *REGRESS_ARGV, "--out", out]
+        return subprocess.run(cmd, env=env, capture_output=True, timeout=300).returncode
+
+    assert regress_cli(str(tmp_path / "clean"), 0) == 0
+    out = tmp_path / "killed"
+    assert regress_cli(str(out), 4) == 9  # killed once the 4th run was stored
+    stored = (out / "rows.jsonl").read_bytes()
+    assert len(stored.splitlines()) == 4
+    assert regress_cli(str(out), 0) == 0
+    assert (out / "rows.jsonl").read_bytes().startswith(stored)
+    assert len((out / "rows.jsonl").read_bytes().splitlines()) == 6  # two more computed
+    assert (out / "regress.json").read_bytes() == (tmp_path / "clean" / "regress.json").read_bytes()
