@@ -219,3 +219,52 @@ def test_caps_are_in_the_help(capsys):
     text = " ".join(capsys.readouterr().out.split())
     assert "at most 3600" in text and "1 up to this machine's cores" in text
     assert "Ctrl-C" in text and "locked" in text
+
+
+def test_sigterm_stops_the_workers_and_resumes(clean_big, tmp_path):
+    from test_pool import descendants, none_alive
+
+    out = tmp_path / "terminated"
+    proc = _cli(out, "--workers=2")
+    rows = out / "rows.jsonl"
+    while not (rows.exists() and rows.stat().st_size):
+        assert proc.poll() is None, proc.stderr.read()
+        time.sleep(0.02)
+    workers = descendants(proc.pid)
+    assert workers  # the pool's processes
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=30) == 143
+    assert time.monotonic() - t0 < 5.0  # stopped at once (the machine is shared)
+    assert none_alive(workers), "a worker outlived the sweep"
+    err = proc.stderr.read()
+    assert err.count("\n") == 1 and err.startswith("interrupted: ") and "resume with: " in err
+    stored = rows.read_bytes()
+    time.sleep(1)
+    assert rows.read_bytes() == stored
+    assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
+    assert (out / "cells.csv").read_bytes() == clean_big
+
+
+def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, monkeypatch, capsys):
+    from rotclone_sim.show import plots
+
+    out = _copy(small, tmp_path)
+    drawn = plots.plot_reason_map
+
+    def pressed(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C, as the terminal sends it
+        return drawn(*args, **kwargs)
+
+    monkeypatch.setattr(plots, "plot_reason_map", pressed)
+    flags = [f"--{k}={v}" for k, v in SMALL.items()]
+    argv = ["sweep", *flags, "--backend=inline", "--no-progress", "--out", str(out)]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert err == (
+        f"interrupted; finished work is kept in {out}; resume with: rotclone sweep --config "
+        f"{out / 'study.json'}\n"
+    )
+    monkeypatch.setattr(plots, "plot_reason_map", drawn)
+    assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
+    assert (out / "reasons.png").is_file()

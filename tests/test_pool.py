@@ -1,0 +1,102 @@
+"""The worker pool: SIGTERM or Ctrl-C to the parent stops every worker promptly and leaves
+no child process alive; a parent killed by SIGKILL takes its workers with it."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SLEEPERS = """
+import sys, time
+from rotclone_sim.interrupts import Interrupts
+from rotclone_sim.pool import map_tasks
+with Interrupts() as signals:
+    try:
+        for _ in map_tasks(time.sleep, [600] * 4, 2):
+            pass
+    except KeyboardInterrupt:
+        print("stopped", flush=True)
+        sys.exit(signals.exit_code)
+"""
+
+
+def descendants(pid: int) -> set[int]:
+    """Every process below ``pid`` (Linux /proc)."""
+    found: set[int] = set()
+    todo = [pid]
+    while todo:
+        p = todo.pop()
+        for task in Path(f"/proc/{p}/task").glob("*"):
+            try:
+                kids = {int(k) for k in (task / "children").read_text().split()}
+            except OSError:
+                continue
+            todo += sorted(kids - found)
+            found |= kids
+    return found
+
+
+def alive(pid: int) -> bool:
+    """Whether ``pid`` runs (a zombie does not)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    return "\nState:\tZ" not in status
+
+
+def wait_for_workers(proc: subprocess.Popen, n: int, timeout: float = 120) -> set[int]:
+    """The descendants of ``proc`` once it has at least ``n`` and they have started."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        kids = descendants(proc.pid)
+        if len(kids) >= n:
+            time.sleep(3.0)  # the workers import the package and start sleeping
+            return descendants(proc.pid)
+        time.sleep(0.05)
+    raise AssertionError("no workers started")
+
+
+def none_alive(pids: set[int], within_s: float = 5.0) -> bool:
+    deadline = time.monotonic() + within_s
+    while any(alive(p) for p in pids):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+def _sleepers() -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-c", SLEEPERS]
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.parametrize("signum, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_stops_every_worker_promptly(signum, code):
+    proc = _sleepers()
+    workers = wait_for_workers(proc, 2)
+    t0 = time.monotonic()
+    proc.send_signal(signum)
+    out, err = proc.communicate(timeout=30)
+    stopped_s = time.monotonic() - t0
+    assert (proc.returncode, out) == (code, "stopped\n"), err
+    assert stopped_s < 5.0, stopped_s  # STOP_GRACE_S is 1 s; the machine is shared
+    assert none_alive(workers), [p for p in workers if alive(p)]
+
+
+def test_workers_die_with_a_parent_killed_by_sigkill():
+    proc = _sleepers()
+    workers = wait_for_workers(proc, 2)
+    proc.kill()
+    proc.communicate(timeout=30)
+    assert none_alive(workers), [p for p in workers if alive(p)]  # PR_SET_PDEATHSIG
