@@ -130,12 +130,34 @@ def _no_sidecar(path: Path) -> None:
     path.with_suffix(".json").unlink()
 
 
+def _rows(n: int):
+    def write(path: Path) -> None:
+        """A take of ``n`` short rows: refused before any work past the caps."""
+        header = path.read_text().splitlines()[0]
+        path.write_text("\n".join([header, *(f"{i}e-2,0,0,0,0,0,0" for i in range(n))]) + "\n")
+
+    return write
+
+
+def _deep_sidecar(path: Path) -> None:
+    path.with_suffix(".json").write_text("[" * 200_000 + "]" * 200_000)
+
+
+def _long_rate(path: Path) -> None:
+    sidecar = path.with_suffix(".json")
+    sidecar.write_text(sidecar.read_text().replace("50.00000000000001", "5" * 5000, 1))
+
+
 DEMO_CASES = [
     ("binary", _binary, ["take.csv", "binary file"]),
     ("not-utf8", _latin1, ["take.csv", "not UTF-8", "0xe9"]),
     ("cut", _cut, ["take.csv", "file ends without a newline", "re-export it"]),
     ("no-sidecar", _no_sidecar, ["take.json", "sidecar of take.csv not found"]),
     ("slice-center-off", _slice_high, ["take.json", "'slice_center'", "1486 mm vertically"]),
+    ("10^5+1 rows", _rows(100_001), ["take.csv", "100001 data rows, more than 100000"]),
+    ("10^6 rows", _rows(1_000_000), ["take.csv", "more than the 16777216 a demo file may"]),
+    ("deep sidecar", _deep_sidecar, ["take.json", "nested 200000 levels deep, more than 64"]),
+    ("long rate_hz", _long_rate, ["take.json", "field rate_hz: a number of 5000 characters"]),
 ]
 
 

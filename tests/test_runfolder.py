@@ -115,3 +115,26 @@ def test_a_folder_holding_a_link_is_refused_in_one_line(tmp_path, capsys, name):
     assert err.count("\n") == 1 and f"{out / name}: is a symbolic link" in err
     assert secret.read_text() == "keep" and not (tmp_path / "made_outside").exists()
     assert sorted(os.listdir(out)) == [name]  # nothing was written
+
+
+def test_a_full_disk_is_one_line_and_the_folder_resumes(reference, tmp_path, capsys, monkeypatch):
+    import errno
+
+    from rotclone_sim import writer
+
+    write = os.write
+
+    def full_for_cells(fd, data):
+        if "cells" in os.readlink(f"/proc/self/fd/{fd}"):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return write(fd, data)
+
+    out = tmp_path / "sweep"
+    monkeypatch.setattr(writer.os, "write", full_for_cells)
+    assert main([*SWEEP, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert f"{out / 'cells.csv'}: the disk is full writing " in err and " bytes (" in err
+    assert not (out / "cells.csv").exists() and not [n for n in os.listdir(out) if TEMP_MARK in n]
+    monkeypatch.setattr(writer.os, "write", write)  # space freed
+    _resumes_byte_equal(out, (out / "rows.jsonl").read_bytes(), reference)

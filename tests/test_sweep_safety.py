@@ -218,6 +218,7 @@ def test_caps_are_in_the_help(capsys):
     assert main(["sweep", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "at most 3600" in text and "1 up to this machine's cores" in text
+    assert "at most 1000000 cells a sweep" in text
     assert "Ctrl-C" in text and "locked" in text
 
 
@@ -268,3 +269,13 @@ def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, m
     monkeypatch.setattr(plots, "plot_reason_map", drawn)
     assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
     assert (out / "reasons.png").is_file()
+
+
+def test_a_sweep_over_the_cell_cap_is_refused_before_any_work(tmp_path, capsys):
+    t0 = time.monotonic()
+    assert main(["sweep", "--step", "1e-6", "--out", str(tmp_path / "fine")]) == 2
+    assert time.monotonic() - t0 < 30  # not 4e12 cells listed first
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "step: 1e-06 m gives 2000001 x 2000001" in err, err
+    assert "more than 1000000; give a coarser --step or smaller bounds" in err
+    assert not (tmp_path / "fine").exists()

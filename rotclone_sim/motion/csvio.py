@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from pathlib import Path
 
@@ -12,9 +11,22 @@ import numpy as np
 
 from rotclone_sim.errors import DemoError
 
+MAX_DEMO_BYTES = 16 << 20
+"""The largest demo file (CSV or sidecar) read [bytes]: a 100 000-row take is about 10 MB."""
+MAX_DEMO_ROWS = 100_000
+"""The most samples a demonstration holds (about 17 min at 100 Hz); more is refused before
+any work."""
+
 
 def read_text_file(path: Path) -> str:
-    """The content of a text file, or a DemoError naming it when it is binary or not UTF-8."""
+    """The content of a text file, or a DemoError naming it when it is binary, not UTF-8
+    or more than ``MAX_DEMO_BYTES`` long (checked before reading)."""
+    size = Path(path).stat().st_size
+    if size > MAX_DEMO_BYTES:
+        raise DemoError(
+            f"{path}: {size} bytes, more than the {MAX_DEMO_BYTES} a demo file may have; "
+            "resample the take to fewer rows"
+        )
     data = Path(path).read_bytes()
     if b"\0" in data:
         raise DemoError(
@@ -68,6 +80,11 @@ def read_numeric_csv(path: Path, columns: tuple[str, ...], min_rows: int = 2) ->
             f"be {expected}"
         )
     rows = lines[1:]
+    if len(rows) > MAX_DEMO_ROWS:
+        raise DemoError(
+            f"{path}: {len(rows)} data rows, more than {MAX_DEMO_ROWS}; resample the take "
+            "(the planner needs tens of samples a second, not thousands)"
+        )
     if len(rows) < min_rows:
         raise DemoError(
             f"{path}: {len(rows)} data row(s); at least {min_rows} samples are needed "
@@ -110,13 +127,10 @@ def read_json_object(sidecar: Path, expected: str) -> dict:
     """The JSON object in ``sidecar``; DemoError names the file and the fix when it is not
     JSON or not an object (``expected``: what to write instead, e.g. 'one with the keys
     ...')."""
-    try:
-        meta = json.loads(read_text_file(sidecar))
-    except json.JSONDecodeError as err:
-        raise DemoError(
-            f"{sidecar}: not valid JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
-            "fix the syntax"
-        ) from None
+    from rotclone_sim.jsonio import parse_json
+
+    # capped nesting and number lengths: one line, never a RecursionError
+    meta = parse_json(read_text_file(sidecar), str(sidecar), "fix the syntax", DemoError)
     if not isinstance(meta, dict):
         raise DemoError(f"{sidecar}: not a JSON object; write {expected}")
     return meta
