@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 
 UR5_MESHES := assets/ur5_meshes/meshes.json
 
-.PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
+.PHONY: meshes ur5-meshes-or-shells demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	robustness strategies predictions planners planners-quick stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
@@ -20,8 +20,9 @@ $(STAMP): pyproject.toml
 sysdeps:
 	@bash scripts/install_sysdeps.sh
 
-# The real UR5 look: pip downloads the rtb-data sdist (ROS-Industrial ur_description, BSD-3)
-# into ~/.cache/rotclone_sim and converts the UR5 visual meshes into the git-ignored
+# The real UR5 look: the rtb-data sdist (ROS-Industrial ur_description, BSD-3) is fetched as
+# a file from pip's index (PIP_INDEX_URL honoured; pinned sha256, no build code run) into
+# ~/.cache/rotclone_sim and its UR5 visual meshes converted into the git-ignored
 # assets/ur5_meshes/ (an installed wheel: ~/.cache/rotclone_sim/ur5_meshes/). Nothing
 # downloads at run time; without it the UR5 wears its procedural shells.
 meshes: $(STAMP)
@@ -30,7 +31,12 @@ meshes: $(STAMP)
 $(UR5_MESHES):
 	$(MAKE) meshes
 
-demo: $(STAMP) sysdeps $(UR5_MESHES)
+# The real meshes when they can be had; else the reason in one line, and the demo goes on.
+ur5-meshes-or-shells: $(STAMP)
+	@test -f $(UR5_MESHES) || $(ROTCLONE) meshes || echo "make demo: no real UR5 meshes \
+	(the line above says why); the UR5 wears its procedural shells"
+
+demo: $(STAMP) sysdeps ur5-meshes-or-shells
 	$(ROTCLONE) demo --out results/demo
 
 test: $(STAMP) sysdeps

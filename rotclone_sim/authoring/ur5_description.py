@@ -1,8 +1,10 @@
 """``rotclone meshes``: the real UR5 visual meshes, converted once into a local cache.
 
 The classic UR5 meshes of ROS-Industrial's ``ur_description`` (BSD-3) ship inside the
-``rtb-data`` source archive on PyPI. This module gets that archive with ``pip download``
-(the only step that touches the network; nothing downloads at run time), reads the UR5's
+``rtb-data`` source archive on PyPI. This module fetches that archive as a file from the
+index pip is configured with, pinned by its sha256 and without running its build code
+(``authoring.sdist``: the only step that touches the network; nothing downloads at run
+time), reads the UR5's
 COLLADA visual meshes with trimesh (through pycollada), places each in its body frame of
 ``scenes/ur5.xml`` and writes, under ``constants.UR5_MESH_CACHE`` (git-ignored):
 
@@ -21,8 +23,6 @@ layout"; the base body is ``base_link``, turned Rz(pi) from the world, which is 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 import tarfile
 import tempfile
 import xml.etree.ElementTree as ET
@@ -30,12 +30,17 @@ from pathlib import Path
 
 import numpy as np
 
+from rotclone_sim.authoring.sdist import FetchError, check_writable, fetch
 from rotclone_sim.constants import UR5_MESH_CACHE
 from rotclone_sim.transforms import make_transform
+from rotclone_sim.writer import atomic_path, write_text
 
 ARCHIVE = "rtb-data==1.0.1"
 """The PyPI sdist that carries ur_description (pip requirement)."""
 ARCHIVE_FILE = "rtb-data-1.0.1.tar.gz"
+ARCHIVE_SHA256 = "c51292ddcdf5962e59456c3a5ab62a4d540a5ea5bdd4e35b2963f9ec3825cf1d"
+"""The pinned sha256 of ``ARCHIVE_FILE`` (PyPI's, 114 741 056 bytes)."""
+PROJECT = "rtb-data"
 DESCRIPTION = "rtb-data-1.0.1/rtbdata/xacro/ur_description"
 """ur_description's folder inside the archive."""
 SOURCE = "ROS-Industrial ur_description (classic UR5 visual meshes), BSD-3, via rtb-data 1.0.1"
@@ -90,14 +95,9 @@ OF THE POSSIBILITY OF SUCH DAMAGE.
 
 
 def download_archive(download_dir: Path) -> Path:
-    """``pip download`` the rtb-data sdist into ``download_dir`` (kept: a second run reuses
-    it); returns the archive path."""
-    path = Path(download_dir) / ARCHIVE_FILE
-    if not path.is_file():
-        Path(download_dir).mkdir(parents=True, exist_ok=True)
-        cmd = [sys.executable, "-m", "pip", "download", "--no-deps", "--no-binary", ":all:"]
-        subprocess.run([*cmd, ARCHIVE, "-d", str(download_dir)], check=True)
-    return path
+    """The rtb-data sdist in ``download_dir`` (kept: a second run reuses it), checked
+    against ``ARCHIVE_SHA256`` or fetched (``sdist.fetch``); returns the archive path."""
+    return fetch(Path(download_dir), PROJECT, ARCHIVE_FILE, ARCHIVE_SHA256)
 
 
 def _rpy_matrix(rpy) -> np.ndarray:
@@ -159,10 +159,26 @@ def convert(archive: Path, cache_dir: Path = UR5_MESH_CACHE) -> Path:
     colour, moved by the link's visual origin and ``R_BODY_LINK`` into its body frame and
     written as binary STL.
     """
+    cache_dir = Path(cache_dir)
+    check_writable(cache_dir, "mesh cache")
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        links = _convert(archive, cache_dir)
+    except (tarfile.TarError, EOFError, KeyError, FileNotFoundError, ValueError) as exc:
+        raise FetchError(
+            f"{archive}: not a readable rtb-data archive ({type(exc).__name__}: {exc}); delete "
+            "it and run `rotclone meshes` again"
+        ) from None
+    write_text(cache_dir / "LICENSE.ur_description", BSD3_NOTICE)
+    manifest = cache_dir / "meshes.json"  # last: a cache without it is none
+    return write_text(manifest, json.dumps({"source": SOURCE, "bodies": links}, indent=2) + "\n")
+
+
+def _convert(archive: Path, cache_dir: Path) -> dict[str, list[dict]]:
+    """The STL files of every link in ``cache_dir`` (each written atomically); the
+    ``meshes.json`` bodies."""
     import trimesh
 
-    cache_dir = Path(cache_dir)
-    cache_dir.mkdir(parents=True, exist_ok=True)
     with tarfile.open(archive) as tar, tempfile.TemporaryDirectory() as tmp:
         members = [
             m
@@ -190,17 +206,17 @@ def convert(archive: Path, cache_dir: Path = UR5_MESH_CACHE) -> Path:
             entries = []
             for k, (rgba, parts) in enumerate(sorted(groups.items())):
                 file = f"{body}_{k}.stl"
-                trimesh.util.concatenate(parts).export(cache_dir / file)
+                with atomic_path(cache_dir / file) as part:
+                    trimesh.util.concatenate(parts).export(part)
                 entries.append({"file": file, "rgba": list(rgba)})
             links[body] = entries
-    (cache_dir / "LICENSE.ur_description").write_text(BSD3_NOTICE)
-    manifest = cache_dir / "meshes.json"
-    manifest.write_text(json.dumps({"source": SOURCE, "bodies": links}, indent=2) + "\n")
-    return manifest
+    return links
 
 
 def build_cache(download_dir: Path, cache_dir: Path = UR5_MESH_CACHE) -> Path:
-    """Download (when not already in ``download_dir``) and convert; returns ``meshes.json``."""
+    """Download (when not already in ``download_dir``) and convert; returns ``meshes.json``.
+    Both folders are checked writable before anything is fetched."""
+    check_writable(Path(cache_dir), "mesh cache")
     return convert(download_archive(download_dir), cache_dir)
 
 

@@ -155,7 +155,8 @@ COMMANDS: dict[str, Command] = {
                       lambda a: _files(shipped.fetch_ur5_meshes(a.download_dir, a.overlay)),
                       outputs=(Output("--overlay", FOLDER, help="folder of overlay pictures"),
                                Output("--download-dir", FOLDER, "~/.cache/rotclone_sim",
-                                      "where pip downloads the rtb-data archive (kept)"))),
+                                      "where the rtb-data archive is fetched to (kept; "
+                                      "checked against its pinned sha256)"))),
     "scenes": Command("export scenes/fork.xml and scenes/<robot>_tomato.xml",
                       lambda a: _files(shipped.write_scenes())),
     "record-demos": Command("re-record the shipped Niryo One demonstrations",

@@ -40,8 +40,8 @@ def record_demos() -> list[Path]:
 
 def fetch_ur5_meshes(download_dir: Path, overlay: Path | None = None) -> list[Path]:
     """The real UR5 visual meshes' cache (``constants.UR5_MESH_CACHE``), from the rtb-data
-    archive pip downloads into ``download_dir``; with ``overlay`` the pictures of the
-    procedural shells over them."""
+    archive fetched into ``download_dir`` (pinned sha256, ``authoring.sdist``); with
+    ``overlay`` the pictures of the procedural shells over them."""
     from rotclone_sim.authoring.ur5_description import build_cache, render_overlay
 
     paths = [build_cache(Path(download_dir).expanduser())]
