@@ -178,3 +178,26 @@ def test_stale_temps_are_the_writers_only(tmp_path):
     (tmp_path / ".hidden.json").write_text("a user's")
     assert [p.name for p in remove_stale_temps(tmp_path)] == [".x.tmp-abcdefgh.json"]
     assert os.listdir(tmp_path) == [".hidden.json"]
+
+
+def test_figures_images_and_scenes_go_through_the_writer(tmp_path):
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from rotclone_sim.show.plots import save
+    from rotclone_sim.show.render import write_image
+
+    secret = tmp_path / "secret.png"
+    secret.write_bytes(b"keep")
+    for name in ("figure.png", "frame.png"):
+        (tmp_path / name).symlink_to(secret)
+    fig = plt.figure()
+    with pytest.raises(OutputError, match="figure.png: is a symbolic link"):
+        save(fig, tmp_path / "figure.png")
+    assert not plt.fignum_exists(fig.number)  # closed all the same
+    with pytest.raises(OutputError, match="frame.png: is a symbolic link"):
+        write_image(tmp_path / "frame.png", np.zeros((4, 4, 3), np.uint8))
+    assert secret.read_bytes() == b"keep"
+    save(plt.figure(), tmp_path / "real.png")
+    assert (tmp_path / "real.png").read_bytes().startswith(b"\x89PNG")
+    assert not [n for n in os.listdir(tmp_path) if writer.TEMP_MARK in n]

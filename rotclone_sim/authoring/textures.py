@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rotclone_sim.writer import atomic_path
+
 SIZE = 512
 """Texture side [px]; the slice disc spans it (radius 1 = SIZE / 2 px)."""
 LOCULES = 4
@@ -142,6 +144,6 @@ def write_textures(texture_dir: Path) -> list[Path]:
     import imageio.v3 as iio
 
     path = Path(texture_dir) / "tomato_slice.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    iio.imwrite(path, slice_texture())
+    with atomic_path(path) as tmp:
+        iio.imwrite(tmp, slice_texture())
     return [path]

@@ -250,5 +250,6 @@ def scene_xml(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> str:
 def export_scene(root: mjcf.RootElement, out_dir: Path = SCENES_DIR) -> Path:
     """Write ``<out_dir>/<model>.xml`` (see ``scene_xml``)."""
     path = Path(out_dir) / f"{root.model}.xml"
-    path.write_text(scene_xml(root, Path(out_dir)))
-    return path
+    from rotclone_sim.writer import write_text
+
+    return write_text(path, scene_xml(root, Path(out_dir)))

@@ -26,6 +26,7 @@ from pathlib import Path
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.jsonio import read_json
 from rotclone_sim.models.tomato import PRESETS, TomatoPreset
+from rotclone_sim.writer import write_text
 
 RANGES: dict[str, tuple[float, float, str]] = {
     "young": (1.0, 1e5, "above 1e5 Pa the discrete flex is ill-conditioned at the 2 ms step"),
@@ -147,6 +148,5 @@ def write_preset_files(out_dir: Path) -> list[Path]:
     paths = []
     for name, preset in PRESETS.items():
         path = out_dir / f"{name}.json"
-        path.write_text(slice_json(preset))
-        paths.append(path)
+        paths.append(write_text(path, slice_json(preset)))
     return paths

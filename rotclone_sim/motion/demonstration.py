@@ -23,6 +23,7 @@ from rotclone_sim.errors import DemoError
 from rotclone_sim.models.robots import ROBOTS, get_robot
 from rotclone_sim.motion.csvio import read_json_object, read_numeric_csv
 from rotclone_sim.motion.phases import PHASES_KEY, Phases
+from rotclone_sim.writer import write_text
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
 """Keys every sidecar JSON must hold."""
@@ -132,7 +133,7 @@ class Demonstration:
         lines = [",".join(("t", *spec.joint_names))]
         for ti, qi in zip(self.t, self.q, strict=True):
             lines.append(",".join(repr(float(v)) for v in (ti, *qi)))
-        path.write_text("\n".join(lines) + "\n")
+        write_text(path, "\n".join(lines) + "\n")
         meta = {
             "robot": self.robot,
             "kind": self.kind,
@@ -145,7 +146,7 @@ class Demonstration:
         items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in meta.items()]
         if self.phases is not None:
             items.append(self.phases.sidecar_entry())
-        sidecar.write_text("{\n" + ",\n".join(items) + "\n}\n")
+        write_text(sidecar, "{\n" + ",\n".join(items) + "\n}\n")
         return path, sidecar
 
 

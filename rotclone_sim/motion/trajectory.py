@@ -15,6 +15,7 @@ them to waypoint times.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -150,15 +151,17 @@ class TaskTrajectory:
         """Write the poses in the ``POSE_COLUMNS`` format (17 significant digits), and the
         phases, if any, to the sidecar ``<name>.json``."""
         from rotclone_sim.transforms import quat_wxyz
+        from rotclone_sim.writer import write_text
 
         path = Path(path)
-        with path.open("w", newline="") as f:
-            writer = csv.writer(f)
-            writer.writerow(POSE_COLUMNS)
-            for t, T in zip(self.t, self.T_slice_tip, strict=True):
-                writer.writerow([f"{v:.17g}" for v in (t, *T[:3, 3], *quat_wxyz(T[:3, :3]))])
+        text = io.StringIO(newline="")
+        rows = csv.writer(text)
+        rows.writerow(POSE_COLUMNS)
+        for t, T in zip(self.t, self.T_slice_tip, strict=True):
+            rows.writerow([f"{v:.17g}" for v in (t, *T[:3, 3], *quat_wxyz(T[:3, :3]))])
+        write_text(path, text.getvalue())
         if self.phases is not None:
-            path.with_suffix(".json").write_text("{\n" + self.phases.sidecar_entry() + "\n}\n")
+            write_text(path.with_suffix(".json"), "{\n" + self.phases.sidecar_entry() + "\n}\n")
         return path
 
 

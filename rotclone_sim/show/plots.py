@@ -25,11 +25,15 @@ from rotclone_sim.sweep.records import Cell  # noqa: E402
 
 
 def save(fig, path: Path, dpi: int = 130) -> Path:
-    """Write a figure as PNG and close it."""
+    """Write a figure atomically (``writer.atomic_path``; PNG by the suffix) and close it."""
+    from rotclone_sim.writer import atomic_path
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
     return path
 
 

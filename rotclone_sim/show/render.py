@@ -59,26 +59,31 @@ class FrameRenderer:
 
 
 def write_image(path: Path, frame: np.ndarray) -> Path:
-    """Write one frame as PNG/JPEG (by suffix)."""
+    """Write one frame as PNG/JPEG (by suffix), atomically (``writer.atomic_path``)."""
     import imageio.v3 as iio
 
+    from rotclone_sim.writer import atomic_path
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    iio.imwrite(path, frame)
+    with atomic_path(path) as tmp:
+        iio.imwrite(tmp, frame)
     return path
 
 
 def write_video(path: Path, frames: list[np.ndarray], fps: int = 30) -> Path:
-    """Write frames (each (H, W, 3) uint8) as an H.264 MP4 with imageio-ffmpeg."""
+    """Write frames (each (H, W, 3) uint8) as an H.264 MP4 with imageio-ffmpeg, atomically
+    (``writer.atomic_path``)."""
     import imageio
 
+    from rotclone_sim.writer import atomic_path
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with imageio.get_writer(
-        path, fps=fps, codec="libx264", quality=7, macro_block_size=8
-    ) as writer:
+    with (
+        atomic_path(path) as tmp,
+        imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7, macro_block_size=8) as video,
+    ):
         for frame in frames:
-            writer.append_data(frame)  # type: ignore[attr-defined]
+            video.append_data(frame)  # type: ignore[attr-defined]
     return path
 
 

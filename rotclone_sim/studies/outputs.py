@@ -77,6 +77,4 @@ def save_figure(fig, path: str | Path) -> Path:
     """Save a matplotlib figure atomically (format by the suffix) and close it."""
     from rotclone_sim.show.plots import save
 
-    with atomic_path(path) as tmp:
-        save(fig, tmp)
-    return Path(path)
+    return save(fig, Path(path))

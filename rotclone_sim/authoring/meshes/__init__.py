@@ -6,6 +6,8 @@ from pathlib import Path
 
 import trimesh
 
+from rotclone_sim.writer import atomic_path
+
 
 def all_meshes() -> dict[str, trimesh.Trimesh]:
     """Relative file path under ``assets/meshes`` -> mesh."""
@@ -24,7 +26,7 @@ def write_meshes(mesh_dir: Path) -> list[Path]:
     written = []
     for rel, mesh in all_meshes().items():
         path = Path(mesh_dir) / rel
-        path.parent.mkdir(parents=True, exist_ok=True)
-        mesh.export(path)
+        with atomic_path(path) as tmp:
+            mesh.export(tmp)
         written.append(path)
     return written
