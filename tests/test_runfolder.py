@@ -4,6 +4,7 @@ byte-equal result; a folder holding links is refused in one line."""
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -137,4 +138,20 @@ def test_a_full_disk_is_one_line_and_the_folder_resumes(reference, tmp_path, cap
     assert f"{out / 'cells.csv'}: the disk is full writing " in err and " bytes (" in err
     assert not (out / "cells.csv").exists() and not [n for n in os.listdir(out) if TEMP_MARK in n]
     monkeypatch.setattr(writer.os, "write", write)  # space freed
+    _resumes_byte_equal(out, (out / "rows.jsonl").read_bytes(), reference)
+
+
+def test_dry_run_reads_only_and_fresh_starts_over(reference, tmp_path, capsys):
+    out = tmp_path / "sweep"
+    _killed(out, "append.synced", "rows.jsonl", 2)  # 18 of 25 cells stored
+    before = {n: (out / n).read_bytes() for n in os.listdir(out)}
+    assert main([*SWEEP, "--dry-run", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "25 cells, 18 stored, 7 to run" in text and "nothing was run" in text
+    assert {n: (out / n).read_bytes() for n in os.listdir(out)} == before
+    assert main([*SWEEP, "--fresh", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"removed {out / 'rows.jsonl'}" in err and f"removed {out / 'manifest.json'}" in err
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert [s["computed"] for s in manifest["sessions"]] == [25]  # all of it again
     _resumes_byte_equal(out, (out / "rows.jsonl").read_bytes(), reference)
