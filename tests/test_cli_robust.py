@@ -324,3 +324,12 @@ def test_tube_settings_with_another_planner_are_refused(
     argv = [command, "--planner", planner, "--eps", "0.002", "--out", str(tmp_path / "o")]
     assert cli.main(argv) == 2
     _one_line_error(capsys, "--eps", "tube")
+
+
+def test_an_internal_error_keeps_its_traceback(monkeypatch, tmp_path):
+    def broken(*args, **kwargs):
+        raise RuntimeError("a bug, not a user's error")
+
+    monkeypatch.setattr("rotclone_sim.studies.regress.run_set", broken)
+    with pytest.raises(RuntimeError, match="a bug"):
+        cli.main(["regress", "--subset", "1", "--workers", "1", "--out", str(tmp_path / "r")])
