@@ -71,9 +71,10 @@ def test_a_baseline_of_another_model_or_population_is_refused(tmp_path):
         regress.load_baseline(path)
 
 
-def test_ci_subset_holds_the_baseline():
+def test_ci_subset_holds_the_baseline(tmp_path):
     """A few locations of the set, both presets, against the committed baseline."""
-    rows = regress.run_set(regress.subset_indices(2), workers=1)
+    slices = tuple(regress.resolve_slice(p) for p in regress.PRESETS)
+    rows = regress.run_set(tmp_path, regress.subset_indices(2), slices, workers=1, progress=False)
     again = regress.run_case((rows[0].index, rows[0].tomato))
     assert again == rows[0]  # re-running gives the same numbers
     assert rows[0].draw == draw(rows[0].tomato, rows[0].index).to_json()
