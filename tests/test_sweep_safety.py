@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -16,7 +17,7 @@ import pytest
 from rotclone_sim.cli.main import main
 from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError, DemoError
-from rotclone_sim.runfolder import folder_lock
+from rotclone_sim.runlock import folder_lock
 from rotclone_sim.sweep import SweepConfig, load_rows, run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,12 +61,31 @@ def _copy(small, tmp_path) -> Path:
     return out
 
 
+@contextlib.contextmanager
+def _held_elsewhere(out: Path):
+    """``folder_lock(out)`` held by another process (its pid) while the block runs."""
+    code = "import sys; from rotclone_sim.runlock import folder_lock\n"
+    code += "with folder_lock(sys.argv[1]):\n    print('held', flush=True); sys.stdin.read()"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, str(out)], env=env, stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert proc.stdout.readline() == "held\n"
+        yield proc.pid
+    finally:
+        proc.communicate("", timeout=60)
+
+
 def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
     out = _copy(small, tmp_path)
-    with folder_lock(out):
-        with pytest.raises(ConfigError, match=f"another run \\(pid {os.getpid()}\\)"):
+    with _held_elsewhere(out) as pid:
+        with pytest.raises(ConfigError, match=f"another run \\(pid {pid}\\)"):
             _run(out)
     assert _run(out).computed_cells == 0  # released
+    with folder_lock(out), folder_lock(out):  # the writer itself may lock it again
+        assert _run(out).computed_cells == 0
 
 
 def test_two_sweeps_at_once(clean_big, tmp_path):
@@ -101,20 +121,20 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
     assert (out / "cells.csv").read_bytes() == clean_big
     sessions = json.loads((out / "manifest.json").read_text())["sessions"]
-    assert sessions[0]["interrupted"] and sessions[0]["computed_cells"] == n
-    assert sessions[1]["computed_cells"] == 289 - n
+    assert sessions[0]["interrupted"] and sessions[0]["computed"] == n
+    assert sessions[1]["computed"] == 289 - n
 
 
 def test_rows_of_another_config_are_refused(small, tmp_path):
     out = _copy(small, tmp_path)
     (out / "manifest.json").unlink()  # the rows alone still tell their config
-    with pytest.raises(ConfigError, match=r"rows.jsonl:1: a row of another config"):
+    with pytest.raises(ConfigError, match=r"rows.jsonl:1: field config: a row of another config"):
         _run(out, rotations=2)
     line = json.loads((out / "rows.jsonl").read_text().splitlines()[0])
     del line["config"]
     with (out / "rows.jsonl").open("a") as f:
         f.write(json.dumps(line) + "\n")
-    with pytest.raises(ConfigError, match=r"rows.jsonl:101: .* \(no config hash"):
+    with pytest.raises(ConfigError, match=r"rows.jsonl:101: field config: .* \(no config hash"):
         _run(out)
 
 
@@ -198,4 +218,64 @@ def test_caps_are_in_the_help(capsys):
     assert main(["sweep", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "at most 3600" in text and "1 up to this machine's cores" in text
+    assert "at most 1000000 cells a sweep" in text
     assert "Ctrl-C" in text and "locked" in text
+
+
+def test_sigterm_stops_the_workers_and_resumes(clean_big, tmp_path):
+    from test_pool import descendants, none_alive
+
+    out = tmp_path / "terminated"
+    proc = _cli(out, "--workers=2")
+    rows = out / "rows.jsonl"
+    while not (rows.exists() and rows.stat().st_size):
+        assert proc.poll() is None, proc.stderr.read()
+        time.sleep(0.02)
+    workers = descendants(proc.pid)
+    assert workers  # the pool's processes
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=30) == 143
+    assert time.monotonic() - t0 < 5.0  # stopped at once (the machine is shared)
+    assert none_alive(workers), "a worker outlived the sweep"
+    err = proc.stderr.read()
+    assert err.count("\n") == 1 and err.startswith("interrupted: ") and "resume with: " in err
+    stored = rows.read_bytes()
+    time.sleep(1)
+    assert rows.read_bytes() == stored
+    assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
+    assert (out / "cells.csv").read_bytes() == clean_big
+
+
+def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, monkeypatch, capsys):
+    from rotclone_sim.show import plots
+
+    out = _copy(small, tmp_path)
+    drawn = plots.plot_reason_map
+
+    def pressed(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C, as the terminal sends it
+        return drawn(*args, **kwargs)
+
+    monkeypatch.setattr(plots, "plot_reason_map", pressed)
+    flags = [f"--{k}={v}" for k, v in SMALL.items()]
+    argv = ["sweep", *flags, "--backend=inline", "--no-progress", "--out", str(out)]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert err == (
+        f"interrupted; finished work is kept in {out}; resume with: rotclone sweep --config "
+        f"{out / 'study.json'}\n"
+    )
+    monkeypatch.setattr(plots, "plot_reason_map", drawn)
+    assert main(["sweep", "--config", str(out / "study.json"), "--no-progress"]) == 0
+    assert (out / "reasons.png").is_file()
+
+
+def test_a_sweep_over_the_cell_cap_is_refused_before_any_work(tmp_path, capsys):
+    t0 = time.monotonic()
+    assert main(["sweep", "--step", "1e-6", "--out", str(tmp_path / "fine")]) == 2
+    assert time.monotonic() - t0 < 30  # not 4e12 cells listed first
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "step: 1e-06 m gives 2000001 x 2000001" in err, err
+    assert "more than 1000000; give a coarser --step or smaller bounds" in err
+    assert not (tmp_path / "fine").exists()
