@@ -206,7 +206,8 @@ def vertex_count(cells: tuple[int, int, int]) -> tuple[int, int, int]:
     for the model's cells, as many more across as a refined grid has more cells (so that
     every cell holds vertices and every node moves)."""
     extra = (cells[0] - SLICE_CELLS[0], cells[1] - SLICE_CELLS[1], 0)
-    return tuple(int(n + e) for n, e in zip(SLICE_VERTEX_COUNT, extra, strict=True))
+    x, y, z = (int(n + e) for n, e in zip(SLICE_VERTEX_COUNT, extra, strict=True))
+    return x, y, z
 
 
 def node_grid_shape() -> tuple[int, int, int]:

@@ -181,7 +181,11 @@ class Measurements:
         self.weight = mass * STANDARD_GRAVITY
         self._sums = np.zeros(5)  # steps, links, contact, contact down, m (g + a_z)
         self._v_before: float | None = None
-        self.stayed, self.left_board, self.at_lift = True, None, None
+        self.stayed = True
+        self.left_board: float | None = None
+        """When the slice left the board [s]."""
+        self.at_lift: float | None = None
+        """Channel length when it left [m]."""
         self.peak_bend = self.max_force = self.deepest = self.max_embedded = 0.0
 
     def after_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:

@@ -114,6 +114,7 @@ def take_time(take: str, phase: str) -> float:
     from rotclone_sim.motion.trajectory import TaskTrajectory
 
     trajectory = TaskTrajectory.from_file(SHIPPED_DEMOS[take])
+    assert trajectory.phases is not None  # the shipped takes record their phases
     index = trajectory.phases.names.index(phase)
     return float(trajectory.phases.until_s[index] - trajectory.t[0])
 

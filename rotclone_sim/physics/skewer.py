@@ -282,7 +282,11 @@ class Skewer:
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
         """Drop torn and slipped links; torn flesh is remembered as cut for its tine."""
         events = []
-        for kind, mask in (("tear", torn), ("slip", slipped & ~torn)):
+        kinds: tuple[tuple[EventKind, np.ndarray], ...] = (
+            ("tear", torn),
+            ("slip", slipped & ~torn),
+        )
+        for kind, mask in kinds:
             for i in np.unique(self.tine[mask]):
                 mine = mask & (self.tine == i)
                 if kind == "tear":

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,8 +41,8 @@ from rotclone_sim.physics.rig import (
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.runfolder import row_from_json, run_jobs
 
-DEPTHS_MM = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.5, 9.0)
-DEPTHS_MM += (9.5, 10.0, 10.5, 11.0)
+DEPTHS_MM: tuple[float, ...] = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0)
+DEPTHS_MM += (6.5, 7.0, 7.5, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0)
 """Pierce depths of the depth series [mm] (the demo's is 5.5), those inside a slice with the
 tips at least 0.5 mm above the board."""
 DEMO_DEPTH_MM = 5.5
@@ -162,7 +163,9 @@ def cases(quick: bool = False) -> list[Case]:
     out = []
     for preset in ("firm", "ripe"):
         for take in ("tilt", "vertical"):
-            depths = _inside("nominal", preset) if not quick else (0.25, 1.0, 5.5, 7.0)
+            depths: Sequence[float] = (
+                _inside("nominal", preset) if not quick else (0.25, 1.0, 5.5, 7.0)
+            )
             out += [Case("nominal", preset, take, d) for d in depths]
         out += [Case("nominal", preset, "tilt", DEMO_DEPTH_MM, load) for load in LOADS]
         for variant in VARIANTS[1:] if not quick else ():
