@@ -21,6 +21,7 @@ import numpy as np
 from rotclone_sim.constants import MESH_DIR, SHIPPED_DEMOS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
+from rotclone_sim.models.plate import add_plate
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
 from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
 from rotclone_sim.physics.outcome import FORK_SENSOR, Measurements, PickupResult
@@ -119,10 +120,17 @@ def take_time(take: str, phase: str) -> float:
 
 
 def build_rig_model(
-    preset: TomatoPreset, timestep: float, cells: tuple[int, int, int], slice_yaw: float = 0.0
+    preset: TomatoPreset,
+    timestep: float,
+    cells: tuple[int, int, int],
+    slice_yaw: float = 0.0,
+    plate_xy: tuple[float, float] | None = None,
+    slice_xy: tuple[float, float] = (0.0, 0.0),
 ):
-    """Board, slice (its centre at the origin's x, y) and the fork, a mocap body; the
-    skewer's collision bits and the fork-slice contact sensor added."""
+    """Board, slice (its centre at ``slice_xy``, the board's centre at the origin) and the
+    fork, a mocap body; the skewer's collision bits and the fork-slice contact sensor added.
+    With ``plate_xy`` also a table under them (a plane at z = 0), the plate
+    (``models.plate``) centred there and the sensors of ``physics.place``."""
     from dm_control import mjcf
 
     root = mjcf.RootElement(model="fork_rig")
@@ -137,7 +145,10 @@ def build_rig_model(
         friction=(0.5, 0.005, 0.0001),
         conaffinity=3,
     )
-    centre = (0.0, 0.0, BOARD_TOP + preset.thickness / 2)
+    if plate_xy is not None:
+        root.worldbody.add("geom", name="table", type="plane", size=(1, 1, 0.1), conaffinity=3)
+        add_plate(root, plate_xy)
+    centre = (*slice_xy, BOARD_TOP + preset.thickness / 2)
     add_slice(root, centre, preset, yaw=slice_yaw, cells=cells)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR))).mocap = "true"
     add_skewer(root)
@@ -149,6 +160,10 @@ def build_rig_model(
         data="force",
         reduce="netforce",
     )
+    if plate_xy is not None:
+        from rotclone_sim.physics.place import add_support_sensors
+
+        add_support_sensors(root)
     return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
 
 
@@ -162,24 +177,7 @@ def run_rig(run: RigRun) -> PickupResult:
     positions = poses[:, :3, 3] + centre + np.array([*run.offset_m, shift])  # the tip's
     if not run.rise:
         positions[:, 2] -= tilt_rise(np.arccos(np.clip(-poses[:, 2, 2], -1.0, 1.0)))
-    quats = np.array([quat_wxyz(T[:3, :3]) for T in poses])
-    T_tip_fork = invert(T_MOUNT_TIP)
-    quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
-    mocap = model.body_mocapid[model.body("fork/").id]
-
-    def drive(t: float) -> None:
-        """Move the fork to the take at time t: the tip's pose linear between the samples
-        (so a tip at rest in the take is at rest here)."""
-        tau = np.clip(t - SETTLE_S, 0.0, t_path[-1])
-        k = int(np.clip(np.searchsorted(t_path, tau, side="right"), 1, len(t_path) - 1))
-        w = (tau - t_path[k - 1]) / (t_path[k] - t_path[k - 1])
-        q = (1 - w) * quats[k - 1] + w * quats[k]
-        R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, q / np.linalg.norm(q))
-        T_fork = make_transform(R.reshape(3, 3), (1 - w) * positions[k - 1] + w * positions[k])
-        T_fork = T_fork @ T_tip_fork
-        data.mocap_pos[mocap], data.mocap_quat[mocap] = T_fork[:3, 3], quat_wxyz(T_fork[:3, :3])
-
+    drive = TipDriver(model, data, t_path, positions, poses[:, :3, :3])
     drive(0.0)
     mujoco.mj_forward(model, data)
     skewer = run.skewer(model, data, run.preset, run.link_stiffness, run.stiffness_step)
@@ -204,3 +202,35 @@ def run_rig(run: RigRun) -> PickupResult:
 def with_mass(preset: TomatoPreset, mass: float) -> TomatoPreset:
     """The preset with another mass [kg] (the flex and the laws otherwise the same)."""
     return replace(preset, mass=float(mass))
+
+
+class TipDriver:
+    """Moves the fork's mocap body so that its tip follows a path: at a time ``t`` of the
+    run, the path at ``t - SETTLE_S``, the tip's pose linear between the samples (so a tip
+    at rest in the path is at rest here); before the path its first pose, after it its last.
+
+    Args:
+        model, data: the rig's model (the fork ``fork/``, a mocap body) and data.
+        t_path: (T,) the path's times from 0 [s]; positions: (T, 3) tip positions, world
+            [m]; rotations: (T, 3, 3) tip orientations.
+    """
+
+    def __init__(self, model, data, t_path, positions, rotations) -> None:
+        quats = np.array([quat_wxyz(R) for R in rotations])
+        quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
+        self.t, self.positions, self.quats = t_path, positions, quats
+        self.data, self._T_tip_fork = data, invert(T_MOUNT_TIP)
+        self._mocap = model.body_mocapid[model.body("fork/").id]
+
+    def __call__(self, t: float) -> None:
+        t_path, positions, quats, data = self.t, self.positions, self.quats, self.data
+        tau = np.clip(t - SETTLE_S, 0.0, t_path[-1])
+        k = int(np.clip(np.searchsorted(t_path, tau, side="right"), 1, len(t_path) - 1))
+        w = (tau - t_path[k - 1]) / (t_path[k] - t_path[k - 1])
+        q = (1 - w) * quats[k - 1] + w * quats[k]
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, q / np.linalg.norm(q))
+        T_fork = make_transform(R.reshape(3, 3), (1 - w) * positions[k - 1] + w * positions[k])
+        T_fork = T_fork @ self._T_tip_fork
+        data.mocap_pos[self._mocap] = T_fork[:3, 3]
+        data.mocap_quat[self._mocap] = quat_wxyz(T_fork[:3, :3])

@@ -1,0 +1,140 @@
+"""The place phase (``motion.place``), the outcome ``placed`` (``physics.place``) and its
+controls on the fork rig (``physics.rig_place``, docs/physics.md "Pick and place").
+
+The rig runs: the shipped tilt take, carried to a plate beside the board and turned
+vertical above it, places the firm and the ripe slice (on the plate, off the fork, still)
+within a centimetre of the target; the slice leaves the fork near the turn at which the
+static model lets its weight's share along the tines beat the grip. Controls: a 45 deg turn
+keeps the firm slice on the fork (the static model holds it to 59 deg); a slice that the
+fork never carried is not placed even when it rests on the plate, at the target, at rest.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.tomato import get_preset
+from rotclone_sim.motion.place import PLACE_LEAD, PlaceMotion, place_path
+from rotclone_sim.physics.place import (
+    RELEASED_FRACTION,
+    RESTING_FRACTION,
+    SETTLED_SPEED,
+    place_outcome,
+    release_turn_deg,
+)
+from rotclone_sim.physics.rig import _take_path
+from rotclone_sim.physics.rig_place import PlaceRigRun, run_rig_place
+
+TAKE_DEPTH_M = 0.0055
+"""The shipped take's pierce below the slice's top [m]: each tine's channel."""
+
+
+@functools.cache
+def _run(preset: str, turn_deg: float = 90.0, **kwargs):
+    return run_rig_place(
+        PlaceRigRun(get_preset(preset), motion=PlaceMotion(turn_deg=turn_deg), **kwargs)
+    )
+
+
+def test_place_path_carries_turns_and_retreats():
+    _, poses, _ = _take_path("tilt")
+    offset = (0.05, 0.22)
+    t, path, carry = place_path(poses[-1], offset)
+    motion = PlaceMotion()
+    assert np.allclose(np.diff(t), t[1] - t[0]) and t[-1] == pytest.approx(motion.ends_s[-1])
+    assert carry[0] < 1e-3 and np.all(np.diff(carry) >= 0) and carry[-1] == 1.0
+    # it starts where the take ended (one sample on), the tines flat and still pointing -x
+    assert np.abs(path[0, :3, 3] - poses[-1, :3, 3]).max() < 1e-4
+    assert np.allclose(path[0, :3, 2], poses[-1, :3, 2], atol=1e-6)
+    # after the turn the tips point straight down, lead_m short of the target along the
+    # flat tines, height_m above its centre; the retreat draws them straight up
+    turned = np.searchsorted(t, motion.ends_s[2] + 1e-9)
+    assert np.allclose(path[turned:, :3, 2], [0.0, 0.0, -1.0], atol=1e-9)
+    stop = np.array(offset) + PLACE_LEAD * np.array([1.0, 0.0])
+    assert np.allclose(path[turned:, :2, 3], stop, atol=1e-9)
+    assert path[turned, 2, 3] == pytest.approx(motion.height_m)
+    assert path[-1, 2, 3] == pytest.approx(motion.height_m + motion.retreat_m)
+    # the tines turn about the tip in the vertical plane through them: no yaw, no roll
+    assert np.allclose(path[:, 1, 2], 0.0, atol=1e-9)
+
+
+def test_place_path_turns_only_as_far_as_asked():
+    _, poses, _ = _take_path("tilt")
+    _, path, _ = place_path(poses[-1], (0.0, 0.22), PlaceMotion(turn_deg=45.0))
+    below = np.degrees(np.arcsin(-path[-1, 2, 2]))
+    assert below == pytest.approx(45.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"turn_deg": 120.0}, {"turn_s": 0.0}, {"height_m": -0.01}, {"lead_m": np.nan}]
+)
+def test_place_motion_refuses_bad_figures(kwargs):
+    with pytest.raises(ConfigError):
+        PlaceMotion(**kwargs)
+
+
+def test_plate_overlapping_the_board_is_refused():
+    with pytest.raises(ConfigError, match="plate_offset"):
+        PlaceRigRun(get_preset("firm"), plate_offset=(0.0, 0.1))
+
+
+def test_the_rule_in_its_order():
+    rest = (1.0, 0.0, 0.0)
+    assert place_outcome(False, 1.0, 0.0, rest, 0.0) == "placed"
+    assert place_outcome(True, 1.0, 0.0, rest, 0.0) == "unstable"
+    assert place_outcome(False, 0.5, 0.0, rest, 0.0) == "not_carried"
+    assert place_outcome(False, 1.0, RELEASED_FRACTION, rest, 0.0) == "kept"
+    assert place_outcome(False, 1.0, 0.0, (RESTING_FRACTION - 0.01, 0.0, 0.0), 0.0) == "off_plate"
+    assert place_outcome(False, 1.0, 0.0, (1.0, 0.0, RELEASED_FRACTION), 0.0) == "off_plate"
+    assert place_outcome(False, 1.0, 0.0, (0.0, 1.0, 0.0), 0.0) == "off_plate"
+    assert place_outcome(False, 1.0, 0.0, rest, 2 * SETTLED_SPEED) == "moving"
+
+
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_the_turn_places_the_slice(preset):
+    r = _run(preset)
+    assert r.pickup.outcome == "held" and r.carried_before >= 0.99
+    assert r.outcome == "placed", r.to_json()
+    assert r.carried_fraction == 0.0  # no link left, no fork contact
+    assert r.plate_support == pytest.approx(1.0, abs=0.02) and r.board_support == 0.0
+    assert r.landing_error_m < 0.01
+    assert r.tilt_deg < 5.0 and not r.face_down and not r.folded
+    assert not r.warnings
+
+
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_the_slice_leaves_the_fork_near_the_static_turn(preset):
+    """The static model: the hanging slice slides off once m g sin(beta) beats the grip
+    n f_l L (firm 59 deg, ripe 15 deg at 5.5 mm). The turn is dynamic (the slice swings on
+    the tines, the links are damped), so the measured angle may stray 10 deg either way."""
+    r = _run(preset)
+    predicted = release_turn_deg(get_preset(preset), TAKE_DEPTH_M)
+    assert r.release_turn_deg is not None and r.release_s is not None
+    assert abs(r.release_turn_deg - predicted) <= 10.0, (r.release_turn_deg, predicted)
+    assert 0.0 < r.release_s < PlaceMotion().turn_s
+
+
+def test_a_45_degree_turn_keeps_the_firm_slice():
+    """Negative control: at 45 deg the weight's share along the tines (0.71) is below the
+    firm grip's share (0.86, release at 59 deg), so the laws hold it on the fork."""
+    assert release_turn_deg(get_preset("firm"), TAKE_DEPTH_M) > 45.0 + 10.0
+    r = _run("firm", 45.0)
+    assert r.outcome == "kept"
+    assert r.carried_fraction == pytest.approx(1.0, abs=0.05)
+    assert r.plate_support == 0.0 and r.release_s is None
+
+
+def test_a_slice_the_fork_never_carried_is_not_placed():
+    """Negative control: the slice starts on the plate at the target and the fork hovers
+    1 cm above the board through the whole take: at the end the slice rests on the plate,
+    off the fork, still, on target - everything placed asks but having been carried."""
+    r = _run("firm", slice_on_plate=True, depth_m=-0.01)
+    assert r.pickup.outcome == "missed" and r.carried_before == 0.0
+    assert r.outcome == "not_carried"
+    supports = (r.plate_support, r.board_support, r.table_support)
+    assert place_outcome(False, 1.0, r.carried_fraction, supports, r.max_speed_m_s) == "placed"
+    assert r.landing_error_m < 0.001
