@@ -48,9 +48,11 @@ checkout (git-ignored), ``$XDG_CACHE_HOME/rotclone_sim/ur5_meshes`` (default
 SHIPPED_DEMOS = {
     "tilt": DEMOS_DIR / "niryo_tomato_pickup.csv",
     "vertical": DEMOS_DIR / "niryo_tomato_vertical.csv",
+    "place": DEMOS_DIR / "niryo_tomato_place.csv",
 }
 """Shipped recording of each scripted take (the sidecar is the same name with ``.json``):
-the paper's pierce-tilt-lift, and a pierce-lift with the tines vertical."""
+the paper's pierce-tilt-lift, a pierce-lift with the tines vertical, and the
+pierce-tilt-lift followed by the place phase (carry to a plate, turn the prongs vertical)."""
 DEFAULT_DEMO = SHIPPED_DEMOS["tilt"]
 """The recording every command plans from unless given ``--demo``."""
 

@@ -22,6 +22,7 @@ from rotclone_sim.kinematics import niryo_one as niryo_kinematics
 from rotclone_sim.models.robots import NIRYO_ONE
 from rotclone_sim.motion.demonstration import Demonstration
 from rotclone_sim.motion.phases import Phases
+from rotclone_sim.motion.place import PlaceMotion, place_path
 from rotclone_sim.motion.takes import (
     APPROACH_HEIGHT,
     DEMO_RATE_HZ,
@@ -55,19 +56,32 @@ DEMO_Q_SEED = np.array([1.9, -0.7, 0.37, -0.5, -1.45, 0.44])
 """IK seed of the first pose at ``DEFAULT_SLICE_CENTER`` (elbow up, wrist bent down) [rad]."""
 
 
-KINDS = ("tilt", "vertical")
-"""Scripted takes: the paper's pierce-tilt-lift, and a pierce-lift with tines vertical."""
+KINDS = ("tilt", "vertical", "place")
+"""Scripted takes: the paper's pierce-tilt-lift, a pierce-lift with tines vertical, and the
+pierce-tilt-lift followed by the place phase (``motion.place``: carry to a plate, turn the
+prongs vertical, hold, retreat)."""
+DEMO_PLACE_OFFSET = (-0.16, -0.16)
+"""The place take's target from its slice centre (dx, dy) [m]: 22.6 cm, so that a 20 cm
+plate stands clear of the 20 cm board. Searched on a ring of 20-25 cm (every 15 deg): the
+carry in +-x or +-y, and towards the base's side, drives joint_5 past its lower limit; here
+the place phase peaks at 0.77 of joint_4's speed limit (3 s carry, 3 s turn; a 2 s turn
+passed it)."""
 _DESCRIPTIONS = {
     "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
     "(+90 deg about world Y through the tip, the tips rising 10 mm at the end), "
     "peel 6 cm slowly, lift to 0.15 m.",
     "vertical": "Scripted Niryo One fork pickup: approach, pierce, peel 6 cm slowly and "
     "lift to 0.15 m with the tines vertical.",
+    "place": "Scripted Niryo One fork pick-and-place: the tilt take, then carry the slice "
+    "23 cm to a plate, turn the tines vertical (tips down) 64 mm above it, hold while the "
+    "slice slides off, draw back 5 cm.",
 }
 
 
 def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Segment ends of a take: times [s], tip heights [m], tilt angles [rad], each (K,)."""
+    """Segment ends of a take: times [s], tip heights [m], tilt angles [rad], each (K,)
+    (the place take's pick: the tilt take's)."""
+    kind = _keyframes_kind(kind)
     top, near, low, lift = START_HEIGHT, APPROACH_HEIGHT, PIERCE_HEIGHT, LIFT_HEIGHT
     flat = np.pi / 2
     if kind == "tilt":
@@ -103,15 +117,26 @@ def take_phases(kind: str = "tilt") -> Phases:
         + [("lift", 8, {"max_delta_deg": 0.0})],
         "vertical": [("approach", 2, {}), ("pierce", 4, pierce)]
         + [("lift", 7, {"max_delta_deg": 0.0})],
-    }[kind]
-    return Phases.from_json(
-        [{"name": name, "until_s": float(times[i]), **caps} for name, i, caps in ends],
-        f"take {kind!r}",
-    )
+    }[_keyframes_kind(kind)]
+    phases = [{"name": name, "until_s": float(times[i]), **caps} for name, i, caps in ends]
+    if kind == "place":
+        carry, turn, release = PlaceMotion().phase_ends_s
+        phases += [
+            {"name": "carry", "until_s": float(times[-1] + carry), "max_delta_deg": 0.0},
+            {"name": "turn", "until_s": float(times[-1] + turn), **pierce},
+            {"name": "release", "until_s": float(times[-1] + release), **pierce},
+        ]
+    return Phases.from_json(phases, f"take {kind!r}")
+
+
+def _keyframes_kind(kind: str) -> str:
+    return "tilt" if kind == "place" else kind
 
 
 def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]:
-    """Fork tip motion of a scripted take, in the slice frame, sampled at ``DEMO_RATE_HZ``.
+    """Fork tip motion of a scripted take, in the slice frame, sampled at ``DEMO_RATE_HZ``
+    (the place take: the tilt take, then ``motion.place.place_path`` to
+    ``DEMO_PLACE_OFFSET``).
 
     The tip stays at x = ``START_X``, y = 0; its height and the tilt angle phi follow
     minimum-jerk segments, and the tilt take's tips rise with the angle as the tines come
@@ -119,11 +144,15 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     slice frame's Y axis through the tip: at phi = pi/2 the tines point -X, face up).
 
     Args:
-        kind: 'tilt' or 'vertical'.
+        kind: 'tilt', 'vertical' or 'place'.
 
     Returns:
         t (T,) [s] and T_slice_tip (T, 4, 4).
     """
+    if kind == "place":
+        t, T = scripted_tip_trajectory("tilt")
+        t_place, T_place, _ = place_path(T[-1], DEMO_PLACE_OFFSET)
+        return np.concatenate([t, t[-1] + t_place]), np.concatenate([T, T_place])
     times, heights, angles = _keyframes(kind)
     t = np.arange(round(times[-1] * DEMO_RATE_HZ) + 1) / DEMO_RATE_HZ
     seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
@@ -154,6 +183,9 @@ def record_scripted_demo(
     slice_center = np.asarray(slice_center, dtype=float)
     T_base_tip = make_transform(np.eye(3), slice_center) @ T_slice_tip
     q = niryo_kinematics.solve_tip_ik(T_base_tip, q_seed)
+    place = None
+    if kind == "place":
+        place = slice_center + np.array([*DEMO_PLACE_OFFSET, 0.0])
     return Demonstration(
         t=t,
         q=q,
@@ -163,6 +195,7 @@ def record_scripted_demo(
         kind=kind,
         description=_DESCRIPTIONS[kind],
         phases=take_phases(kind),
+        place_center=place,
     )
 
 

@@ -5,7 +5,9 @@ A demonstration is two files side by side: ``<name>.csv`` with the header
 ``<name>.json`` with the keys ``robot``, ``slice_center`` (the slice centre in the demo
 robot's base frame [m]), ``T_flange_mount`` (the fork mount in the flange frame, 4x4),
 ``rate_hz``, ``description`` and ``kind``, and optionally ``phases``: named spans of the
-time axis, each optionally capping the tube planner's radii (``rotclone_sim.motion.phases``).
+time axis, each optionally capping the tube planner's radii (``rotclone_sim.motion.phases``),
+and ``place_center``: a pick-and-place take's place target (where the slice's centre is to
+land) in the same frame [m]; such a take needs a phase ``carry`` (``motion.trajectory``).
 
 The shipped recordings are made by ``rotclone_sim.authoring.demo_takes``. Tip frame
 convention: ``rotclone_sim.models.fork``.
@@ -26,6 +28,8 @@ from rotclone_sim.motion.phases import PHASES_KEY, Phases
 
 SIDECAR_KEYS = ("robot", "slice_center", "T_flange_mount", "rate_hz", "description", "kind")
 """Keys every sidecar JSON must hold."""
+PLACE_KEY = "place_center"
+"""The optional sidecar key of a pick-and-place take's place target."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,6 +47,8 @@ class Demonstration:
         description: free text.
         phases: the recording's phases (``Phases``: names, until_s, max_eps_m and
             max_delta_deg, each (P,)), covering ``t``; None where the sidecar has none.
+        place_center: (3,) a pick-and-place take's place target in the demo robot's base
+            frame [m]; None for a pickup.
     """
 
     t: np.ndarray
@@ -54,9 +60,11 @@ class Demonstration:
     kind: str = "tilt"
     description: str = ""
     phases: Phases | None = None
+    place_center: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        for name in ("t", "q", "slice_center", "T_flange_mount"):
+        names = ("t", "q", "slice_center", "T_flange_mount")
+        for name in names + (("place_center",) if self.place_center is not None else ()):
             value = np.array(getattr(self, name), dtype=float)
             value.flags.writeable = False
             object.__setattr__(self, name, value)
@@ -119,6 +127,7 @@ class Demonstration:
             kind=meta["kind"],
             description=meta["description"],
             phases=meta.get(PHASES_KEY),
+            place_center=meta.get(PLACE_KEY),
         )
 
     def to_csv(self, path: str | Path) -> tuple[Path, Path]:
@@ -141,6 +150,8 @@ class Demonstration:
             "slice_center": self.slice_center.tolist(),
             "T_flange_mount": self.T_flange_mount.tolist(),
         }
+        if self.place_center is not None:
+            meta[PLACE_KEY] = self.place_center.tolist()
         sidecar = _sidecar_path(path)
         items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in meta.items()]
         if self.phases is not None:
@@ -196,6 +207,8 @@ def _read_sidecar(path: Path) -> dict:
     meta["rate_hz"] = float(rate)
     if PHASES_KEY in meta:
         meta[PHASES_KEY] = Phases.from_json(meta[PHASES_KEY], sidecar)
+    if PLACE_KEY in meta:
+        meta[PLACE_KEY] = _number_array(sidecar, PLACE_KEY, meta[PLACE_KEY], (3,))
     return meta
 
 

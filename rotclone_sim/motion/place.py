@@ -65,9 +65,9 @@ class PlaceMotion:
     turn_deg: float = 90.0
     height_m: float = PLACE_HEIGHT
     lead_m: float = PLACE_LEAD
-    carry_s: float = 2.0
+    carry_s: float = 3.0
     lower_s: float = 1.0
-    turn_s: float = 2.0
+    turn_s: float = 3.0
     hold_s: float = 1.5
     retreat_s: float = 1.0
     retreat_m: float = 0.05

@@ -5,6 +5,15 @@ the robot base (z up). A ``TaskTrajectory`` holds tip poses ``T_slice_tip`` (T, 
 times ``t`` (T,) [s]; ``placed`` moves it to a slice on the UR5 table and turns it by theta
 about the vertical axis through the slice centre: ``T_world_tip = Trans(c) Rz(theta) T_S_tip``.
 
+A pick-and-place take (a recording whose sidecar holds ``place_center``, the demo's place
+target, and whose phases hold a ``carry``) also moves the slice to that target after the
+lift. ``with_place_target`` names a target on the UR5 table; then ``placed`` turns the take
+about the slice by theta and its place part about the target by the same theta, the carry
+blending the two (``slice_frame_poses``): the tip's position in S gains
+``carry(t) (Rz(-theta) (P - c) - d)``, with ``d`` the demo's target from its slice and
+``carry(t)`` the carry's progress (0 up to the carry, 1 after it, along the recorded carry
+in between).
+
 Phases (``rotclone_sim.motion.phases``) travel with the trajectory: they come from the
 sidecar's optional ``phases`` field (a recording's, or a pose file's optional sidecar
 ``<name>.json`` that holds only ``phases``), are defined on the time axis, and so hold
@@ -16,7 +25,7 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mujoco
@@ -48,11 +57,20 @@ class TaskTrajectory:
         T_slice_tip: (T, 4, 4) tip poses in the slice frame S.
         phases: the demo file's phases (``Phases``: names, until_s [s], max_eps_m [m] and
             max_delta_deg [deg], each (P,)) on the clock of ``t``, None where it has none.
+        carry: (T,) the carry's progress of a pick-and-place take (module docstring), None
+            for a pickup.
+        place_offset: (3,) the demo's place target from its slice centre, in S [m], None
+            for a pickup.
+        place_xy: the place target on the UR5 table (x, y) [m] (``with_place_target``), None
+            where the take's place part keeps its recorded offset from the slice.
     """
 
     t: np.ndarray
     T_slice_tip: np.ndarray
     phases: Phases | None = None
+    carry: np.ndarray | None = None
+    place_offset: np.ndarray | None = None
+    place_xy: tuple[float, float] | None = None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -77,12 +95,48 @@ class TaskTrajectory:
             poses[k] = make_transform(data.site_xmat[site].reshape(3, 3), data.site_xpos[site])
         poses[:, :3, 3] -= np.asarray(demo.slice_center, dtype=float)
         _check_reaches_slice(demo, poses[:, :3, 3])
-        return cls(np.asarray(demo.t, dtype=float).copy(), poses, demo.phases)
+        t = np.asarray(demo.t, dtype=float).copy()
+        if getattr(demo, "place_center", None) is None:
+            return cls(t, poses, demo.phases)
+        offset = np.asarray(demo.place_center, float) - np.asarray(demo.slice_center, float)
+        carry = carry_progress(t, poses[:, :3, 3], demo.phases, _sidecar_name(demo))
+        return cls(t, poses, demo.phases, carry, offset)
+
+    def with_place_target(self, place_xy: tuple[float, float]) -> TaskTrajectory:
+        """This take with its place part at ``place_xy`` (x, y) [m] on the UR5 table.
+
+        Raises DemoError when the take has no place part (no ``place_center``)."""
+        if self.carry is None or self.place_offset is None:
+            raise DemoError(
+                "place target: the demo has no place phase (its sidecar has no "
+                "'place_center'); plan with a pick-and-place recording such as "
+                "assets/demos/niryo_tomato_place.csv"
+            )
+        xy = (float(place_xy[0]), float(place_xy[1]))
+        if not all(math.isfinite(v) for v in xy):
+            raise DemoError(f"place target: {place_xy!r}; give finite x, y [m]")
+        return replace(self, place_xy=xy)
+
+    def slice_frame_poses(self, slice_xy, theta: float | np.ndarray = 0.0) -> np.ndarray:
+        """(T, 4, 4) the tip poses in S for a slice at ``slice_xy`` turned by ``theta``
+        [rad] (a number, or (T,) one per sample): ``T_slice_tip`` itself unless a place
+        target is set, else with the carry's shift (module docstring)."""
+        if self.place_xy is None or self.carry is None or self.place_offset is None:
+            return self.T_slice_tip
+        theta = np.broadcast_to(np.asarray(theta, float), self.t.shape)
+        d = np.array(self.place_xy) - np.asarray(slice_xy, float)[:2]
+        c, s = np.cos(theta), np.sin(theta)
+        local = np.stack([c * d[0] + s * d[1], -s * d[0] + c * d[1]], axis=-1)  # Rz(-theta) d
+        out = self.T_slice_tip.copy()
+        out[:, :2, 3] += self.carry[:, None] * (local - self.place_offset[:2])
+        return out
 
     def placed(self, slice_center: np.ndarray, theta: float = 0.0) -> np.ndarray:
         """World tip poses (T, 4, 4) for a slice centred at ``slice_center`` (3,), turned by
-        ``theta`` [rad] about the vertical axis through it."""
-        return make_transform(rot_z(theta), np.asarray(slice_center, float)) @ self.T_slice_tip
+        ``theta`` [rad] about the vertical axis through it (a pick-and-place take with a
+        place target: its place part about the target, ``slice_frame_poses``)."""
+        center = np.asarray(slice_center, float)
+        return make_transform(rot_z(theta), center) @ self.slice_frame_poses(center, theta)
 
     def sparsified(self, max_step_m: float = 0.01, max_step_rad: float = math.radians(5)):
         """The subsequence of waypoints in which consecutive kept poses differ by at most
@@ -106,7 +160,8 @@ class TaskTrajectory:
                 keep.append(k)
         keep.append(len(self.t) - 1)
         idx = np.array(keep)
-        return TaskTrajectory(self.t[idx], self.T_slice_tip[idx], self.phases)
+        carry = None if self.carry is None else self.carry[idx]
+        return replace(self, t=self.t[idx], T_slice_tip=self.T_slice_tip[idx], carry=carry)
 
     @classmethod
     def from_file(cls, path: str | Path) -> TaskTrajectory:
@@ -173,6 +228,35 @@ def _pose_phases(path: Path, t: np.ndarray) -> Phases | None:
     phases = Phases.from_json(meta[PHASES_KEY], sidecar)
     phases.check_covers(t, sidecar)
     return phases
+
+
+def carry_progress(t: np.ndarray, tips: np.ndarray, phases: Phases | None, where) -> np.ndarray:
+    """(T,) the carry's progress of a pick-and-place take: 0 up to its phase ``carry``, 1
+    after it, in between the tip's horizontal advance along the recorded carry (its first
+    to its last sample) over the carry's length. ``tips`` (T, 3) [m], ``where`` names the
+    file in errors."""
+    if phases is None or "carry" not in phases.names:
+        raise DemoError(
+            f"{where}: field 'phases': a take with 'place_center' needs a phase named "
+            "'carry' (the fork carrying the slice to the place target)"
+        )
+    k = phases.names.index("carry")
+    index = phases.index(t)
+    during = np.flatnonzero(index == k)
+    before = np.flatnonzero(index < k)
+    if not len(during) or not len(before):
+        raise DemoError(f"{where}: field 'phases[{k}]': the carry holds no sample; lengthen it")
+    p0, p1 = tips[before[-1], :2], tips[during[-1], :2]
+    step = p1 - p0
+    length2 = float(step @ step)
+    if length2 < 1e-6:
+        raise DemoError(f"{where}: field 'phases[{k}]': the carry moves the tip under 1 mm")
+    progress = np.clip((tips[:, :2] - p0) @ step / length2, 0.0, 1.0)
+    return np.where(index < k, 0.0, np.where(index > k, 1.0, progress))
+
+
+def _sidecar_name(demo) -> object:
+    return demo.source.with_suffix(".json") if demo.source is not None else "Demonstration"
 
 
 def _check_reaches_slice(demo, tip_in_slice: np.ndarray) -> None:

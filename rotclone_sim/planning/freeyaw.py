@@ -181,4 +181,4 @@ class FreeYawPlanner(Planner):
         yaw = np.interp(self.trajectory.t, self.waypoints.t, yaws)
         center = np.array([xy[0], xy[1], self.config.slice_center_z])
         M = np.stack([make_transform(rot_z(a), center) for a in yaw])
-        return M @ self.trajectory.T_slice_tip
+        return M @ self.trajectory.slice_frame_poses(xy, yaw)

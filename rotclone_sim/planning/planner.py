@@ -144,6 +144,13 @@ class Planner:
         self.T_tip_flange = invert(self.spec.T_flange_tip)
         self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
 
+    def set_place_target(self, place_xy: tuple[float, float]) -> None:
+        """Plan the take's place part at ``place_xy`` (x, y) [m] on the table, turned about
+        it as the pick is about the slice (``TaskTrajectory.with_place_target``; DemoError
+        for a take without a place part)."""
+        self.trajectory = self.trajectory.with_place_target(place_xy)
+        self.waypoints = self.waypoints.with_place_target(place_xy)
+
     def world_tip_poses(
         self, target_xy: tuple[float, float], thetas: np.ndarray | None = None
     ) -> np.ndarray:

@@ -228,14 +228,13 @@ class TubePlanner(RefinedPlanner):
 
     def _executed_poses(self, xy, theta, offsets) -> np.ndarray:
         """(S, 4, 4) world tip poses of the executed path with waypoint offsets (T, 5)."""
-        return self._world(
-            xy, theta, offset_poses(self.trajectory.T_slice_tip, self.dense_offsets(offsets))
-        )
+        T_slice = self.trajectory.slice_frame_poses(xy, theta)
+        return self._world(xy, theta, offset_poses(T_slice, self.dense_offsets(offsets)))
 
     def _ladder(self, xy, k, theta, graph):
         """The tube DP at one rotation: (verdict, offsets (T, 5), dense (S, 6)) or None."""
         self.checker.set_slice_xy(xy)
-        Tw = self.waypoints.T_slice_tip[:, None]  # (T, 1, 4, 4)
+        Tw = self.waypoints.slice_frame_poses(xy, theta)[:, None]  # (T, 1, 4, 4)
         shape = (len(Tw), *self.samples.shape)
         W = self._world(xy, theta, offset_poses(Tw, np.broadcast_to(self.samples, shape)))
         g = ladder_graph(self, W, self.pairs, self.sample_ok)
@@ -268,7 +267,7 @@ class TubePlanner(RefinedPlanner):
         eps_i, delta_i = self.tube_radii()
         if verdict.q is None:
             raise RuntimeError(f"tube: candidate {verdict} to polish has no joint path")
-        Tw = self.waypoints.T_slice_tip
+        Tw = self.waypoints.slice_frame_poses(xy, theta)
 
         def flange_poses(x: np.ndarray) -> np.ndarray:
             return self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange
