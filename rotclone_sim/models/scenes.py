@@ -158,6 +158,29 @@ def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
     )
 
 
+def _add_plate_cameras(root, slice_xy, plate_xy) -> None:
+    """Cameras of a pick-and-place: ``plate`` (close, three-quarter view of the plate, from
+    outside the arm's reach) and ``pick_place`` (board and plate, from the side of the line
+    between them that is away from the arm)."""
+    board, plate = np.asarray(slice_xy, float), np.asarray(plate_xy, float)
+    out = plate / max(float(np.linalg.norm(plate)), 1e-9)  # from the base towards the plate
+    p = plate + 0.35 * out + 0.2 * np.array([-out[1], out[0]])
+    root.worldbody.add(
+        "camera", name="plate", pos=(p[0], p[1], 0.30), mode="targetbody", target="plate"
+    )
+    mid = (board + plate) / 2
+    line = plate - board
+    side = np.array([-line[1], line[0]]) / max(float(np.linalg.norm(line)), 1e-9)
+    if side @ mid < 0:  # look from the side away from the arm's base
+        side = -side
+    target = root.worldbody.add("body", name="pick_place_target", pos=(mid[0], mid[1], 0.05))
+    c = mid + 0.75 * side
+    root.worldbody.add(
+        "camera", name="pick_place", pos=(c[0], c[1], 0.35), mode="targetbody",
+        target=target.name,
+    )  # fmt: skip
+
+
 def build_scene(
     robot: str = "ur5",
     slice_xy: tuple[float, float] | None = None,
@@ -205,6 +228,7 @@ def build_scene(
     _add_cameras(root, xy)
     if plate_xy is not None:
         add_plate(root, plate_xy)
+        _add_plate_cameras(root, xy, plate_xy)
     if slice_kind == "rigid":
         diameter, thickness = slice_size
         root.find("body", "board").add(

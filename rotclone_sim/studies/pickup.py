@@ -14,9 +14,18 @@ import numpy as np
 from rotclone_sim.errors import ConfigError, RenderError
 from rotclone_sim.models.slice_file import resolve_slice
 from rotclone_sim.physics.pickup import PickupResult, pickup
+from rotclone_sim.physics.place import PlaceResult
 from rotclone_sim.planning import Plan
 from rotclone_sim.planning.registry import PlannerChoice
 from rotclone_sim.studies.outputs import atomic_path, write_json
+from rotclone_sim.studies.place import (
+    parse_place,
+    place_doc,
+    place_planner,
+    place_text,
+    plan_place,
+    run_place,
+)
 from rotclone_sim.studies.plan import slice_planner
 from rotclone_sim.studies.texts import caption
 
@@ -37,8 +46,12 @@ class PickupConfig:
     """distance of the real slice from the target [m]"""
     planner: PlannerChoice = field(default_factory=PlannerChoice)
     """the planner"""
+    place: str = ""
+    """pick and place: the plate's centre X,Y [m]; the slice is carried there and the prongs
+    turned vertical above it (the demo: the shipped place take unless --demo names another)"""
 
     def __post_init__(self) -> None:
+        parse_place(self.place)  # a bad target fails here
         if not all(math.isfinite(v) for v in (self.x, self.y)):
             raise ConfigError(f"x/y: ({self.x!r}, {self.y!r}); give a finite slice centre [m]")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
@@ -72,6 +85,8 @@ class PickupStudyResult:
     result: PickupResult
     text: str
     written: tuple[Path, ...]
+    place: PlaceResult | None = None
+    """The place's result of a pick and place (``PickupConfig.place``), else None."""
 
 
 def pickup_text(plan: Plan, result: PickupResult, tomato: str) -> str:
@@ -132,7 +147,10 @@ def run_pickup_study(
     """Plan and run one pickup; with ``out`` write its result JSON (the pickup's record,
     the target, the slice's fields, the seed, the position error, the plan's rotation and
     cost), then with ``video`` the MP4 (``film``'s size), so a failing video loses nothing.
-    With both, the physics runs once, filmed."""
+    With both, the physics runs once, filmed. With ``config.place`` it is a pick and place
+    (``run_place_study``)."""
+    if parse_place(config.place) is not None:
+        return run_place_study(config, out, video, film)
     planner, preset = slice_planner(config.planner, config.tomato)
     plan = planner.plan((config.x, config.y))
     if plan.best is None:
@@ -158,6 +176,40 @@ def run_pickup_study(
     if video is not None:
         written.append(write_film(frames, video, text))
     return PickupStudyResult(plan, result, pickup_text(plan, result, preset.name), tuple(written))
+
+
+def run_place_study(
+    config: PickupConfig, out: Path | None, video: Path | None, film: FilmConfig | None
+) -> PickupStudyResult:
+    """Plan and run one pick and place (``studies.place``); with ``out`` its JSON, with
+    ``video`` the MP4 (board and plate, then the plate close up)."""
+    from rotclone_sim.show.render import PickupFilm
+
+    plate = parse_place(config.place)
+    assert plate is not None
+    slice_xy = (config.x, config.y)
+    planner, preset, times = place_planner(config.planner, config.tomato, slice_xy, plate)
+    plan = plan_place(planner, slice_xy, plate)
+    frames = None
+    if video is not None:
+        size = film or FilmConfig()
+        frames = PickupFilm(("pick_place", "plate"), size.width, size.height)
+    try:
+        result = run_place(config, preset, plan, times, plate, on_frame=frames)
+    finally:
+        if frames is not None:
+            frames.close()
+    text = place_text(plan, result, preset.name)
+    written = []
+    if out is not None:
+        written.append(write_json(out, place_doc(plan, result, preset, config)))
+    if frames is not None and video is not None:
+        assert plan.best is not None and plan.best.cost is not None
+        line = caption(plan.best.rotation_rad, plan.best.cost, plan.cost_unit, preset.name,
+                       result.pickup).split(" | UR5")[0]  # fmt: skip
+        line += f" | place: {result.outcome}, {1000 * result.landing_error_m:.1f} mm off"
+        written.append(write_film(frames, video, line))
+    return PickupStudyResult(plan, result.pickup, text, tuple(written), result)
 
 
 @dataclass(frozen=True)
