@@ -17,6 +17,11 @@ from rotclone_sim.studies.pickup import (
     run_pickup_study,
     run_strip,
 )
+from rotclone_sim.studies.place_accuracy import (
+    PlaceAccuracyConfig,
+    PlaceAccuracyResult,
+    run_place_accuracy,
+)
 from rotclone_sim.studies.plan import PlanConfig, PlanResult, plan_slice
 from rotclone_sim.studies.planners.study import PlannersConfig, PlannersResult, run_planners
 from rotclone_sim.studies.predictions import (
@@ -42,6 +47,9 @@ __all__ = [
     "StripConfig",
     "run_pickup_study",
     "run_strip",
+    "PlaceAccuracyConfig",
+    "PlaceAccuracyResult",
+    "run_place_accuracy",
     "PlanConfig",
     "PlanResult",
     "plan_slice",

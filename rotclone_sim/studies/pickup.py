@@ -46,7 +46,7 @@ class PickupConfig:
     """distance of the real slice from the target [m]"""
     planner: PlannerChoice = field(default_factory=PlannerChoice)
     """the planner"""
-    place: str = ""
+    place: str | None = None
     """pick and place: the plate's centre X,Y [m]; the slice is carried there and the prongs
     turned vertical above it (the demo: the shipped place take unless --demo names another)"""
 

@@ -39,9 +39,9 @@ def pierce_depth(thickness_m: float, planned_thickness_m: float) -> float:
     return thickness_m - planned_thickness_m / 2 + TIP_BELOW_CENTRE_M
 
 
-def parse_place(text: str) -> tuple[float, float] | None:
-    """``'X,Y'`` [m] as (x, y); '' as None; ConfigError otherwise."""
-    if not text.strip():
+def parse_place(text: str | None) -> tuple[float, float] | None:
+    """``'X,Y'`` [m] as (x, y); None (or '') as None; ConfigError otherwise."""
+    if text is None or not text.strip():
         return None
     parts = text.split(",")
     try:
