@@ -36,7 +36,7 @@ from rotclone_sim.constants import (
 )
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import build_fork_mjcf
-from rotclone_sim.models.plate import add_plate
+from rotclone_sim.models.plate import PLATE_RADIUS, add_plate
 from rotclone_sim.models.robots import RobotSpec, get_robot
 from rotclone_sim.models.slice_look import dress_slice
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, TomatoPreset, add_slice, resolve_preset
@@ -189,6 +189,7 @@ def build_scene(
     visuals: Visuals = "auto",
     slice_size: tuple[float, float] = (SLICE_DIAMETER, SLICE_THICKNESS),
     plate_xy: tuple[float, float] | None = None,
+    plate_radius: float = PLATE_RADIUS,
 ) -> mjcf.RootElement:
     """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
 
@@ -204,6 +205,7 @@ def build_scene(
         slice_size: diameter and thickness [m] of a 'rigid' slice (a 'flex' one takes the
             preset's).
         plate_xy: where a plate stands on the table (``models.plate``), None: no plate.
+        plate_radius: its radius [m].
     Returns:
         The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
     """
@@ -227,7 +229,7 @@ def build_scene(
     _add_table_and_board(root, xy)
     _add_cameras(root, xy)
     if plate_xy is not None:
-        add_plate(root, plate_xy)
+        add_plate(root, plate_xy, radius=plate_radius)
         _add_plate_cameras(root, xy, plate_xy)
     if slice_kind == "rigid":
         diameter, thickness = slice_size

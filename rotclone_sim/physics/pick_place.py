@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.plate import PLATE_RADIUS, add_placed_slice
 from rotclone_sim.models.robots import UR5
 from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
@@ -53,12 +54,28 @@ class PlaceTimes:
         return cls(until["lift"] - t0, until["carry"] - t0)
 
 
+@dataclass(frozen=True)
+class Plate:
+    """The plate of a run: its centre (x, y) [m], its radius [m] and the slices already on
+    it (their centres (x, y) [m], rigid discs the size of the run's slice)."""
+
+    xy: tuple[float, float]
+    radius: float = PLATE_RADIUS
+    placed: tuple[tuple[float, float], ...] = ()
+
+
 def build_place_model(
-    slice_xy: tuple[float, float], plate_xy: tuple[float, float], tomato: str | TomatoPreset
+    slice_xy: tuple[float, float], plate: Plate | tuple[float, float], tomato: str | TomatoPreset
 ) -> mujoco.MjModel:
-    """The UR5 scene with the flex slice at ``slice_xy`` and the plate at ``plate_xy``, the
-    skewer, the fork-slice contact sensor and the support sensors added."""
-    root = build_scene("ur5", slice_xy, slice_kind="flex", tomato=tomato, plate_xy=plate_xy)
+    """The UR5 scene with the flex slice at ``slice_xy`` and the plate (a ``Plate``, or its
+    centre), the skewer, the fork-slice contact sensor and the support sensors added."""
+    plate = plate if isinstance(plate, Plate) else Plate(plate)
+    preset = resolve_preset(tomato)
+    root = build_scene(
+        "ur5", slice_xy, "flex", preset, plate_xy=plate.xy, plate_radius=plate.radius
+    )
+    for i, xy in enumerate(plate.placed):
+        add_placed_slice(root, f"placed_slice_{i}", xy, preset.diameter, preset.thickness)
     add_skewer(root)
     root.sensor.add(
         "contact",
@@ -82,21 +99,24 @@ def run_pick_place(
     settle_s: float = 0.3,
     on_frame: FrameCallback | None = None,
     frame_dt: float = 1 / 30,
+    plate: Plate | None = None,
 ) -> PlaceResult:
     """Run one pick-and-place on the UR5.
 
     Args:
         q_ref: (T, 6) the planned joint path [rad]; t_ref: (T,) its times [s].
         times: when the take's lift ends and its turn starts (``PlaceTimes``).
-        slice_xy: where the slice really lies [m]; plate_xy: the plate's centre, the target.
+        slice_xy: where the slice really lies [m]; plate_xy: the target, where its centre is
+            to land (and the plate's centre unless ``plate`` says otherwise).
         tomato: the slice; settle_s: the slice settles this long first [s].
         on_frame: called with (model, data) every ``frame_dt`` of simulated time (read only).
+        plate: the plate (default: ``Plate(plate_xy)``).
     """
     q_ref, t_ref = np.asarray(q_ref, float), np.asarray(t_ref, float) - float(t_ref[0])
     if q_ref.ndim != 2 or q_ref.shape[1] != 6 or len(t_ref) != len(q_ref) or len(q_ref) < 2:
         raise ConfigError(f"q_ref: shape {q_ref.shape}; give (T, 6) with T = len(t_ref) >= 2")
     preset = resolve_preset(tomato)
-    model = build_place_model(slice_xy, plate_xy, preset)
+    model = build_place_model(slice_xy, plate or Plate(plate_xy), preset)
     data = mujoco.MjData(model)
     joint_ids = [model.joint(n).id for n in UR5.joint_names]
     qadr = np.array([model.jnt_qposadr[j] for j in joint_ids])

@@ -24,6 +24,7 @@ from rotclone_sim.studies.place_accuracy import (
 )
 from rotclone_sim.studies.plan import PlanConfig, PlanResult, plan_slice
 from rotclone_sim.studies.planners.study import PlannersConfig, PlannersResult, run_planners
+from rotclone_sim.studies.plating import PlatingConfig, PlatingResult, run_plating
 from rotclone_sim.studies.predictions import (
     PredictionsConfig,
     PredictionsResult,
@@ -50,6 +51,9 @@ __all__ = [
     "PlaceAccuracyConfig",
     "PlaceAccuracyResult",
     "run_place_accuracy",
+    "PlatingConfig",
+    "PlatingResult",
+    "run_plating",
     "PlanConfig",
     "PlanResult",
     "plan_slice",

@@ -53,15 +53,17 @@ def parse_place(text: str | None) -> tuple[float, float] | None:
     return (xy[0], xy[1])
 
 
-def check_plate_clear(slice_xy: tuple[float, float], plate_xy: tuple[float, float]) -> None:
-    """ConfigError when the plate would overlap the board under the slice."""
+def check_plate_clear(
+    slice_xy: tuple[float, float], plate_xy: tuple[float, float], radius: float = PLATE_RADIUS
+) -> None:
+    """ConfigError when the plate (``radius`` [m]) would overlap the board under the slice."""
     half = BOARD_SIZE[0] / 2
     dx = max(abs(plate_xy[0] - slice_xy[0]) - half, 0.0)
     dy = max(abs(plate_xy[1] - slice_xy[1]) - half, 0.0)
-    if math.hypot(dx, dy) < PLATE_RADIUS:
+    if math.hypot(dx, dy) < radius:
         raise ConfigError(
             f"place: a plate at ({plate_xy[0]:g}, {plate_xy[1]:g}) overlaps the board under the "
-            f"slice at ({slice_xy[0]:g}, {slice_xy[1]:g}); put its centre {PLATE_RADIUS:g} m or "
+            f"slice at ({slice_xy[0]:g}, {slice_xy[1]:g}); put its centre {radius:g} m or "
             "more from the 20 cm board"
         )
 
@@ -98,11 +100,17 @@ def check_releases(planner: Planner, preset: TomatoPreset, depth_m: float) -> No
 
 
 def place_planner(
-    choice: PlannerChoice, tomato: str, slice_xy: tuple[float, float], plate_xy
+    choice: PlannerChoice,
+    tomato: str,
+    slice_xy: tuple[float, float],
+    plate_xy,
+    plate: tuple[tuple[float, float], float] | None = None,
 ) -> tuple[Planner, TomatoPreset, PlaceTimes]:
-    """The planner of the pick-and-place take with the plate at ``plate_xy``, the slice and
-    the take's times; ConfigError for a plate on the board or a slice it cannot release."""
-    check_plate_clear(slice_xy, plate_xy)
+    """The planner of the pick-and-place take with its target at ``plate_xy``, the slice and
+    the take's times; ConfigError for a plate on the board or a slice it cannot release.
+    ``plate``: the plate's centre and radius when the target is not its centre."""
+    centre, radius = plate or (plate_xy, PLATE_RADIUS)
+    check_plate_clear(slice_xy, centre, radius)
     planner, preset = slice_planner(place_choice(choice), tomato)
     planner.set_place_target(plate_xy)
     times = PlaceTimes.of(planner.trajectory)
