@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 UR5_MESHES := assets/ur5_meshes/meshes.json
 
 .PHONY: meshes demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
-	robustness strategies predictions planners planners-quick stills strip bench sysdeps report examples clean
+	robustness strategies predictions place-accuracy plate planners planners-quick stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -82,6 +82,14 @@ robustness: $(STAMP) sysdeps
 # constants and the convergence check (docs/physics.md, "Predictions"); resumable.
 predictions: $(STAMP) sysdeps
 	$(ROTCLONE) predictions --out results/predictions
+
+# Pick and place (docs/physics.md, "Pick and place"): the placement error over 30 seeded
+# runs per preset (resumable), and three slices in a row on a platter with a video.
+place-accuracy: $(STAMP) sysdeps
+	$(ROTCLONE) place-accuracy --out results/place-accuracy
+
+plate: $(STAMP) sysdeps
+	$(ROTCLONE) plate --out results/plate
 
 strategies: $(STAMP) sysdeps
 	$(ROTCLONE) strategies --out results/strategies --workers 2

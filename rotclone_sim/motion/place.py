@@ -20,7 +20,7 @@ What the fork rig shows (``physics.rig_place``): the links do not turn the hangi
 with the tines (their moment about the tine row is small, docs/physics.md), so it keeps
 hanging while the tines turn inside it, and the weight's share along the tines grows as
 ``sin(beta)`` with the turn ``beta``; it slides off once that share beats the grip (firm: at
-about 60 deg, ripe at about 20 deg), falls over the tips and lands face up beyond them.
+59 deg, ripe at 20 deg), falls over the tips and lands face up beyond them.
 Hence the tips stop short of the target and stay high enough for the hanging slice.
 
 """
@@ -46,8 +46,9 @@ ripe), so its lowest rim passes about 10 mm above the target's centre height, 14
 the plate's top for an 8 mm slice."""
 PLACE_LEAD = 0.030
 """How far short of the target the tips stop, along the flat tines' direction [m]: a slice
-released by the turn slides off the tips and falls over them, its centre landing 27-32 mm
-beyond them (measured on the fork rig, firm and ripe: ``tests/test_place.py``)."""
+released by the turn slides off the tips and falls over them, its centre landing 29-30 mm
+beyond them (measured on the fork rig, firm and ripe, with this lead: the landing errors
+0.1 and 0.8 mm; ``tests/test_place.py``)."""
 
 
 @dataclass(frozen=True)
