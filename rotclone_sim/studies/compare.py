@@ -1,5 +1,6 @@
 """Every feasible rotation's best candidate of one location in physics, and a non-grid
-plan's own path (``rotclone compare``): cost against outcome, as a table, JSON and CSV."""
+plan's own path (``rotclone compare``): cost against outcome, as a table, JSON and CSV.
+With ``--place`` each run is a pick and place (``studies.place``)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rotclone_sim.physics.pick_place import PlaceTimes
 from rotclone_sim.planning import Plan, Planner
 from rotclone_sim.studies.outputs import write_json, write_text
 from rotclone_sim.studies.pickup import PickupConfig
@@ -41,8 +43,11 @@ def compare_location(
     planner and its plan of this location when already made."""
     from rotclone_sim.models.slice_file import resolve_slice
     from rotclone_sim.progress import Progress
+    from rotclone_sim.studies.place import parse_place
 
-    planner, plan = planned or _plan(config)
+    plate = parse_place(config.place)
+    planner, plan = planned or plan_location(config)
+    place = None if plate is None else (PlaceTimes.of(planner.trajectory), plate)
     preset = resolve_slice(config.tomato)
     with Progress("compare", unit="run", enabled=progress) as bar:
 
@@ -60,6 +65,7 @@ def compare_location(
             workers=workers,
             on_outcome=report,
             plan=plan,
+            place=place,
         )
     written: tuple[Path, ...] = ()
     if out is not None:
@@ -69,9 +75,16 @@ def compare_location(
     return CompareResult(outcomes, format_comparison(outcomes, plan.cost_unit), written)
 
 
-def _plan(config: PickupConfig) -> tuple[Planner, Plan]:
+def plan_location(config: PickupConfig) -> tuple[Planner, Plan]:
+    """The planner and plan of the config's location (a pick and place's with its plate)."""
+    from rotclone_sim.studies.place import parse_place, place_planner, plan_place
+
+    plate, xy = parse_place(config.place), (config.x, config.y)
+    if plate is not None:
+        planner, _, _ = place_planner(config.planner, config.tomato, xy, plate)
+        return planner, plan_place(planner, xy, plate)
     planner, _ = slice_planner(config.planner, config.tomato)
-    return planner, planner.plan((config.x, config.y))
+    return planner, planner.plan(xy)
 
 
 def write_comparison(out: Path, doc: dict) -> tuple[Path, Path]:

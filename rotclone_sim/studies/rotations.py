@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
+from rotclone_sim.physics.place import PlaceResult
 from rotclone_sim.pool import ordered_map
 from rotclone_sim.studies.rates import wilson_interval
 
@@ -38,11 +39,20 @@ class RotationOutcome:
     cost: float
     result: PickupResult
     planner: str = "grid"
+    place: PlaceResult | None = None
+    """A pick and place's place (``result`` is then its pickup), else None."""
 
 
 def _run(args) -> PickupResult:
     q, t, slice_xy, tomato = args
     return run_pickup(q, t, "ur5", slice_xy, tomato)
+
+
+def _run_place(args) -> PlaceResult:
+    from rotclone_sim.physics.pick_place import run_pick_place
+
+    q, t, slice_xy, tomato, (times, plate_xy) = args
+    return run_pick_place(q, t, times, slice_xy, plate_xy, tomato)
 
 
 def compare_rotations(
@@ -56,6 +66,7 @@ def compare_rotations(
     rotation_indices: Sequence[int] | None = None,
     plan: Plan | None = None,
     with_plan_path: bool = True,
+    place: tuple | None = None,
 ) -> list[RotationOutcome]:
     """Plan at ``target_xy``; run each feasible rotation's cheapest candidate in physics,
     then, for a planner other than ``grid``, its plan's own path (``plan.path_q``).
@@ -73,6 +84,8 @@ def compare_rotations(
         plan: ``planner.plan(target_xy)`` when already made (not planned again).
         with_plan_path: also run a non-grid plan's chosen path (the last outcome, its
             ``planner`` the plan's name).
+        place: a pick and place's (``PlaceTimes``, plate target (x, y)): each run is then a
+            pick and place (the planner's take planned with that target).
     """
     plan = planner.plan(target_xy) if plan is None else plan
     by_key = {(v.rotation_index, v.start_index): v for v in plan.candidates}
@@ -86,7 +99,7 @@ def compare_rotations(
     runs = [(v, "grid") for v in verdicts]
     for v in verdicts:
         t, q = planner.dense_path(plan.target_xy, v)
-        tasks.append((q, t, slice_xy, tomato))
+        tasks.append((q, t, slice_xy, tomato, place) if place else (q, t, slice_xy, tomato))
     best = plan.best
     if (
         with_plan_path
@@ -95,12 +108,15 @@ def compare_rotations(
         and (rotation_indices is None or best.rotation_index in rotation_indices)
     ):
         runs.append((best, plan.planner_name))
-        tasks.append((plan.path_q, plan.path_t, slice_xy, tomato))
+        own = (plan.path_q, plan.path_t, slice_xy, tomato)
+        tasks.append((*own, place) if place else own)
     outcomes = []
-    for (v, name), r in zip(runs, ordered_map(_run, tasks, workers), strict=True):
+    run = _run_place if place else _run
+    for (v, name), r in zip(runs, ordered_map(run, tasks, workers), strict=True):
         assert v.cost is not None  # feasible candidates have a cost
+        pickup, placed = (r.pickup, r) if place else (r, None)
         outcome = RotationOutcome(
-            v.rotation_index, v.rotation_rad, v.start_index, v.cost, r, planner=name
+            v.rotation_index, v.rotation_rad, v.start_index, v.cost, pickup, name, placed
         )
         outcomes.append(outcome)
         if on_outcome is not None:

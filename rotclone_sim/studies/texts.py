@@ -84,20 +84,30 @@ def caption(rotation_rad: float, cost: float, unit: str, tomato: str, result) ->
 def format_comparison(outcomes, unit: str) -> str:
     """One line per rotation run in physics: cost [``unit``] against outcome; a non-grid
     plan's own path is marked and counted apart."""
+    placing = any(o.place is not None for o in outcomes)
     lines = [
         f"{'rot [deg]':>9} {'start':>5} {f'cost [{unit}]':>10} {'outcome':>8} "
         f"{'carried':>8} {'height [cm]':>11}"
+        + (f" {'place':>11} {'error [mm]':>10}" if placing else "")
     ]
     for o in outcomes:
         r = o.result
         lines.append(
             f"{np.degrees(o.rotation_rad):9.1f} {o.start_index:>5} {o.cost:10.4f} "
             f"{r.outcome:>8} {100 * r.carried_fraction:7.0f}% {100 * r.slice_height_m:11.1f}"
+            + (
+                f" {o.place.outcome:>11} {1000 * o.place.landing_error_m:10.1f}"
+                if o.place is not None
+                else ""
+            )
             + ("" if o.planner == "grid" else f"  <- {o.planner} plan")
         )
     grid = [o for o in outcomes if o.planner == "grid"]
     ok = sum(o.result.success for o in grid)
     lines.append(f"{ok}/{len(grid)} feasible rotations held the slice")
+    if placing:
+        placed = sum(o.place is not None and o.place.placed for o in grid)
+        lines.append(f"{placed}/{len(grid)} feasible rotations placed it")
     for o in outcomes:
         if o.planner != "grid":
             lines.append(f"the {o.planner} plan: {o.result.outcome}")
@@ -128,7 +138,21 @@ def comparison_doc(target_xy: tuple[float, float], slice_doc: dict, unit: str, o
                 "tears": o.result.tears,
                 "warnings": o.result.warnings,
                 "planner": o.planner,
+                **_place_fields(o.place),
             }
             for o in outcomes
         ],
+    }
+
+
+def _place_fields(place) -> dict:
+    """A pick and place's columns of a comparison row (none for a pickup)."""
+    if place is None:
+        return {}
+    return {
+        "place_outcome": place.outcome,
+        "landing_error_m": place.landing_error_m,
+        "release_s": place.release_s,
+        "tilt_deg": place.tilt_deg,
+        "face_down": place.face_down,
     }
