@@ -6,6 +6,7 @@ board, a take without a place phase and a slice the take cannot release."""
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -17,7 +18,7 @@ from rotclone_sim.models.tomato import get_preset
 from rotclone_sim.motion.place import PLACE_LEAD, PlaceMotion
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.registry import PlannerChoice
-from rotclone_sim.studies import PickupConfig, run_pickup_study
+from rotclone_sim.studies import PickupConfig, compare_location, run_pickup_study
 from rotclone_sim.studies.place import check_releases, parse_place, place_planner
 from rotclone_sim.transforms import rot_z
 
@@ -108,3 +109,14 @@ def test_pick_and_place_on_the_ur5(tmp_path):
     assert r.landing_error_m < 0.01 and not r.face_down and r.tilt_deg < 5.0
     assert r.release_turn_deg is not None and abs(r.release_turn_deg - 59.2) < 10.0
     assert "place: placed" in study.text and (tmp_path / "place.json").is_file()
+
+
+def test_compare_runs_each_rotation_as_a_pick_and_place(tmp_path):
+    config = PickupConfig(place="0.45,-0.20", planner=PlannerChoice(rotations=1))
+    compared = compare_location(config, tmp_path, workers=1, progress=False)
+    (outcome,) = compared.outcomes
+    assert outcome.place is not None and outcome.result is outcome.place.pickup
+    assert outcome.place.outcome == "placed"
+    assert "1/1 feasible rotations placed it" in compared.text
+    row = json.loads((tmp_path / "compare.json").read_text())["rotations"][0]
+    assert row["place_outcome"] == "placed" and row["landing_error_m"] < 0.01
