@@ -116,6 +116,10 @@ def test_the_slice_leaves_the_fork_near_the_static_turn(preset):
     assert r.release_turn_deg is not None and r.release_s is not None
     assert abs(r.release_turn_deg - predicted) <= 10.0, (r.release_turn_deg, predicted)
     assert 0.0 < r.release_s < PlaceMotion().turn_s
+    # the channels the turn met are the pierce's (5.25 mm measured), so the prediction from
+    # the measured channel agrees as well
+    assert abs(r.channel_at_turn_m - TAKE_DEPTH_M) < 0.0005
+    assert abs(r.release_turn_deg - r.static_release_deg) <= 10.0
 
 
 def test_a_45_degree_turn_keeps_the_firm_slice():

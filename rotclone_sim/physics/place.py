@@ -148,6 +148,9 @@ class PlaceResult:
         release_s: when it left the fork (the last channel point released, after the
             turn began) after the turn's start [s], or None.
         release_turn_deg: the tines' angle below the horizontal then [deg], or None.
+        channel_at_turn_m: the mean channel length of a tine when the turn began [m].
+        static_release_deg: the static model's release turn for that channel
+            (``release_turn_deg``; 90: it holds the slice even on vertical tines).
         pickup: the pickup's result at the end of the take.
         warnings: MuJoCo warnings, by name.
     """
@@ -168,6 +171,8 @@ class PlaceResult:
     folded: bool
     release_s: float | None
     release_turn_deg: float | None
+    channel_at_turn_m: float
+    static_release_deg: float
     pickup: PickupResult
     warnings: dict[str, int]
 
@@ -208,10 +213,13 @@ class PlaceMeasure:
         self.release_s: float | None = None
         self.release_turn_deg: float | None = None
         self._on_fork = False
+        self.channel_at_turn: float | None = None
 
     def after_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Record the step just taken (call after ``Skewer.step_update``)."""
         if data.time >= self._turn_from:
+            if self.channel_at_turn is None:
+                self.channel_at_turn = float(self.skewer.embedded.mean())
             if self.skewer.captured_count:
                 self._on_fork, self.release_s, self.release_turn_deg = True, None, None
             elif self._on_fork and self.release_s is None:
@@ -233,6 +241,7 @@ class PlaceMeasure:
         n = max(self._sums[0], 1.0)
         carried, plate, board, table = (float(x) for x in self._sums[1:] / n / self.weight)
         com = self.probe.com(data)
+        channel = 0.0 if self.channel_at_turn is None else self.channel_at_turn
         material = self.skewer.material
         nodes = material.node_positions(data)
         R, t = material.rigid_fit(nodes)
@@ -265,6 +274,8 @@ class PlaceMeasure:
             folded=bend > FOLDED_BEND,
             release_s=self.release_s,
             release_turn_deg=self.release_turn_deg,
+            channel_at_turn_m=channel,
+            static_release_deg=release_turn_deg(preset, channel),
             pickup=pickup,
             warnings=warnings,
         )
