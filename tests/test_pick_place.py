@@ -120,3 +120,15 @@ def test_compare_runs_each_rotation_as_a_pick_and_place(tmp_path):
     assert "1/1 feasible rotations placed it" in compared.text
     row = json.loads((tmp_path / "compare.json").read_text())["rotations"][0]
     assert row["place_outcome"] == "placed" and row["landing_error_m"] < 0.01
+
+
+@pytest.mark.parametrize("name", ["tube", "freeyaw"])
+def test_every_planner_plans_the_place_part_at_the_plate(name):
+    """The tube and free-yaw planners build their own executed poses: they take the place
+    target too (the last tip lead_m from the plate's centre, the tube within its 2 mm cap
+    of the turn and release phases)."""
+    planner, _, _ = place_planner(PlannerChoice(planner=name), "firm", SLICE, PLATE)
+    plan = planner.plan(SLICE)
+    assert plan.best is not None
+    tip = planner.tip_positions(plan.path_q[-1:])[0]
+    assert abs(float(np.linalg.norm(tip[:2] - np.array(PLATE))) - PLACE_LEAD) < 0.0025
