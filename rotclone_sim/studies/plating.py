@@ -81,7 +81,7 @@ class PlatingConfig:
         step = self.spacing_m * np.array([math.cos(math.radians(self.row_deg)),
                                           math.sin(math.radians(self.row_deg))])  # fmt: skip
         offsets = np.arange(self.slices) - (self.slices - 1) / 2
-        return [tuple(float(v) for v in centre + k * step) for k in offsets]
+        return [(float(p[0]), float(p[1])) for p in (centre + k * step for k in offsets)]
 
 
 @dataclass(frozen=True)
@@ -98,6 +98,7 @@ def _planned(config: PlatingConfig):
     from rotclone_sim.studies.place import parse_place, place_planner, plan_place
 
     centre = parse_place(config.place)
+    assert centre is not None  # the config checked it
     slice_xy = (config.x, config.y)
     plans = []
     for target in config.targets():
@@ -118,7 +119,7 @@ def table(config: PlatingConfig, results: list[PlaceResult], plans) -> str:
         "| to the previous [mm] | rotation [deg] |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    landed = []
+    landed: list[np.ndarray] = []
     for i, (r, plan) in enumerate(zip(results, plans, strict=True)):
         xy = np.array(r.target_xy) + r.landing_offset_m
         gap = "-" if not landed else f"{1000 * float(np.linalg.norm(xy - landed[-1])):.1f}"

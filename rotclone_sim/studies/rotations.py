@@ -111,10 +111,11 @@ def compare_rotations(
         own = (plan.path_q, plan.path_t, slice_xy, tomato)
         tasks.append((*own, place) if place else own)
     outcomes = []
-    run = _run_place if place else _run
+    run: Callable[[tuple], PickupResult | PlaceResult] = _run_place if place else _run
     for (v, name), r in zip(runs, ordered_map(run, tasks, workers), strict=True):
         assert v.cost is not None  # feasible candidates have a cost
-        pickup, placed = (r.pickup, r) if place else (r, None)
+        placed = r if isinstance(r, PlaceResult) else None
+        pickup = r.pickup if isinstance(r, PlaceResult) else r
         outcome = RotationOutcome(
             v.rotation_index, v.rotation_rad, v.start_index, v.cost, pickup, name, placed
         )
