@@ -132,3 +132,13 @@ def test_every_planner_plans_the_place_part_at_the_plate(name):
     assert plan.best is not None
     tip = planner.tip_positions(plan.path_q[-1:])[0]
     assert abs(float(np.linalg.norm(tip[:2] - np.array(PLATE))) - PLACE_LEAD) < 0.0025
+
+
+@pytest.mark.slow
+def test_the_demo_places_too(tmp_path):
+    argv = ["demo", "--place", "0.45,-0.20", "--rotations", "1", "--width", "64"]
+    argv += ["--height", "48", "--workers", "1", "--no-progress", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    doc = json.loads((tmp_path / "place.json").read_text())
+    assert doc["outcome"] == "placed" and doc["pickup"]["outcome"] == "held"
+    assert (tmp_path / "pickup.mp4").stat().st_size > 1000
