@@ -142,3 +142,8 @@ def test_the_demo_places_too(tmp_path):
     doc = json.loads((tmp_path / "place.json").read_text())
     assert doc["outcome"] == "placed" and doc["pickup"]["outcome"] == "held"
     assert (tmp_path / "pickup.mp4").stat().st_size > 1000
+
+
+def test_the_strip_refuses_a_place(tmp_path, capsys):
+    assert main(["strip", "--place", "0.45,-0.2", "--out", str(tmp_path / "s.png")]) == 2
+    assert "rotclone pickup --place" in capsys.readouterr().err

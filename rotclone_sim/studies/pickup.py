@@ -238,6 +238,11 @@ def run_strip(config: StripConfig, out: Path) -> PickupStudyResult:
     from rotclone_sim.show.strip import PickupRecorder, render_strip
 
     p = config.pickup
+    if parse_place(p.place) is not None:
+        raise ConfigError(
+            "place: the strip shows a pickup; film a pick and place with "
+            "rotclone pickup --place X,Y --video FILE.mp4"
+        )
     planner, preset = slice_planner(p.planner, p.tomato)
     plan = planner.plan((p.x, p.y))
     if plan.best is None:
