@@ -17,8 +17,9 @@ minimum-jerk time law:
 - **retreat** (``retreat_s``): the tip draws back ``retreat_m`` straight up.
 
 What the fork rig shows (``physics.rig_place``): the links do not turn the hanging slice
-with the tines (their moment about the tine row is small, docs/physics.md), so it keeps
-hanging while the tines turn inside it, and the weight's share along the tines grows as
+with the tines (the channels carry little of its moment about the tine row; its face turns
+13 deg while the tines turn 56 deg, docs/physics.md), so it keeps hanging while the tines
+turn inside it, and the weight's share along the tines grows as
 ``sin(beta)`` with the turn ``beta``; it slides off once that share beats the grip (firm: at
 59 deg, ripe at 20 deg), falls over the tips and lands face up beyond them.
 Hence the tips stop short of the target and stay high enough for the hanging slice.
