@@ -36,6 +36,7 @@ from rotclone_sim.constants import (
 )
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.fork import build_fork_mjcf
+from rotclone_sim.models.plate import PLATE_RADIUS, add_plate
 from rotclone_sim.models.robots import RobotSpec, get_robot
 from rotclone_sim.models.slice_look import dress_slice
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, TomatoPreset, add_slice, resolve_preset
@@ -157,6 +158,29 @@ def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
     )
 
 
+def _add_plate_cameras(root, slice_xy, plate_xy) -> None:
+    """Cameras of a pick-and-place: ``plate`` (close, three-quarter view of the plate, from
+    outside the arm's reach) and ``pick_place`` (board and plate, from the side of the line
+    between them that is away from the arm)."""
+    board, plate = np.asarray(slice_xy, float), np.asarray(plate_xy, float)
+    out = plate / max(float(np.linalg.norm(plate)), 1e-9)  # from the base towards the plate
+    p = plate + 0.35 * out + 0.2 * np.array([-out[1], out[0]])
+    root.worldbody.add(
+        "camera", name="plate", pos=(p[0], p[1], 0.30), mode="targetbody", target="plate"
+    )
+    mid = (board + plate) / 2
+    line = plate - board
+    side = np.array([-line[1], line[0]]) / max(float(np.linalg.norm(line)), 1e-9)
+    if side @ mid < 0:  # look from the side away from the arm's base
+        side = -side
+    target = root.worldbody.add("body", name="pick_place_target", pos=(mid[0], mid[1], 0.05))
+    c = mid + 0.75 * side
+    root.worldbody.add(
+        "camera", name="pick_place", pos=(c[0], c[1], 0.35), mode="targetbody",
+        target=target.name,
+    )  # fmt: skip
+
+
 def build_scene(
     robot: str = "ur5",
     slice_xy: tuple[float, float] | None = None,
@@ -164,6 +188,8 @@ def build_scene(
     tomato: str | TomatoPreset = "firm",
     visuals: Visuals = "auto",
     slice_size: tuple[float, float] = (SLICE_DIAMETER, SLICE_THICKNESS),
+    plate_xy: tuple[float, float] | None = None,
+    plate_radius: float = PLATE_RADIUS,
 ) -> mjcf.RootElement:
     """Compose the scene of one arm picking a slice at ``slice_xy`` (x, y) [m].
 
@@ -178,6 +204,8 @@ def build_scene(
             geoms are the same whichever.
         slice_size: diameter and thickness [m] of a 'rigid' slice (a 'flex' one takes the
             preset's).
+        plate_xy: where a plate stands on the table (``models.plate``), None: no plate.
+        plate_radius: its radius [m].
     Returns:
         The mjcf root (model name ``<robot>_tomato``); compile with ``compile_scene``.
     """
@@ -200,6 +228,9 @@ def build_scene(
     _attach_fork(root, spec)
     _add_table_and_board(root, xy)
     _add_cameras(root, xy)
+    if plate_xy is not None:
+        add_plate(root, plate_xy, radius=plate_radius)
+        _add_plate_cameras(root, xy, plate_xy)
     if slice_kind == "rigid":
         diameter, thickness = slice_size
         root.find("body", "board").add(

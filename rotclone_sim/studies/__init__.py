@@ -19,8 +19,14 @@ from rotclone_sim.studies.pickup import (
     run_pickup_study,
     run_strip,
 )
+from rotclone_sim.studies.place_accuracy import (
+    PlaceAccuracyConfig,
+    PlaceAccuracyResult,
+    run_place_accuracy,
+)
 from rotclone_sim.studies.plan import PlanConfig, PlanResult, plan_slice
 from rotclone_sim.studies.planners.study import PlannersConfig, PlannersResult, run_planners
+from rotclone_sim.studies.plating import PlatingConfig, PlatingResult, run_plating
 from rotclone_sim.studies.predictions import (
     PredictionsConfig,
     PredictionsResult,
@@ -48,6 +54,12 @@ __all__ = [
     "StripConfig",
     "run_pickup_study",
     "run_strip",
+    "PlaceAccuracyConfig",
+    "PlaceAccuracyResult",
+    "run_place_accuracy",
+    "PlatingConfig",
+    "PlatingResult",
+    "run_plating",
     "PlanConfig",
     "PlanResult",
     "plan_slice",
