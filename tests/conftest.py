@@ -10,6 +10,11 @@ from rotclone_sim.glbackend import ensure_gl_backend
 ensure_gl_backend()  # before any test module imports mujoco
 
 BOARD_TOP = 0.012
+HANG_S = 1800
+"""The one time limit of a test's subprocess or wait [s]: a hang guard only, never what a
+test checks, so a loaded or slow machine still finishes inside it and a hung process fails
+the test in half an hour instead of never (the limits it replaced, 30 to 300 s, failed
+under load on another machine: issue 18)."""
 
 
 def board_and_slice_root(preset, model: str = "board_and_slice", slice_yaw: float = 0.0):

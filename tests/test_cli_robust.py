@@ -18,6 +18,7 @@ from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import RenderError
 from rotclone_sim.studies.outputs import atomic_path
 from rotclone_sim.studies.pickup import write_film
+from tests.conftest import HANG_S
 
 cli = importlib.import_module("rotclone_sim.cli.main")  # the package exports main()
 REPO = Path(__file__).resolve().parent.parent
@@ -298,7 +299,7 @@ def test_real_command_one_line_exit_2(argv, tmp_path):
         env=env,
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=HANG_S,
     )
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import HANG_S
+
 ROOT = Path(__file__).resolve().parents[1]
 
 SLEEPERS = """
@@ -53,7 +55,7 @@ def alive(pid: int) -> bool:
     return "\nState:\tZ" not in status
 
 
-def wait_for_workers(proc: subprocess.Popen, n: int, timeout: float = 120) -> set[int]:
+def wait_for_workers(proc: subprocess.Popen, n: int, timeout: float = HANG_S) -> set[int]:
     """The descendants of ``proc`` once it has at least ``n`` and they have started."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -87,7 +89,7 @@ def test_a_signal_stops_every_worker_promptly(signum, code):
     workers = wait_for_workers(proc, 2)
     t0 = time.monotonic()
     proc.send_signal(signum)
-    out, err = proc.communicate(timeout=30)
+    out, err = proc.communicate(timeout=HANG_S)
     stopped_s = time.monotonic() - t0
     assert (proc.returncode, out) == (code, "stopped\n"), err
     assert stopped_s < 5.0, stopped_s  # STOP_GRACE_S is 1 s; the machine is shared
@@ -98,5 +100,5 @@ def test_workers_die_with_a_parent_killed_by_sigkill():
     proc = _sleepers()
     workers = wait_for_workers(proc, 2)
     proc.kill()
-    proc.communicate(timeout=30)
+    proc.communicate(timeout=HANG_S)
     assert none_alive(workers), [p for p in workers if alive(p)]  # PR_SET_PDEATHSIG

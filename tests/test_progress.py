@@ -10,6 +10,7 @@ from pathlib import Path
 
 from rotclone_sim.progress import Progress
 from rotclone_sim.studies import regress as regression
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -83,7 +84,7 @@ def test_sweep_prints_one_line_per_task_when_piped(tmp_path):
     argv = [sys.executable, "-m", "rotclone_sim.cli", "sweep", "--out", str(tmp_path / "s")]
     argv += ["--xmin", "-0.6", "--xmax", "0.6", "--ymin", "-0.6", "--ymax", "0.6"]
     argv += ["--step", "0.3", "--rotations", "2", "--backend", "inline"]
-    done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=120)
+    done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 0, done.stderr
     lines = [line for line in done.stderr.splitlines() if line.startswith("[")]
     assert lines[0].startswith("[9/25] sweep s: 9 cells planned"), done.stderr

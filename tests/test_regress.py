@@ -13,6 +13,7 @@ from rotclone_sim.models.slice_file import load_slice
 from rotclone_sim.physics.population import draw
 from rotclone_sim.studies import regress
 from rotclone_sim.studies.rates import wilson_interval
+from tests.conftest import HANG_S
 
 Z_95 = 1.959963984540054
 """The 97.5 % quantile of the standard normal."""
@@ -198,7 +199,7 @@ def test_a_killed_regress_keeps_its_finished_runs(tmp_path):
 
     def regress_cli(out, kill_at: int) -> int:
         cmd = [sys.executable, "-c", KILLED_REGRESS, str(kill_at), *REGRESS_ARGV, "--out", out]
-        return subprocess.run(cmd, env=env, capture_output=True, timeout=300).returncode
+        return subprocess.run(cmd, env=env, capture_output=True, timeout=HANG_S).returncode
 
     assert regress_cli(str(tmp_path / "clean"), 0) == 0
     out = tmp_path / "killed"

@@ -9,6 +9,7 @@ import pytest
 from rotclone_sim import glbackend
 from rotclone_sim.errors import RenderError
 from rotclone_sim.show import render
+from tests.conftest import HANG_S
 
 
 def test_backend_choice_keeps_an_explicit_setting(monkeypatch):
@@ -44,7 +45,7 @@ def test_cli_renders_with_mujoco_gl_unset(tmp_path):
         env=env,
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=HANG_S,
         check=False,
     )
     assert done.returncode == 0, done.stderr
@@ -117,7 +118,7 @@ def test_osmesa_fallback_renders_a_frame():
         env=env,
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=HANG_S,
         check=False,
     )
     assert done.returncode == 0, done.stderr

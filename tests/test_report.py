@@ -15,6 +15,7 @@ import pytest
 
 from rotclone_sim.cli.main import main
 from rotclone_sim.show.report import build_report, folder_kind
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 ARTEFACTS = ROOT / "results" / "test-artefacts"
@@ -102,7 +103,7 @@ def test_cli_writes_the_page_and_refuses_other_folders(sweep_dir, tmp_path, caps
 def _chromium(*args: str) -> subprocess.CompletedProcess:
     argv = ["chromium", "--headless", "--disable-gpu", "--no-sandbox", "--enable-logging=stderr"]
     argv += ["--v=0", "--virtual-time-budget=5000", *args]
-    return subprocess.run(argv, capture_output=True, text=True, timeout=120, check=True)
+    return subprocess.run(argv, capture_output=True, text=True, timeout=HANG_S, check=True)
 
 
 @pytest.mark.skipif(
@@ -117,7 +118,7 @@ def test_page_renders_in_headless_chromium(sweep_dir):
         [sys.executable, "-m", "rotclone_sim.cli", "report", str(sweep_dir), "--out", str(page)],
         env=env,
         check=True,
-        timeout=60,
+        timeout=HANG_S,
     )
     dom = _chromium("--dump-dom", page.as_uri())
     marker = re.search(r'<div id="report-check"([^>]*)>', dom.stdout)

@@ -17,6 +17,7 @@ from rotclone_sim.cli.main import main
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.show.report import build_report
 from rotclone_sim.sweep.records import CELL_COLUMNS
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 PAYLOADS = ("<script>alert(1)</script>", '"><img src=x onerror=alert(1)>', "'><svg onload=x>")
@@ -188,7 +189,7 @@ def test_links_out_of_the_folder_and_fifos_are_not_read(tmp_path):
     (folder / "x.png").mkdir()  # a folder named like a figure
     cmd = [sys.executable, "-m", "rotclone_sim.cli", "report", str(folder)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)  # no hang
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=HANG_S)  # no hang
     assert done.returncode == 0, done.stderr
     page = (folder / "report.html").read_text()
     assert "TOP-SECRET" not in page and "data:image/png" not in page

@@ -14,6 +14,7 @@ import pytest
 
 from rotclone_sim.cli.main import main
 from rotclone_sim.writer import TEMP_MARK
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ["sweep", "--xmin=-0.6", "--xmax=0.6", "--ymin=-0.6", "--ymax=0.6", "--step=0.3"]
@@ -41,7 +42,7 @@ def _killed(out: Path, point: str, name: str, nth: int) -> None:
     ``point`` of file ``name``."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     cmd = [sys.executable, "-c", KILL, point, name, str(nth), *SWEEP, "--out", str(out)]
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 9, done.stderr  # it reached the point and died there
 
 

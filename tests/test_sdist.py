@@ -20,6 +20,7 @@ import pytest
 
 from rotclone_sim.authoring import sdist, ur5_description
 from rotclone_sim.authoring.sdist import FetchError, fetch
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 NAME = "rtb-data-1.0.1.tar.gz"
@@ -174,7 +175,7 @@ def test_make_demo_goes_on_with_the_shells_when_the_meshes_cannot_be_had(tmp_pat
     env["HOME"] = str(tmp_path)  # the download folder ~/.cache/rotclone_sim: empty
     cmd = ["make", "-s", "ur5-meshes-or-shells", f"STAMP={stamp}", f"ROTCLONE={rotclone}"]
     cmd.append(f"UR5_MESHES={tmp_path / 'none' / 'meshes.json'}")
-    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 0, done.stderr
     err = done.stderr.splitlines()
     assert len(err) == 1 and "cannot reach the package index" in err[0], done.stderr

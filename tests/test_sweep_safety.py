@@ -19,6 +19,7 @@ from rotclone_sim.constants import DEFAULT_DEMO
 from rotclone_sim.errors import ConfigError, DemoError
 from rotclone_sim.runlock import folder_lock
 from rotclone_sim.sweep import SweepConfig, load_rows, run_sweep
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3, rotations=4)  # 5 x 5 cells
@@ -75,7 +76,7 @@ def _held_elsewhere(out: Path):
         assert proc.stdout.readline() == "held\n"
         yield proc.pid
     finally:
-        proc.communicate("", timeout=60)
+        proc.communicate("", timeout=HANG_S)
 
 
 def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
@@ -91,7 +92,7 @@ def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
 def test_two_sweeps_at_once(clean_big, tmp_path):
     out = tmp_path / "both"
     procs = [_cli(out, "--workers=1") for _ in range(2)]
-    results = sorted((p.wait(timeout=300), p.stderr.read()) for p in procs)
+    results = sorted((p.wait(timeout=HANG_S), p.stderr.read()) for p in procs)
     (ok, _), (refused, err) = results
     assert (ok, refused) == (0, 2)
     assert err.count("\n") == 1 and "another run (pid " in err and "use another --out" in err
@@ -106,7 +107,7 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
         assert proc.poll() is None, proc.stderr.read()
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=30) == 130
+    assert proc.wait(timeout=HANG_S) == 130
     stored = rows.read_text()
     err = proc.stderr.read()
     n = len(stored.splitlines()) // 16
@@ -235,7 +236,7 @@ def test_sigterm_stops_the_workers_and_resumes(clean_big, tmp_path):
     assert workers  # the pool's processes
     t0 = time.monotonic()
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=30) == 143
+    assert proc.wait(timeout=HANG_S) == 143
     assert time.monotonic() - t0 < 5.0  # stopped at once (the machine is shared)
     assert none_alive(workers), "a worker outlived the sweep"
     err = proc.stderr.read()

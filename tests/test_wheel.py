@@ -16,6 +16,7 @@ import mujoco
 import pytest
 
 from rotclone_sim.constants import ASSETS_DIR, SCENES_DIR
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -71,7 +72,7 @@ def _run(bin_dir: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
         env=env,
         capture_output=True,
         text=True,
-        timeout=600,
+        timeout=HANG_S,
     )
 
 

@@ -22,6 +22,7 @@ from rotclone_sim.writer import (
     truncate_tail,
     write_text,
 )
+from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def _python(code: str, *args: str) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     cmd = [sys.executable, "-c", code, *args]
-    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=HANG_S)
 
 
 def test_a_link_in_place_of_a_file_is_refused_and_its_target_untouched(tmp_path):
