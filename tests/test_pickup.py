@@ -67,9 +67,16 @@ def _plan_raised(demo, dz: float):
 
 @pytest.mark.parametrize("tomato", ["firm", "ripe"])
 def test_vertical_lift_releases_the_slice(tomato):
-    """The calibration point (docs/physics.md): tines held vertical release the slice."""
+    """The calibration point (docs/physics.md): tines held vertical release the slice.
+
+    The physical check is the outcome: the tines went into the flesh (far deeper than the
+    prick below) and still the slice stayed on the board. How many skewer events it took is
+    a detail that differs across CPUs (``slips > 0`` failed on an AMD EPYC, issue 18; 75 and
+    83 here, 74 and 84 with the path moved by 1e-6 rad), so it is not asserted.
+    """
     r = pickup(_plan_raised(VERTICAL_DEMO, 0.0), tomato=tomato)
-    assert r.outcome == "missed" and r.slips > 0 and r.slice_height_m < 0.01
+    assert r.outcome == "missed" and r.slice_height_m < 0.01
+    assert r.max_embedded_m > 4 * 0.0012  # went in (0.021 to 0.023 m measured), not a prick
     assert abs(r.carried_fraction) < 0.02  # the board carries it
 
 

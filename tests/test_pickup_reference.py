@@ -2,10 +2,19 @@
 model (``tests/data/pickup_reference.json``, written by ``python -m
 tests.test_pickup_reference`` when the model changes on purpose).
 
-Only figures that hold across CPUs are compared (the same code gave carried fractions
-0.99995 and 0.9999985 on two CPUs): the outcome and the counts of channel events exactly,
-the carried fraction and the channel length to the tolerances below, the first found
-between two processors' solver rounding.
+Only figures that hold across CPUs are compared: the outcome and the tear count exactly, the
+carried fraction and the channel length to the tolerances below, each set from the spread
+measured across solver noise and across machines (issue 18):
+
+- the same code on two CPUs (physics model 2): carried fractions 0.99995 and 0.9999985;
+- model 3, an AMD EPYC against this file (written on another machine): carried fraction
+  5.4e-6 (firm) and 2.1e-7 (ripe) apart, channel length 1.46e-4 m and 4.2e-7 m apart;
+- model 3 on that EPYC, the path moved by Gaussian noise of 1e-12 / 1e-9 / 1e-6 rad
+  (4 / 2 / 2 runs a preset): carried fraction within 3e-12 / 2.3e-10 / 4.2e-6, channel
+  length within 2e-12 / 9e-10 / 1.3e-4 m of the unmoved run; outcomes and tears the same.
+
+So another machine moves these figures as much as a 1e-6 rad change of the path does, far
+more than rounding-sized noise: noise alone would not have set these tolerances.
 """
 
 from __future__ import annotations
@@ -20,9 +29,11 @@ from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION, pickup
 PATH = Path(__file__).parent / "data" / "pickup_reference.json"
 XY = (0.45, 0.10)
 CARRIED_TOL = 1e-3
-"""Carried fraction across CPUs [-] (50x the spread measured between two machines)."""
-CHANNEL_TOL = 2.5e-4
-"""Total channel length across CPUs [m]: one channel point."""
+"""Carried fraction across CPUs [-]: 20x the largest spread measured (4.85e-5, model 2's
+two CPUs), 185x model 3's (5.4e-6)."""
+CHANNEL_TOL = 5e-4
+"""Total channel length across CPUs [m]: two channel points, 3.4x the largest spread
+measured (1.46e-4 m between two machines; one point, 2.5e-4, left only 1.7x)."""
 
 
 def _figures(result) -> dict:

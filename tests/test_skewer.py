@@ -141,6 +141,9 @@ def test_the_vertical_lift_slides_the_slice_off_at_the_grip(rig):
     r = rig(RigRun(FIRM, "vertical", 0.0055))
     f_l = friction_per_length(FIRM.tissue_modulus, FIRM.steel_friction)
     assert f_l * r.max_embedded_m < FIRM.weight
+    # slips > 0 is the claim here (the flesh slid off the tips, not cut), not a detail: 74
+    # slips and no tear, the same with the path moved by 1e-9 or 1e-6 m (issue 18's failing
+    # slip count was the UR5 pickup's, tests/test_pickup.py, under physics model 2).
     assert r.outcome == "missed" and r.slips > 0 and r.slice_height_m < 0.01
 
 
