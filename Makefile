@@ -39,11 +39,16 @@ ur5-meshes-or-shells: $(STAMP)
 demo: $(STAMP) sysdeps ur5-meshes-or-shells
 	$(ROTCLONE) demo --out results/demo
 
-test: $(STAMP) sysdeps
-	MUJOCO_GL=egl $(PY) -m pytest -q
+# The fast tier (pyproject.toml's addopts: no physics, render, wheel, study or slow test),
+# failing under 70 % of rotclone_sim's lines run; then every other tier, so each test runs
+# once (README, "Tests").
+TIERS := physics or render or wheel or study or slow
 
-test-all: $(STAMP) sysdeps
-	MUJOCO_GL=egl $(PY) -m pytest -q -m ""
+test: $(STAMP) sysdeps
+	MUJOCO_GL=egl $(PY) -m pytest -q --cov=rotclone_sim --cov-report= --cov-fail-under=70
+
+test-all: test
+	MUJOCO_GL=egl $(PY) -m pytest -q -m "$(TIERS)"
 
 check: $(STAMP)
 	$(PY) -m ruff check rotclone_sim tests benchmarks examples
