@@ -220,6 +220,7 @@ def test_failed_video_keeps_the_result_json(tmp_path, monkeypatch, capsys):
     assert json.loads(out.read_text())["seed"] == 0 and not video.exists()
 
 
+@pytest.mark.physics
 def test_pickup_without_seed_records_seed_0_and_slice_xy(tmp_path, capsys):
     out = tmp_path / "r.json"
     argv = ["pickup", "--rotations", "1", "--slice-error", "0.01", "--out", str(out)]
@@ -233,6 +234,7 @@ def test_pickup_without_seed_records_seed_0_and_slice_xy(tmp_path, capsys):
     assert doc["slice_xy"] == list(perturbed_slice_xy(tuple(doc["target_xy"]), 0, 0.01))
 
 
+@pytest.mark.physics
 def test_compare_records_seed_and_slice_xy(tmp_path, capsys):
     argv = ["compare", "--rotations", "1", "--workers", "1", "--slice-error", "0.01"]
     assert cli.main([*argv, "--seed", "3", "--out", str(tmp_path)]) == 0
@@ -266,6 +268,7 @@ REQUIRED = {"plan": ["--x", "0.4", "--y", "0"], "sweep": ["--out", "{tmp}/sweep"
 """Flags a command cannot run without (replaced when the flag under test is one of them)."""
 
 
+@pytest.mark.slow
 def test_every_value_flag_refuses_bad_values_in_one_line(tmp_path, a_file, no_work, capsys):
     flags = list(_value_flags())
     assert {"--out", "--video", "--seed", "--width", "--demo", "--baseline"} <= {
@@ -283,6 +286,7 @@ def test_every_value_flag_refuses_bad_values_in_one_line(tmp_path, a_file, no_wo
             assert err.startswith(f"rotclone {command}: error: "), (argv, err)
 
 
+@pytest.mark.study
 @pytest.mark.parametrize(
     "argv",
     [

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import pytest
+
 from rotclone_sim.planning.planner import Planner, PlannerConfig
 from rotclone_sim.studies.rotations import compare_rotations
+
+pytestmark = pytest.mark.physics
 
 
 def test_each_feasible_rotation_runs_once_with_the_planned_cost(pickup_trajectory):

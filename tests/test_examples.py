@@ -33,17 +33,21 @@ def _run(script: str, *args: str) -> str:
     return done.stdout
 
 
+@pytest.mark.study
 def test_plan_one_slice():
     out = _run("plan_one_slice.py", "--rotations", "4")
     assert out.count("\n") == 6 and "plan: rotation" in out
 
 
+@pytest.mark.physics
+@pytest.mark.render
 def test_pickup_video(tmp_path):
     video = tmp_path / "pickup.mp4"
     out = _run("pickup_video.py", str(video), "--width", "96", "--height", "72")
     assert "pickup: held" in out and video.stat().st_size > 1000
 
 
+@pytest.mark.study
 def test_small_sweep(tmp_path):
     out = _run("small_sweep.py", "--step", "0.4", "--rotations", "2", "--out", str(tmp_path))
     assert "36 cells" in out and (tmp_path / "cost_map.png").stat().st_size > 1000

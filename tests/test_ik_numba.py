@@ -22,6 +22,7 @@ def _assert_same(T: np.ndarray, tol: float = AGREE_RAD) -> None:
     assert np.abs(wrap_angle(q[v] - q_ref[v])).max(initial=0.0) < tol
 
 
+@pytest.mark.slow
 def test_same_solutions_and_validity_on_10k_random_poses():
     rng = np.random.default_rng(11)
     _assert_same(forward(rng.uniform(-np.pi, np.pi, (10_000, 6))))

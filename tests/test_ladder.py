@@ -144,6 +144,7 @@ def _strip(doc):
     return {k: doc[k] for k in ("candidates", "best", "target_xy", "path") if k in doc}
 
 
+@pytest.mark.slow
 def test_tube_at_zero_equals_refined(pickup_trajectory, refined):
     tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(eps_m=0, delta_deg=0))
     for xy in CELLS:
@@ -152,6 +153,7 @@ def test_tube_at_zero_equals_refined(pickup_trajectory, refined):
         assert _strip(a) == _strip(b)
 
 
+@pytest.mark.slow
 def test_wider_tube_never_costs_more(pickup_trajectory):
     costs = []
     for eps, delta in [(0.0, 0.0), (0.004, 5.0), (0.01, 10.0)]:
@@ -162,6 +164,7 @@ def test_wider_tube_never_costs_more(pickup_trajectory):
             assert n is None or (w is not None and w.cost <= n.cost + 1e-9)
 
 
+@pytest.mark.slow
 def test_tube_plan_is_checked_and_inside_the_tube(pickup_trajectory):
     tube = TubePlanner(pickup_trajectory, CONFIG, TubeSettings(0.01, 10.0))
     plan = tube.plan(CELLS[0])
@@ -222,6 +225,7 @@ def test_without_phases_the_z_rule_stands_in(pickup_trajectory, tmp_path):
     assert tube.tube_radii()[0].min() == 0.002
 
 
+@pytest.mark.slow
 def test_a_phase_capped_at_zero_keeps_the_demo_there(tmp_path):
     """A custom file narrowing a middle phase (1.0 s to 2.0 s) to 0: the tube's offsets are
     zero at its waypoints and on the executed path through it, not elsewhere."""
@@ -252,6 +256,7 @@ def freeyaw(pickup_trajectory):
     return FreeYawPlanner(pickup_trajectory, CONFIG)
 
 
+@pytest.mark.slow
 def test_freeyaw_never_costs_more_than_grid(freeyaw):
     for xy in CELLS:
         plan = freeyaw.plan(xy)
@@ -280,6 +285,7 @@ def test_every_plan_json_names_its_planner_settings_and_path(pickup_trajectory, 
     assert len(doc["path"]["t"]) == len(doc["path"]["q"]) == len(pickup_trajectory.t)
 
 
+@pytest.mark.slow
 def test_freeyaw_reports_the_circularly_nearest_grid_rotation(freeyaw):
     plan = freeyaw.plan((0.3, 0.1))
     theta = np.degrees(plan.best.rotation_rad)

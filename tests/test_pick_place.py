@@ -100,6 +100,7 @@ def test_a_take_without_a_place_phase_is_one_line(capsys):
     assert len(err) == 1 and "no place phase" in err[0]
 
 
+@pytest.mark.physics
 def test_pick_and_place_on_the_ur5(tmp_path):
     study = run_pickup_study(PickupConfig(place="0.45,-0.20"), out=tmp_path / "place.json")
     r = study.place
@@ -111,6 +112,7 @@ def test_pick_and_place_on_the_ur5(tmp_path):
     assert "place: placed" in study.text and (tmp_path / "place.json").is_file()
 
 
+@pytest.mark.physics
 def test_compare_runs_each_rotation_as_a_pick_and_place(tmp_path):
     config = PickupConfig(place="0.45,-0.20", planner=PlannerChoice(rotations=1))
     compared = compare_location(config, tmp_path, workers=1, progress=False)
@@ -122,6 +124,7 @@ def test_compare_runs_each_rotation_as_a_pick_and_place(tmp_path):
     assert row["place_outcome"] == "placed" and row["landing_error_m"] < 0.01
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["tube", "freeyaw"])
 def test_every_planner_plans_the_place_part_at_the_plate(name):
     """The tube and free-yaw planners build their own executed poses: they take the place

@@ -31,6 +31,7 @@ def spread_plans(planner16):
     return plans
 
 
+@pytest.mark.physics
 @pytest.mark.parametrize("tomato", ["firm", "ripe"])
 def test_tilt_demo_picks_up_at_ten_locations(spread_plans, tomato):
     results = [pickup(plan, tomato=tomato) for plan in spread_plans]
@@ -65,6 +66,7 @@ def _plan_raised(demo, dz: float):
     return plan
 
 
+@pytest.mark.physics
 @pytest.mark.parametrize("tomato", ["firm", "ripe"])
 def test_vertical_lift_releases_the_slice(tomato):
     """The calibration point (docs/physics.md): tines held vertical release the slice.
@@ -80,18 +82,21 @@ def test_vertical_lift_releases_the_slice(tomato):
     assert abs(r.carried_fraction) < 0.02  # the board carries it
 
 
+@pytest.mark.physics
 def test_a_prick_then_a_vertical_lift_is_missed():
     """Negative control: the vertical take 5 mm higher, tips 0.5 mm into the slice."""
     r = pickup(_plan_raised(VERTICAL_DEMO, 0.005), tomato="firm")
     assert r.outcome == "missed" and r.max_embedded_m < 4 * 0.0012
 
 
+@pytest.mark.physics
 def test_hovering_2_cm_above_is_missed():
     """Negative control: the tilt take with the tips 2 cm above the slice's top."""
     r = pickup(_plan_raised(PICKUP_DEMO, 0.0055 + 0.02), tomato="firm")
     assert r.outcome == "missed" and r.captures == 0 and r.max_embedded_m == 0.0
 
 
+@pytest.mark.physics
 def test_a_target_beside_the_slice_is_a_miss(planner16):
     """The slice lies 5 cm beside the target, across the fork (along the tilt axis)."""
     plan = planner16.plan(SPREAD[0])
@@ -103,6 +108,7 @@ def test_a_target_beside_the_slice_is_a_miss(planner16):
     assert result.captures == 0 and result.slice_height_m < 0.01
 
 
+@pytest.mark.physics
 def test_outcome_does_not_depend_on_the_rotation(planner16):
     """Different rotations of one target: the same outcome, ripe slice."""
     xy = SPREAD[3]
@@ -122,6 +128,7 @@ def test_outcome_does_not_depend_on_the_rotation(planner16):
     assert outcomes == ["held"] * len(outcomes)
 
 
+@pytest.mark.physics
 def test_niryo_replays_its_own_recording():
     from rotclone_sim.motion.demonstration import Demonstration
 
@@ -129,6 +136,8 @@ def test_niryo_replays_its_own_recording():
     assert result.outcome == "held" and result.warnings == {}
 
 
+@pytest.mark.physics
+@pytest.mark.render
 def test_rendering_does_not_change_the_physics(spread_plans):
     from rotclone_sim.show.render import PickupFilm
 

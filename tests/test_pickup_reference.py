@@ -26,6 +26,8 @@ import pytest
 
 from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION, pickup
 
+pytestmark = pytest.mark.physics
+
 PATH = Path(__file__).parent / "data" / "pickup_reference.json"
 XY = (0.45, 0.10)
 CARRIED_TOL = 1e-3

@@ -94,6 +94,7 @@ def test_the_rule_in_its_order():
     assert place_outcome(False, 1.0, 0.0, rest, 2 * SETTLED_SPEED) == "moving"
 
 
+@pytest.mark.physics
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
 def test_the_turn_places_the_slice(preset):
     r = _run(preset)
@@ -106,6 +107,7 @@ def test_the_turn_places_the_slice(preset):
     assert not r.warnings
 
 
+@pytest.mark.physics
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
 def test_the_slice_leaves_the_fork_near_the_static_turn(preset):
     """The static model: the hanging slice slides off once m g sin(beta) beats the grip
@@ -122,6 +124,7 @@ def test_the_slice_leaves_the_fork_near_the_static_turn(preset):
     assert abs(r.release_turn_deg - r.static_release_deg) <= 10.0
 
 
+@pytest.mark.physics
 def test_a_45_degree_turn_keeps_the_firm_slice():
     """Negative control: at 45 deg the weight's share along the tines (0.71) is below the
     firm grip's share (0.86, release at 59 deg), so the laws hold it on the fork."""
@@ -132,6 +135,7 @@ def test_a_45_degree_turn_keeps_the_firm_slice():
     assert r.plate_support == 0.0 and r.release_s is None
 
 
+@pytest.mark.physics
 def test_a_slice_the_fork_never_carried_is_not_placed():
     """Negative control: the slice starts on the plate at the target and the fork hovers
     1 cm above the board through the whole take: at the end the slice rests on the plate,

@@ -62,6 +62,7 @@ def test_a_plate_out_of_reach_is_one_line(tmp_path, capsys):
     assert len(err) == 1 and "no rotation of the pick-and-place take" in err[0]
 
 
+@pytest.mark.physics
 def test_one_run_per_preset_places_the_nominal_slice(tmp_path):
     config = PlaceAccuracyConfig(runs=1, presets=("ripe",), population=False)
     result = run_place_accuracy(config, tmp_path, workers=1, progress=False)

@@ -87,6 +87,7 @@ def test_joint_paths_respect_limits_and_speeds(planner16):
     assert (speed <= spec.max_velocity).all()
 
 
+@pytest.mark.slow
 def test_cheapest_first_early_stop_gives_the_exhaustive_summaries(planner16):
     for xy in LOCATIONS:
         fast = planner16.best_per_rotation(xy)
@@ -94,6 +95,7 @@ def test_cheapest_first_early_stop_gives_the_exhaustive_summaries(planner16):
         assert fast == full
 
 
+@pytest.mark.slow
 def test_mink_and_closed_form_trackers_agree(pickup_trajectory):
     """On feasible candidates both trackers give the same path to 1e-3 rad."""
     cf = Planner(pickup_trajectory, PlannerConfig(rotations=4))

@@ -81,6 +81,7 @@ def _kind(pair: tuple[str, str]) -> str:
     return "slice_collision" if "slice_proxy" in pair else "self_collision"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rotations", [1, 4])
 def test_summaries_equal_the_brute_force_labeller(pickup_trajectory, rotations):
     planner = Planner(pickup_trajectory, PlannerConfig(rotations=rotations))

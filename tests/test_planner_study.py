@@ -33,6 +33,7 @@ def study(tmp_path_factory):
     return out, ps.run_plans(TINY, out / "plans", workers=1, progress=False)
 
 
+@pytest.mark.study
 def test_rows_match_the_planners_called_directly(study):
     _, rows = study
     assert [r.job for r in rows] == TINY.jobs()
@@ -47,6 +48,7 @@ def test_rows_match_the_planners_called_directly(study):
     assert tube and all(r.graph["layers"] > 0 and r.graph["edges"] >= 0 for r in tube)
 
 
+@pytest.mark.study
 def test_a_killed_study_resumes_with_only_the_missing_jobs(study, tmp_path, monkeypatch):
     out, rows = study
     folder = tmp_path / "plans"
@@ -64,6 +66,7 @@ def test_a_killed_study_resumes_with_only_the_missing_jobs(study, tmp_path, monk
     assert len(doc["sessions"]) == 2 and doc["sessions"][-1]["computed"] == 3
 
 
+@pytest.mark.study
 def test_another_config_is_refused(study):
     out, _ = study
     other = ps.StudyConfig(**{**TINY.__dict__, "series_cells": 3})
@@ -115,6 +118,7 @@ def test_table_by_hand():
     assert (pairs, worse, lost) == (3, 1, 1) and excess == pytest.approx(0.1)
 
 
+@pytest.mark.study
 def test_figures_and_markdown_of_the_tiny_study(study, tmp_path):
     _, rows = study
     table = ps.study_table(TINY, rows)
@@ -139,6 +143,7 @@ def test_rates_with_wilson_intervals_by_hand():
     assert firm.low < 2 / 3 < firm.high and ripe.n == 0
 
 
+@pytest.mark.study
 def test_the_grid_run_is_the_regression_set_run(tmp_path):
     """The grid's run at location 0 plans and draws exactly as the regression set's run 0."""
     from rotclone_sim.studies.regress import run_case

@@ -14,6 +14,8 @@ import pytest
 
 from tests.conftest import HANG_S
 
+pytestmark = pytest.mark.study
+
 ROOT = Path(__file__).resolve().parents[1]
 
 SLEEPERS = """

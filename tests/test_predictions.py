@@ -27,6 +27,8 @@ from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 from rotclone_sim.studies.predictions import Case, failing_mass, predicted, variant_run
 
+pytestmark = pytest.mark.physics
+
 
 class AnyDepthSkewer(skewer.Skewer):
     """Negative control: tines that reach through the whole slice wherever the real tips

@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from rotclone_sim.progress import Progress
 from rotclone_sim.studies import regress as regression
 from tests.conftest import HANG_S
@@ -79,6 +81,7 @@ def test_disabled_progress_counts_silently():
     assert progress.count == 1 and stream.getvalue() == ""
 
 
+@pytest.mark.study
 def test_sweep_prints_one_line_per_task_when_piped(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     argv = [sys.executable, "-m", "rotclone_sim.cli", "sweep", "--out", str(tmp_path / "s")]

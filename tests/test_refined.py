@@ -24,6 +24,7 @@ def test_registered_under_its_name():
     assert PLANNERS["refined"] is RefinedPlanner
 
 
+@pytest.mark.slow
 def test_never_costs_more_than_the_grid(refined, planner16):
     for xy in CELLS:
         grid, plan = planner16.plan(xy), refined.plan(xy)
@@ -70,6 +71,7 @@ def _assert_as_good_as_brute_force(planner, cells, step_deg=0.1):
             assert plan.best.cost <= brute.cost + 1e-3, (xy, plan.best.cost, brute.cost)
 
 
+@pytest.mark.slow
 def test_the_branch_the_2_percent_rule_skipped_is_found(refined):
     """The review's cell, where the 2 % rule skipped the branch holding the optimum (the
     take of physics model 2: grid 2.5697, the optimum 2.5314 rad at 28.1 deg). With the
@@ -81,6 +83,7 @@ def test_the_branch_the_2_percent_rule_skipped_is_found(refined):
     assert plan.best.cost <= brute.cost + 1e-3
 
 
+@pytest.mark.slow
 def test_as_good_as_a_dense_brute_force_on_random_cells(refined):
     _assert_as_good_as_brute_force(refined, _random_cells(2, seed=7))
 
@@ -123,6 +126,7 @@ def test_json_has_the_grid_shape_plus_planner_settings_and_gain(refined):
     assert len(doc["best"]["q"]) == len(doc["best"]["t"]) == len(doc["best"]["tip_pos"])
 
 
+@pytest.mark.slow
 def test_same_inputs_give_the_same_outputs(pickup_trajectory, refined):
     other = RefinedPlanner(pickup_trajectory, PlannerConfig(rotations=16))
     a, b = refined.plan(CELLS[1]).to_json(), other.plan(CELLS[1]).to_json()

@@ -25,6 +25,7 @@ def planners():
     }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cost", list(COSTS))
 def test_every_planner_is_never_worse_than_grid_in_every_cost(planners, cost):
     xy = CELLS[cost]

@@ -73,6 +73,8 @@ def test_a_baseline_of_another_model_or_population_is_refused(tmp_path):
         regress.load_baseline(path)
 
 
+@pytest.mark.physics
+@pytest.mark.study
 def test_ci_subset_holds_the_baseline(tmp_path):
     """A few locations of the set, both presets, against the committed baseline."""
     slices = tuple(regress.resolve_slice(p) for p in regress.PRESETS)
@@ -189,6 +191,7 @@ sys.exit(main(sys.argv[2:]))
 """
 
 
+@pytest.mark.study
 def test_a_killed_regress_keeps_its_finished_runs(tmp_path):
     import os
     import subprocess

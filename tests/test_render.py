@@ -22,6 +22,7 @@ def test_backend_probe_finds_egl_when_unset(monkeypatch):
     assert glbackend.ensure_gl_backend() in ("egl", "osmesa")
 
 
+@pytest.mark.render
 def test_cli_renders_with_mujoco_gl_unset(tmp_path):
     """A fresh process with no MUJOCO_GL: the CLI picks the backend before mujoco loads."""
     import os
@@ -100,6 +101,7 @@ def _has_osmesa() -> bool:
     return ctypes.util.find_library("OSMesa") is not None
 
 
+@pytest.mark.render
 @pytest.mark.skipif(
     not _has_osmesa(), reason="libOSMesa is not installed (apt-get install -y libosmesa6)"
 )

@@ -106,6 +106,7 @@ def _chromium(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(argv, capture_output=True, text=True, timeout=HANG_S, check=True)
 
 
+@pytest.mark.render
 @pytest.mark.skipif(
     shutil.which("chromium") is None,
     reason="chromium is not installed (apt-get install -y chromium; .ci/run installs it)",

@@ -27,6 +27,7 @@ def test_lift_scaling_keeps_the_approach_and_speeds_the_lift():
     assert list(runs.scale_lift(t, 1.0, 4.0)) == [0.0, 1.0, 1.5, 2.0]
 
 
+@pytest.mark.study
 def test_tiny_sweep_resumes_without_losing_or_repeating_rows(tmp_path):
     out = tmp_path / "rb"
     first = rb.run_robustness(TINY, out, workers=1, progress=False)

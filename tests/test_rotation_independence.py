@@ -15,6 +15,8 @@ from rotclone_sim.studies.rotations import (
 )
 from tests.test_pickup import SPREAD
 
+pytestmark = pytest.mark.physics
+
 
 def test_three_rotations_of_one_cell_all_hold(planner16, tmp_path):
     path = tmp_path / "rows.jsonl"

@@ -71,6 +71,7 @@ def _resumes_byte_equal(out: Path, before: bytes, reference) -> None:
     assert not [n for n in os.listdir(out) if TEMP_MARK in n]
 
 
+@pytest.mark.study
 @pytest.mark.parametrize(
     "point, name, nth",
     [
@@ -91,6 +92,7 @@ def test_a_kill_in_each_critical_section_loses_no_row(reference, tmp_path, point
     _resumes_byte_equal(out, _complete_lines(out / "rows.jsonl"), reference)
 
 
+@pytest.mark.study
 @pytest.mark.parametrize("point", ["rows.truncate", "rows.truncated"])
 def test_a_kill_while_a_torn_line_is_cut_loses_no_row(reference, tmp_path, point):
     out = tmp_path / "sweep"
@@ -142,6 +144,7 @@ def test_a_full_disk_is_one_line_and_the_folder_resumes(reference, tmp_path, cap
     _resumes_byte_equal(out, (out / "rows.jsonl").read_bytes(), reference)
 
 
+@pytest.mark.study
 def test_dry_run_reads_only_and_fresh_starts_over(reference, tmp_path, capsys):
     out = tmp_path / "sweep"
     _killed(out, "append.synced", "rows.jsonl", 2)  # 18 of 25 cells stored

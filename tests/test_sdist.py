@@ -167,6 +167,7 @@ def test_pip_index_url_is_honoured(monkeypatch):
     assert sdist.index_url() == "http://127.0.0.1:9/mirror/simple"
 
 
+@pytest.mark.wheel
 def test_make_demo_goes_on_with_the_shells_when_the_meshes_cannot_be_had(tmp_path):
     stamp = tmp_path / "stamp"
     stamp.write_text("")

@@ -92,6 +92,7 @@ def nominal(rig):
     return result, RecordingSkewer.last
 
 
+@pytest.mark.physics
 def test_the_shipped_take_picks_up_the_slice_on_its_channels(nominal):
     r, _ = nominal
     assert r.outcome == "held" and r.warnings == {}
@@ -101,6 +102,7 @@ def test_the_shipped_take_picks_up_the_slice_on_its_channels(nominal):
     assert r.slice_height_m > 0.05 and r.stayed_captured
 
 
+@pytest.mark.physics
 def test_links_never_pass_their_laws(nominal):
     """Every link's force stays within the grip along and the cut law across (to rounding),
     the whole run."""
@@ -109,16 +111,19 @@ def test_links_never_pass_their_laws(nominal):
     assert sk.worst_along > 0.5  # the pierce and the lift load them: the caps are reached
 
 
+@pytest.mark.physics
 def test_forces_on_fork_and_slice_are_equal_and_opposite(nominal):
     _, sk = nominal
     assert sk.worst_imbalance < 1e-12
 
 
+@pytest.mark.physics
 def test_links_on_a_node_stay_under_the_stability_bound(nominal):
     _, sk = nominal
     assert sk.worst_stiffness <= skewer.STABLE_STIFFNESS * (1 + 1e-9)
 
 
+@pytest.mark.physics
 def test_the_hold_balances_and_nothing_fights(nominal):
     """In the hold the links carry m (g + a_z) within 5 % and no contact pushes down."""
     b = nominal[0].balance
@@ -127,6 +132,7 @@ def test_the_hold_balances_and_nothing_fights(nominal):
     assert nominal[0].fork_penetration_m <= 0.001
 
 
+@pytest.mark.physics
 def test_depth_is_resolved_below_a_cell(rig):
     """Two pierces half a millimetre apart in one 8 mm cell give channels half a millimetre
     apart (a node's box would give the same)."""
@@ -135,6 +141,7 @@ def test_depth_is_resolved_below_a_cell(rig):
     assert b - a == pytest.approx(0.0005, abs=0.0002)
 
 
+@pytest.mark.physics
 def test_the_vertical_lift_slides_the_slice_off_at_the_grip(rig):
     """The shipped vertical take (5.5 mm): the flesh slides off the tines; its hold f_l L
     on four channels is below the weight (the calibration point, not a prediction)."""
@@ -147,17 +154,20 @@ def test_the_vertical_lift_slides_the_slice_off_at_the_grip(rig):
     assert r.outcome == "missed" and r.slips > 0 and r.slice_height_m < 0.01
 
 
+@pytest.mark.physics
 def test_hovering_above_makes_no_channel(rig):
     """Negative control: the tilt take with the tips 2 cm above the slice."""
     r = rig(RigRun(FIRM, "tilt", -0.020))
     assert r.max_embedded_m == 0.0 and not r.events and r.outcome == "missed"
 
 
+@pytest.mark.physics
 def test_a_pierce_beside_the_slice_makes_no_channel(rig):
     r = rig(RigRun(FIRM, "tilt", 0.0055, offset_m=(0.0, 0.05)))
     assert r.max_embedded_m == 0.0 and r.outcome == "missed"
 
 
+@pytest.mark.physics
 def test_cut_flesh_is_never_engaged_again(rig):
     """The ripe slice pricked 0.5 mm: the tilt cuts the channels; no channel point added
     after a cut lies within a tine's radius of flesh that tine cut."""
@@ -165,6 +175,7 @@ def test_cut_flesh_is_never_engaged_again(rig):
     assert r.tears > 0 and not RecordingSkewer.last.recaptured_cut
 
 
+@pytest.mark.physics
 def test_turning_the_slice_grid_leaves_the_outcome(rig, nominal):
     """The channels live in the slice's material: a node grid turned under the same take
     gives the same outcome and channel."""

@@ -43,6 +43,7 @@ def test_population_errors_are_seeded_and_shared():
         takes.get_strategy("XX")
 
 
+@pytest.mark.study
 def test_tiny_strategy_run_table_resume_and_determinism(tmp_path, capsys):
     out = tmp_path / "strategies"
     args = ["strategies", "--out", str(out), "--trials", "1", "--hold", "0.2"]

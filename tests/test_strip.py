@@ -40,6 +40,8 @@ def test_recorded_states_render_as_a_strip():
         render_strip(PickupRecorder())
 
 
+@pytest.mark.physics
+@pytest.mark.render
 def test_cli_writes_a_tiny_strip(tmp_path):
     out = tmp_path / "strip.png"
     argv = ["strip", "--tomato", "ripe", "--rotations", "4", "--frames", "3"]

@@ -85,6 +85,7 @@ def _assert_same_files(api: Path, cli: Path) -> None:
         assert _content(api / name) == _content(cli / name), name
 
 
+@pytest.mark.study
 def test_sweep_from_python_and_from_the_command_line(tmp_path):
     grid = {"xmin": 0.2, "xmax": 0.6, "ymin": -0.2, "ymax": 0.2, "step": 0.2}
     config = studies.SweepStudyConfig(SweepConfig(rotations=4, **grid), symmetry=False)
@@ -101,6 +102,7 @@ def test_sweep_from_python_and_from_the_command_line(tmp_path):
     _assert_same_files(tmp_path / "api", again)
 
 
+@pytest.mark.study
 def test_demo_from_python_and_from_the_command_line(tmp_path):
     config = studies.DemoConfig(
         studies.PickupConfig(tomato="ripe", planner=PlannerChoice(rotations=1)),
@@ -113,6 +115,7 @@ def test_demo_from_python_and_from_the_command_line(tmp_path):
     assert (tmp_path / "api" / "pickup.mp4").stat().st_size > 1000
 
 
+@pytest.mark.study
 def test_regress_from_python_and_from_the_command_line(tmp_path):
     config = studies.RegressConfig(subset=1, presets=("ripe",))
     studies.run_regress(config, tmp_path / "api", workers=1, progress=False)
@@ -121,6 +124,7 @@ def test_regress_from_python_and_from_the_command_line(tmp_path):
     _assert_same_files(tmp_path / "api", tmp_path / "cli")
 
 
+@pytest.mark.study
 def test_robustness_from_python_and_from_the_command_line(tmp_path):
     config = studies.RobustnessConfig(
         factors=("sigma_mm",), presets=("ripe",), per_level=1, quick=True, hold_s=0.5
@@ -132,6 +136,7 @@ def test_robustness_from_python_and_from_the_command_line(tmp_path):
     _assert_same_files(tmp_path / "api", tmp_path / "cli")
 
 
+@pytest.mark.study
 def test_strategies_from_python_and_from_the_command_line(tmp_path):
     config = studies.StrategiesConfig(trials=1, hold_s=0.2, strategies=("VS",), presets=("ripe",))
     studies.run_strategies(config, tmp_path / "api", workers=1, progress=False)
@@ -156,6 +161,7 @@ TINY_PLANNERS = studies.PlannersConfig(
 )
 
 
+@pytest.mark.study
 def test_planners_from_python_and_from_its_record(tmp_path):
     """The planner lists take no flag: the command line runs them from a ``study.json``."""
     studies.run_planners(TINY_PLANNERS, tmp_path / "api", workers=1, progress=False)
@@ -166,6 +172,7 @@ def test_planners_from_python_and_from_its_record(tmp_path):
     _assert_same_files(tmp_path / "api", tmp_path / "cli")
 
 
+@pytest.mark.study
 def test_a_flag_given_with_config_wins_and_a_wrong_record_is_refused(tmp_path, capsys):
     folder = tmp_path / "p"
     folder.mkdir()

@@ -6,6 +6,7 @@ import math
 import statistics
 
 import numpy as np
+import pytest
 
 from rotclone_sim.sweep import Cell, SymmetryRing, read_cells_csv, summarize, symmetry_rings
 from rotclone_sim.sweep.store import write_cells_csv
@@ -55,6 +56,7 @@ def test_ring_statistics_by_hand():
     assert "feasible at 75 % of 4 angles" in ring.line()
 
 
+@pytest.mark.slow
 def test_symmetry_rings_equal_the_exhaustive_plan(planner16):
     """Each ring point's best cost is the exhaustive plan's best cost at that point, to the
     1e-6 rad within which candidates tie (``cost_key``: a wrist flip gives the same path

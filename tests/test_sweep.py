@@ -76,11 +76,13 @@ def test_folder_of_another_config_is_refused(reference, tmp_path):
         run_sweep(SweepConfig(**SMALL, rotations=8), out, backend="inline", progress=False)
 
 
+@pytest.mark.slow
 def test_process_pool_equals_inline(reference, tmp_path):
     result = _sweep(tmp_path, "pool", backend="process", workers=2)
     assert result.cells == reference.cells
 
 
+@pytest.mark.slow
 def test_ray_equals_process_pool(reference, tmp_path):
     pytest.importorskip("ray")
     result = _sweep(tmp_path, "ray", backend="ray", workers=2)

@@ -187,6 +187,7 @@ def test_summary_figures_and_report_name_the_planner(folders):
     assert "refined" in page and "cells</td><td class='num'>3" in page
 
 
+@pytest.mark.slow
 def test_symmetry_rings_of_refined_are_its_plans():
     planner = _direct("refined")
     (ring,) = symmetry_rings(planner, radii=(0.45,), n_angles=2)

@@ -89,6 +89,7 @@ def test_second_writer_is_refused_and_the_lock_released(small, tmp_path):
         assert _run(out).computed_cells == 0
 
 
+@pytest.mark.study
 def test_two_sweeps_at_once(clean_big, tmp_path):
     out = tmp_path / "both"
     procs = [_cli(out, "--workers=1") for _ in range(2)]
@@ -99,6 +100,7 @@ def test_two_sweeps_at_once(clean_big, tmp_path):
     assert (out / "cells.csv").read_bytes() == clean_big
 
 
+@pytest.mark.study
 def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     out = tmp_path / "interrupted"
     proc = _cli(out, "--workers=1")
@@ -223,6 +225,7 @@ def test_caps_are_in_the_help(capsys):
     assert "Ctrl-C" in text and "locked" in text
 
 
+@pytest.mark.study
 def test_sigterm_stops_the_workers_and_resumes(clean_big, tmp_path):
     from test_pool import descendants, none_alive
 

@@ -18,6 +18,8 @@ import pytest
 from rotclone_sim.constants import ASSETS_DIR, SCENES_DIR
 from tests.conftest import HANG_S
 
+pytestmark = pytest.mark.wheel
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
