@@ -14,7 +14,8 @@ HANG_S = 1800
 """The one time limit of a test's subprocess or wait [s]: a hang guard only, never what a
 test checks, so a loaded or slow machine still finishes inside it and a hung process fails
 the test in half an hour instead of never (the limits it replaced, 30 to 300 s, failed
-under load on another machine: issue 18)."""
+under load on another machine: issue 18). The longest measured, test_two_sweeps_at_once's
+two sweeps, took 2 min on 2 shared cores: 15x below it."""
 
 
 def board_and_slice_root(preset, model: str = "board_and_slice", slice_yaw: float = 0.0):
