@@ -136,4 +136,4 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_physics.py
 
 clean:
-	rm -rf results .pytest_cache .ruff_cache .mypy_cache
+	rm -rf results .pytest_cache .ruff_cache .mypy_cache .coverage
