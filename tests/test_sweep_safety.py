@@ -43,6 +43,18 @@ def _cli(out: Path, *flags: str, **kw) -> subprocess.Popen:
     )  # fmt: skip
 
 
+def _wait_for_a_row(proc: subprocess.Popen, rows: Path) -> None:
+    """Until the sweep has stored a row; a sweep that dies first fails the test, one that
+    hangs is killed after ``HANG_S`` (a hang guard, not a check of its speed)."""
+    deadline = time.monotonic() + HANG_S
+    while not (rows.exists() and rows.stat().st_size):
+        assert proc.poll() is None, proc.stderr.read()
+        if time.monotonic() > deadline:
+            proc.kill()
+            raise AssertionError(f"no row stored in {HANG_S} s")
+        time.sleep(0.02)
+
+
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     return _run(tmp_path_factory.mktemp("small") / "ref")
@@ -105,9 +117,7 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     out = tmp_path / "interrupted"
     proc = _cli(out, "--workers=1")
     rows = out / "rows.jsonl"
-    while not (rows.exists() and rows.stat().st_size):
-        assert proc.poll() is None, proc.stderr.read()
-        time.sleep(0.02)
+    _wait_for_a_row(proc, rows)
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=HANG_S) == 130
     stored = rows.read_text()
@@ -232,9 +242,7 @@ def test_sigterm_stops_the_workers_and_resumes(clean_big, tmp_path):
     out = tmp_path / "terminated"
     proc = _cli(out, "--workers=2")
     rows = out / "rows.jsonl"
-    while not (rows.exists() and rows.stat().st_size):
-        assert proc.poll() is None, proc.stderr.read()
-        time.sleep(0.02)
+    _wait_for_a_row(proc, rows)
     workers = descendants(proc.pid)
     assert workers  # the pool's processes
     t0 = time.monotonic()
