@@ -23,7 +23,7 @@ one with the smallest |q0| when several do).
 from __future__ import annotations
 
 import math
-from collections.abc import Collection
+from collections.abc import Callable, Collection
 from dataclasses import asdict, dataclass, replace
 from typing import Any, ClassVar
 
@@ -41,6 +41,13 @@ from rotclone_sim.planning.costs import CostContext, get_cost
 from rotclone_sim.planning.plan import Plan, RotationSummary, Verdict, cost_key, summarize_rotations
 from rotclone_sim.planning.prechecks import Candidates, pre_contact_verdicts
 from rotclone_sim.transforms import invert
+
+ROTATION_BLOCK = 64
+"""Rotations whose IK and tracking run as one array job. A block bounds the arrays of a long
+plan (a 3600-rotation plan held them all at once: 966 MB) without costing speed: the
+per-rotation contact checks, about 36 ms a rotation on this project's 2-core machine, are
+most of a plan's time; the block's IK and tracking about 1 ms a rotation (measured on 720
+rotations: 0.86 s before contacts, 25.8 s in all)."""
 
 
 @dataclass(frozen=True)
@@ -143,6 +150,9 @@ class Planner:
         self.waypoint_samples = np.searchsorted(trajectory.t, self.waypoints.t)
         self.T_tip_flange = invert(self.spec.T_flange_tip)
         self.thetas = 2 * np.pi * np.arange(config.rotations) / config.rotations
+        self.rotation_progress: Callable[[int, int], None] | None = None
+        """Called as ``(rotations done, rotations in all)`` after each block of rotations
+        the grid evaluation finishes (``evaluate_thetas``); None: silent."""
 
     def set_place_target(self, place_xy: tuple[float, float]) -> None:
         """Plan the take's place part at ``place_xy`` (x, y) [m] on the table, turned about
@@ -246,22 +256,39 @@ class Planner:
         branches' candidates that passed every earlier check are omitted too.
         """
         xy = _finite_xy(target_xy)
-        pre = self.pre_contact(xy, thetas)
+        thetas = np.asarray(thetas, float)
         verdicts = []
-        for k in range(len(thetas)):
-            pending = [
-                v
-                for v in pre[k]
-                if v.reason == "pending" and (branches is None or v.start_index in branches)
-            ]
-            verdicts += [v for v in pre[k] if v.reason != "pending"]
-            pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
-            for v in pending:
-                final = self.contact_verdict(xy, v)
-                verdicts.append(final)
-                if final.feasible and not exhaustive:
-                    break
+        for first in range(0, len(thetas), ROTATION_BLOCK):
+            block = thetas[first : first + ROTATION_BLOCK]
+            for rotation in self.pre_contact(xy, block):
+                rotation = [replace(v, rotation_index=v.rotation_index + first) for v in rotation]
+                verdicts += self._checked(xy, rotation, exhaustive, branches)
+            if self.rotation_progress is not None:
+                self.rotation_progress(first + len(block), len(thetas))
         verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
+        return verdicts
+
+    def _checked(
+        self,
+        xy: tuple[float, float],
+        rotation: list[Verdict],
+        exhaustive: bool,
+        branches: Collection[int] | None,
+    ) -> list[Verdict]:
+        """One rotation's final verdicts from its ``pre_contact`` ones: the pending
+        candidates contact-checked in cost order (``evaluate_thetas``)."""
+        verdicts = [v for v in rotation if v.reason != "pending"]
+        pending = [
+            v
+            for v in rotation
+            if v.reason == "pending" and (branches is None or v.start_index in branches)
+        ]
+        pending.sort(key=lambda v: (cost_key(v.cost), v.start_index))
+        for v in pending:
+            final = self.contact_verdict(xy, v)
+            verdicts.append(final)
+            if final.feasible and not exhaustive:
+                break
         return verdicts
 
     def pre_contact(

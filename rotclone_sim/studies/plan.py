@@ -9,7 +9,9 @@ from pathlib import Path
 from rotclone_sim.models.slice_file import resolve_slice
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.planning import Plan, Planner
+from rotclone_sim.planning.planner import ROTATION_BLOCK
 from rotclone_sim.planning.registry import PlannerChoice
+from rotclone_sim.progress import Progress
 from rotclone_sim.studies.outputs import save_figure, write_json
 from rotclone_sim.studies.texts import format_plan_table
 
@@ -55,11 +57,23 @@ def plan_figure(planner: Planner, plan: Plan):
     return plot_plan(plan, planner.world_tip_poses(plan.target_xy), planner.T_tip_flange)
 
 
-def plan_slice(config: PlanConfig, out: Path | None = None, plot: Path | None = None) -> PlanResult:
+def plan_slice(
+    config: PlanConfig, out: Path | None = None, plot: Path | None = None, progress: bool = True
+) -> PlanResult:
     """Plan ``config``'s location; with ``out`` write the plan's JSON there, with ``plot``
-    its picture (PNG, PDF or SVG by the suffix)."""
+    its picture (PNG, PDF or SVG by the suffix). With ``progress``, a plan of more than one
+    block of rotations (``ROTATION_BLOCK``, about 2 s of checks) reports each block done on
+    stderr."""
     planner, _ = slice_planner(config.planner, config.tomato)
-    plan = planner.plan((config.x, config.y))
+    long_plan = progress and len(planner.thetas) > ROTATION_BLOCK
+    with Progress("plan", len(planner.thetas), "rotation", enabled=long_plan) as bar:
+        planner.rotation_progress = lambda done, total: bar.advance(
+            f"rotations checked: {done} of {total}", n=done - bar.count
+        )
+        try:
+            plan = planner.plan((config.x, config.y))
+        finally:
+            planner.rotation_progress = None
     written = []
     if out is not None:
         written.append(write_json(out, plan.to_json()))
