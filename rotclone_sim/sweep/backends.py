@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import signal
 from collections.abc import Callable, Iterator
 
 from rotclone_sim.errors import ConfigError
@@ -69,6 +70,9 @@ def _run_ray(work: Work, tasks: list[Task], workers: int) -> Rows:
     address = os.environ.get("RAY_ADDRESS")
     started_here = not ray.is_initialized()
     if started_here:
+        # ray.init installs its own SIGTERM handler (exit 15, no resume line); the run's
+        # handlers (``interrupts.Interrupts``) are put back so both signals stop it alike
+        handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
         ray.init(
             address=address,
             num_cpus=None if address else workers,
@@ -76,6 +80,8 @@ def _run_ray(work: Work, tasks: list[Task], workers: int) -> Rows:
             log_to_driver=False,
             runtime_env={"env_vars": {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}},
         )
+        for signum, handler in handlers.items():
+            signal.signal(signum, handler)
     remote = ray.remote(num_cpus=1)(_call)
     queue = iter(tasks)
     pending: list = []
