@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from rotclone_sim.constants import BOARD_TOP_Z, TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
-from rotclone_sim.physics.skewer import Skewer, SkewerEvent
+from rotclone_sim.physics.skewer import Skewer, SkewerEvent, add_skewer
 from rotclone_sim.physics.slice_probe import SliceProbe
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 
@@ -37,6 +37,25 @@ EVERY = 10
 fork body's penetration (they change slowly; 20 ms at the 2 ms step)."""
 FORK_SENSOR = "fork_on_slice"
 """Contact sensor: net force of the fork's subtree on the slice's wrapper, world frame."""
+
+
+def add_fork_physics(root) -> None:
+    """Make a scene's fork a skewer (``skewer.add_skewer``: the tines' collision bits) and
+    add the ``FORK_SENSOR`` contact sensor that the outcome's force balance reads.
+
+    Args:
+        root: dm_control ``mjcf.RootElement`` with the fork attached under the prefix
+            ``fork`` and a flex slice (``tomato.add_slice``: body ``slice_wrapper``).
+    """
+    add_skewer(root)
+    root.sensor.add(
+        "contact",
+        name=FORK_SENSOR,
+        subtree1="fork/fork",
+        subtree2="slice_wrapper",
+        data="force",
+        reduce="netforce",
+    )
 
 
 @dataclass(frozen=True)

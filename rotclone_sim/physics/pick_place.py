@@ -21,11 +21,11 @@ from rotclone_sim.models.plate import PLATE_RADIUS, add_placed_slice
 from rotclone_sim.models.robots import UR5
 from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
-from rotclone_sim.physics.outcome import AVERAGE_S, FORK_SENSOR, Measurements
+from rotclone_sim.physics.outcome import AVERAGE_S, Measurements, add_fork_physics
 from rotclone_sim.physics.pickup import FrameCallback, _Reference, perturbed_slice_xy
 from rotclone_sim.physics.place import SETTLE_S, PlaceMeasure, PlaceResult, add_support_sensors
 from rotclone_sim.physics.servo import feedforward_ctrl
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.skewer import Skewer
 
 
 @dataclass(frozen=True)
@@ -76,15 +76,7 @@ def build_place_model(
     )
     for i, xy in enumerate(plate.placed):
         add_placed_slice(root, f"placed_slice_{i}", xy, preset.diameter, preset.thickness)
-    add_skewer(root)
-    root.sensor.add(
-        "contact",
-        name=FORK_SENSOR,
-        subtree1="fork/fork",
-        subtree2="slice_wrapper",
-        data="force",
-        reduce="netforce",
-    )
+    add_fork_physics(root)
     add_support_sensors(root)
     return compile_scene(root)
 

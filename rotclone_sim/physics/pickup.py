@@ -21,12 +21,12 @@ from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
 from rotclone_sim.physics.outcome import (
-    FORK_SENSOR,
     Measurements,
     PickupResult,
+    add_fork_physics,
 )
 from rotclone_sim.physics.servo import feedforward_ctrl
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.skewer import Skewer
 
 PHYSICS_MODEL_VERSION = 3
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
@@ -44,15 +44,7 @@ def build_pickup_model(
     """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
     contact sensor added."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
-    add_skewer(root)
-    root.sensor.add(
-        "contact",
-        name=FORK_SENSOR,
-        subtree1="fork/fork",
-        subtree2="slice_wrapper",
-        data="force",
-        reduce="netforce",
-    )
+    add_fork_physics(root)
     return compile_scene(root)
 
 

@@ -24,8 +24,8 @@ from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
 from rotclone_sim.models.plate import add_plate
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
 from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
-from rotclone_sim.physics.outcome import FORK_SENSOR, Measurements, PickupResult
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.outcome import Measurements, PickupResult, add_fork_physics
+from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz
 
 BOARD_TOP = 0.012
@@ -152,15 +152,7 @@ def build_rig_model(
     centre = (*slice_xy, BOARD_TOP + preset.thickness / 2)
     add_slice(root, centre, preset, yaw=slice_yaw, cells=cells)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR))).mocap = "true"
-    add_skewer(root)
-    root.sensor.add(
-        "contact",
-        name=FORK_SENSOR,
-        subtree1="fork/fork",
-        subtree2="slice_wrapper",
-        data="force",
-        reduce="netforce",
-    )
+    add_fork_physics(root)
     if plate_xy is not None:
         from rotclone_sim.physics.place import add_support_sensors
 
