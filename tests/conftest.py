@@ -13,24 +13,12 @@ BOARD_TOP = 0.012
 
 
 def board_and_slice_root(preset, model: str = "board_and_slice", slice_yaw: float = 0.0):
-    """An mjcf root with the physics options, a 0.20 x 0.20 x 0.012 m board (accepting the
-    tines' collision bit, as in the composed scenes) and the slice resting centred on it."""
-    from dm_control import mjcf
-
+    """An mjcf root with the physics options, the rig's board (``physics.rig.board_root``)
+    and the slice resting centred on it."""
     from rotclone_sim.models import tomato
+    from rotclone_sim.physics.rig import board_root
 
-    root = mjcf.RootElement(model=model)
-    root.compiler.angle = "radian"
-    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=3,
-    )
+    root = board_root(model, tomato.PHYSICS_OPTIONS["timestep"])
     tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset, yaw=slice_yaw)
     return root
 

@@ -120,6 +120,27 @@ def take_time(take: str, phase: str) -> float:
     return float(trajectory.phases.until_s[index] - trajectory.t[0])
 
 
+def board_root(name: str, timestep: float):
+    """An mjcf root with the physics options at ``timestep`` [s] and a 0.20 x 0.20 m board
+    ``BOARD_TOP`` thick at the origin, accepting the tines' collision bit (as the composed
+    scenes' table does)."""
+    from dm_control import mjcf
+
+    root = mjcf.RootElement(model=name)
+    root.compiler.angle = "radian"
+    root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
+    root.worldbody.add(
+        "geom",
+        name="board",
+        type="box",
+        size=(0.1, 0.1, BOARD_TOP / 2),
+        pos=(0, 0, BOARD_TOP / 2),
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=3,
+    )
+    return root
+
+
 def build_rig_model(
     preset: TomatoPreset,
     timestep: float,
@@ -132,20 +153,7 @@ def build_rig_model(
     fork, a mocap body; the skewer's collision bits and the fork-slice contact sensor added.
     With ``plate_xy`` also a table under them (a plane at z = 0), the plate
     (``models.plate``) centred there and the sensors of ``physics.place``."""
-    from dm_control import mjcf
-
-    root = mjcf.RootElement(model="fork_rig")
-    root.compiler.angle = "radian"
-    root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=3,
-    )
+    root = board_root("fork_rig", timestep)
     if plate_xy is not None:
         root.worldbody.add("geom", name="table", type="plane", size=(1, 1, 0.1), conaffinity=3)
         add_plate(root, plate_xy)

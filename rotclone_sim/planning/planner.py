@@ -262,13 +262,13 @@ class Planner:
             block = thetas[first : first + ROTATION_BLOCK]
             for rotation in self.pre_contact(xy, block):
                 rotation = [replace(v, rotation_index=v.rotation_index + first) for v in rotation]
-                verdicts += self._checked(xy, rotation, exhaustive, branches)
+                verdicts += self._rotation_verdicts(xy, rotation, exhaustive, branches)
             if self.rotation_progress is not None:
                 self.rotation_progress(first + len(block), len(thetas))
         verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
         return verdicts
 
-    def _checked(
+    def _rotation_verdicts(
         self,
         xy: tuple[float, float],
         rotation: list[Verdict],
