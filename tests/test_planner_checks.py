@@ -1,8 +1,9 @@
 """The planner's failure reasons against a brute-force labeller written here, independently.
 
 The labeller follows README "Checks, in order" literally: IK at every waypoint of a rotation
-(``ur5_ik``), then per start branch the tracked path's joint limits, speeds, and MuJoCo
-contacts at every executed sample (the closed-form tracker over every recorded sample).
+(``ur5_ik``, the numpy reference, where the planner calls the compiled kernel), then per
+start branch the tracked path's joint limits, speeds, and MuJoCo contacts at every executed
+sample (the closed-form tracker over the reference's solutions at every recorded sample).
 """
 
 from __future__ import annotations
@@ -36,8 +37,11 @@ def brute_force_reasons(planner: Planner, xy: tuple[float, float]) -> list[tuple
             continue
         dense = planner.trajectory.placed(center, theta)
         starts = np.where(valid[0][:, None], solutions[0], np.nan)
-        tracked = ClosedFormTracker(spec).track(W[None], starts[None])
-        executed = ClosedFormTracker(spec).track(dense[None], starts[None])
+        tracker = ClosedFormTracker(spec)
+        tracked = tracker.track_solutions(solutions[None], valid[None], starts[None])
+        executed = tracker.track_solutions(
+            *(a[None] for a in ur5_ik(dense @ planner.T_tip_flange)), starts[None]
+        )
         labels = []
         for b in range(8):
             if not valid[0, b]:

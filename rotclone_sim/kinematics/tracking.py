@@ -15,7 +15,7 @@ from typing import Protocol
 import mujoco
 import numpy as np
 
-from rotclone_sim.kinematics.ur5_ik import ur5_ik
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.models.robots import UR5, RobotSpec
 from rotclone_sim.transforms import invert, rotation_angle_between
 
@@ -47,7 +47,8 @@ class Tracker(Protocol):
 
 class ClosedFormTracker:
     """At each waypoint, the closed-form UR5 solution (2 pi-unwrapped) nearest the previous
-    configuration. Vectorized over trajectories and starts.
+    configuration (the compiled kernel ``ur5_ik_numba``). Vectorized over trajectories and
+    starts.
 
     Args:
         spec: the arm (only the UR5 has a closed form).
@@ -61,13 +62,13 @@ class ClosedFormTracker:
         self.max_joint_step = max_joint_step
 
     def track(self, T_world_tip: np.ndarray, starts: np.ndarray) -> TrackResult:
-        solutions, valid = ur5_ik(T_world_tip @ self.T_tip_flange)  # (R, T, 8, 6)
+        solutions, valid = ur5_ik_numba(T_world_tip @ self.T_tip_flange)  # (R, T, 8, 6)
         return self.track_solutions(solutions, valid, starts)
 
     def track_path(self, T_world_tip: np.ndarray, start: np.ndarray) -> TrackResult:
         """``track`` of one trajectory (T, 4, 4) from one start (6,) [rad]; the same result,
         computed without the per-waypoint loop while the path keeps one IK branch."""
-        solutions, valid = ur5_ik(T_world_tip @ self.T_tip_flange)  # (T, 8, 6)
+        solutions, valid = ur5_ik_numba(T_world_tip @ self.T_tip_flange)  # (T, 8, 6)
         q = self._one_branch(solutions, valid, start)
         if q is None:
             return self.track_solutions(solutions[None], valid[None], start[None, None])

@@ -1,4 +1,6 @@
-"""The closed-form UR5 IK of ``ur5_ik`` as a compiled (numba) per-pose kernel.
+"""The closed-form UR5 IK of ``ur5_ik`` as a compiled (numba) per-pose kernel: the IK the
+planners and the closed-form tracker call (``ur5_ik``, numpy, is the reference the tests
+compare it with).
 
 Same formulas, branch order, wrapping, validity rules and edge FK check as the numpy
 reference ``rotclone_sim.kinematics.ur5_ik.ur5_ik``; it differs only in rounding (about
@@ -28,10 +30,17 @@ _TWO_PI = 2 * math.pi
 
 
 def _jit(fn=None, **options):
-    """numba.njit, cached on disk, with numpy's float semantics (x / 0 gives inf or NaN, as
-    in the reference, instead of raising)."""
-    options = {"cache": True, "error_model": "numpy", **options}
-    return numba.njit(**options) if fn is None else numba.njit(fn, **options)
+    """numba.njit, cached on disk where numba finds a writable cache folder (next to this
+    file, else the user's cache folder or ``NUMBA_CACHE_DIR``; with none, compiled in each
+    process, quietly), with numpy's float semantics (x / 0 gives inf or NaN, as in the
+    reference, instead of raising)."""
+    options = {"error_model": "numpy", **options}
+    if fn is None:
+        return lambda f: _jit(f, **options)
+    try:
+        return numba.njit(fn, cache=True, **options)
+    except RuntimeError:  # "cannot cache function ...: no locator available"
+        return numba.njit(fn, cache=False, **options)
 
 
 @_jit(inline="always")

@@ -32,7 +32,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
-from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.planning.costs import Cost, CostContext
 from rotclone_sim.planning.ladder_dp import forward_pass
 from rotclone_sim.planning.plan import Verdict
@@ -233,7 +232,7 @@ def ladder_graph(
         pairs: (P, 2) allowed sample pairs.
         sample_ok: (L, S) bool, samples that exist (default: all).
     """
-    angles, valid = ur5_ik_numba(W @ planner.T_tip_flange)  # (L, S, 8, 6), (L, S, 8)
+    angles, valid = planner.tip_ik(W)  # (L, S, 8, 6), (L, S, 8)
     if sample_ok is not None:
         valid &= sample_ok[..., None]
     dt = np.diff(planner.waypoints.t)[:, None]

@@ -33,7 +33,8 @@ import numpy as np
 from rotclone_sim.constants import BOARD_TOP_Z, MAX_ROTATIONS, SLICE_DIAMETER, SLICE_THICKNESS
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.tracking import TRACKERS, ClosedFormTracker, MinkTracker, Tracker
-from rotclone_sim.kinematics.ur5_ik import N_BRANCHES, ur5_ik
+from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.models.robots import UR5
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.collision import CollisionChecker
@@ -274,7 +275,7 @@ class Planner:
         xy = _finite_xy(target_xy)
         self.checker.set_slice_xy(xy)
         W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
-        solutions, valid = ur5_ik(W @ self.T_tip_flange)  # (N, T, 8, 6), (N, T, 8)
+        solutions, valid = self.tip_ik(W)  # (N, T, 8, 6), (N, T, 8)
         # (N, T): waypoints with no IK solution at all; asarray narrows the stubs' scalar or
         # array result of ndarray.any (always an array here) to an array
         no_ik = np.asarray(~valid.any(axis=-1))
@@ -288,6 +289,12 @@ class Planner:
             self.path_cost,
             self.tracker.max_joint_step,
         )
+
+    def tip_ik(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The planner's IK: every closed-form solution (..., 8, 6) [rad] (NaN where invalid)
+        and its validity (..., 8) for fork-tip poses W (..., 4, 4) in the world, by the
+        compiled kernel ``ur5_ik_numba`` (the numpy ``ur5_ik`` is its test oracle)."""
+        return ur5_ik_numba(W @ self.T_tip_flange)
 
     def path_cost(self, q: np.ndarray) -> np.ndarray:
         """The cost (``config.cost``) of paths q (..., T, 6) [rad] at the planning
