@@ -77,3 +77,69 @@ def test_batch_shapes_follow_the_input():
     _assert_same(T)
     q1, v1 = ur5_ik_numba(T[0, 0])
     assert q1.shape == (8, 6) and v1.shape == (8,)
+
+
+def test_nan_and_inf_poses_have_no_solution():
+    """A pose with a NaN or an infinite entry anywhere: every branch invalid and NaN, as in
+    the reference."""
+    T = forward(np.random.default_rng(3).uniform(-np.pi, np.pi, (6, 6)))
+    T[0, 0, 3] = np.nan
+    T[1, 1, 1] = np.nan
+    T[2, 2, 3] = np.inf
+    T[3, 0, 0] = -np.inf
+    T[4] = np.nan
+    T[5, :3, :3] = np.inf
+    (q_ref, v_ref), (q, v) = ur5_ik(T), ur5_ik_numba(T)
+    assert not v_ref.any() and not v.any()
+    assert np.isnan(q).all() and np.isnan(q_ref).all()
+
+
+def _rigid(rng: np.random.Generator) -> np.ndarray:
+    X = forward(rng.uniform(-np.pi, np.pi, 6))
+    X[:3, 3] = rng.uniform(-0.2, 0.2, 3)
+    return X
+
+
+def test_the_tool_argument_is_the_product_on_the_right():
+    rng = np.random.default_rng(4)
+    W, X = forward(rng.uniform(-np.pi, np.pi, (5000, 6))), _rigid(rng)
+    q, v = ur5_ik_numba(W @ np.linalg.inv(X), tool=X)
+    q_ref, v_ref = ur5_ik(W)
+    np.testing.assert_array_equal(v, v_ref)
+    assert np.abs(wrap_angle(q[v] - q_ref[v])).max() < AGREE_RAD
+    np.testing.assert_array_equal(ur5_ik_numba(W, tool=np.eye(4))[0], ur5_ik_numba(W)[0])
+    with pytest.raises(ValueError, match="tool"):
+        ur5_ik_numba(W, tool=np.eye(3))
+
+
+def test_the_planners_call_agrees_with_the_reference_on_its_poses(planner16):
+    """``Planner.tip_ik``, the planner's IK, against the numpy reference on the poses it
+    solves: every waypoint of the 16 rotations over a 0.2 m grid of the table, and every
+    recorded sample (the dense check's poses) at a few cells. Same validity of every
+    branch; the angles agree to 1e-9 rad (2.4e-13 seen on a 0.05 m grid)."""
+    ticks = np.round(np.arange(-1.0, 1.01, 0.2), 10)
+    cells = [planner16.world_tip_poses((x, y)) for x in ticks for y in ticks]
+    center = np.array([0.45, 0.10, planner16.config.slice_center_z])
+    cells += [planner16.trajectory.placed(center, th) for th in planner16.thetas[::4]]
+    for W in cells:
+        (q_ref, v_ref), (q, v) = ur5_ik(W @ planner16.T_tip_flange), planner16.tip_ik(W)
+        np.testing.assert_array_equal(v, v_ref)
+        assert np.isnan(q[~v]).all()
+        assert np.abs(wrap_angle(q[v] - q_ref[v])).max(initial=0.0) < AGREE_RAD
+
+
+def test_without_a_cache_folder_the_kernel_is_compiled_in_the_process(monkeypatch):
+    """numba refuses ``cache=True`` (RuntimeError: no locator) where no cache folder is
+    writable; ``_jit`` then compiles without the disk cache."""
+    from rotclone_sim.kinematics import ur5_ik_numba as module
+
+    real_njit = module.numba.njit
+
+    def njit(fn, cache=False, **options):
+        if cache:
+            raise RuntimeError("cannot cache function 'f': no locator available for file 'x'")
+        return real_njit(fn, cache=cache, **options)
+
+    monkeypatch.setattr(module.numba, "njit", njit)
+    add = module._jit(lambda x: x + 1.0)
+    assert add(1.0) == 2.0 and type(add._cache).__name__ == "NullCache"

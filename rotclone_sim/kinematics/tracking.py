@@ -62,13 +62,13 @@ class ClosedFormTracker:
         self.max_joint_step = max_joint_step
 
     def track(self, T_world_tip: np.ndarray, starts: np.ndarray) -> TrackResult:
-        solutions, valid = ur5_ik_numba(T_world_tip @ self.T_tip_flange)  # (R, T, 8, 6)
+        solutions, valid = ur5_ik_numba(T_world_tip, tool=self.T_tip_flange)  # (R, T, 8, 6)
         return self.track_solutions(solutions, valid, starts)
 
     def track_path(self, T_world_tip: np.ndarray, start: np.ndarray) -> TrackResult:
         """``track`` of one trajectory (T, 4, 4) from one start (6,) [rad]; the same result,
         computed without the per-waypoint loop while the path keeps one IK branch."""
-        solutions, valid = ur5_ik_numba(T_world_tip @ self.T_tip_flange)  # (T, 8, 6)
+        solutions, valid = ur5_ik_numba(T_world_tip, tool=self.T_tip_flange)  # (T, 8, 6)
         q = self._one_branch(solutions, valid, start)
         if q is None:
             return self.track_solutions(solutions[None], valid[None], start[None, None])

@@ -4,10 +4,12 @@ compare it with).
 
 Same formulas, branch order, wrapping, validity rules and edge FK check as the numpy
 reference ``rotclone_sim.kinematics.ur5_ik.ur5_ik``; it differs only in rounding (about
-1e-15 rad). Faster because each pose is solved in registers: no (..., 8, 4, 4)
-temporaries, only the T14 entries the formulas read, and cos/sin of theta6 taken from the
-atan2 arguments instead of recomputed. Rigid transforms are 12-tuples (the top 3 x 4 rows,
-row-major).
+1e-13 rad on the planner's poses, 2e-10 at most on 100,000 random ones; near a wrist or
+elbow singularity the formulas amplify it, and within about 1e-7 rad of one rounding
+decides the FK edge check: tests/test_ik_numba.py). Faster because each pose is solved in
+registers: no (..., 8, 4, 4) temporaries, only the T14 entries the formulas read, cos/sin
+of theta6 taken from the atan2 arguments instead of recomputed, and a tool transform
+multiplied in the kernel. Rigid transforms are 12-tuples (the top 3 x 4 rows, row-major).
 """
 
 from __future__ import annotations
@@ -20,13 +22,20 @@ import numpy as np
 from rotclone_sim.kinematics.ur5_dh import ALPHA, A, D
 from rotclone_sim.kinematics.ur5_ik import _EDGE, _SINGULAR_SIN5, N_BRANCHES
 
-_D1, _D4, _D5, _D6 = (float(D[i]) for i in (0, 3, 4, 5))
-_A2, _A3 = float(A[1]), float(A[2])
-_CA = tuple(float(np.cos(a)) for a in ALPHA)
-_SA = tuple(float(np.sin(a)) for a in ALPHA)
-_D = tuple(float(d) for d in D)
-_AA = tuple(float(a) for a in A)
+_K = (
+    *(float(d) for d in D),
+    *(float(a) for a in A),
+    *(float(np.cos(a)) for a in ALPHA),
+    *(float(np.sin(a)) for a in ALPHA),
+    float(_EDGE),
+    float(_SINGULAR_SIN5),
+)
+"""The kernel's constants, passed as an argument (not read as globals, which numba would
+freeze into its disk cache, keyed by this file alone): d (6), a (6), cos alpha (6),
+sin alpha (6) of ``ur5_dh``, then ``ur5_ik``'s ``_EDGE`` and ``_SINGULAR_SIN5``."""
+assert len(_K) == 26
 _TWO_PI = 2 * math.pi
+_IDENTITY = np.eye(4)
 
 
 def _jit(fn=None, **options):
@@ -92,80 +101,90 @@ def _sin_of_acos(c):
 
 
 @_jit
-def _fk_residual(q, T):
-    """Largest |entry| of the top 3 x 4 rows of FK(q) - T, for q (6,), T (4, 4)."""
-    P = _dh(math.cos(q[0]), math.sin(q[0]), _D[0], _AA[0], _CA[0], _SA[0])
+def _fk_residual(q, T, k):
+    """Largest |entry| of the top 3 x 4 rows of FK(q) - T, for q (6,), T a 12-tuple, the
+    constants k (``_K``)."""
+    P = _dh(math.cos(q[0]), math.sin(q[0]), k[0], k[6], k[12], k[18])
     for i in range(1, 6):
-        P = _mul(P, _dh(math.cos(q[i]), math.sin(q[i]), _D[i], _AA[i], _CA[i], _SA[i]))
+        P = _mul(P, _dh(math.cos(q[i]), math.sin(q[i]), k[i], k[6 + i], k[12 + i], k[18 + i]))
     worst = 0.0
-    for i in range(3):
-        for j in range(4):
-            worst = max(worst, abs(P[4 * i + j] - T[i, j]))
+    for k in range(12):
+        worst = max(worst, abs(P[k] - T[k]))
     return worst
 
 
 @_jit
-def _ik_kernel(T, residual_tol, q, valid):
-    """Fill q (n, 8, 6) and valid (n, 8) for poses T (n, 4, 4); see ``ur5_ik``."""
-    abs_d4 = abs(_D4)
+def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
+    """Fill q (n, 8, 6) and valid (n, 8) for poses T (n, 4, 4), times ``tool`` (4, 4) on
+    the right if ``has_tool``, with the constants k (``_K``); see ``ur5_ik``."""
+    d1, d4, d5, d6 = k[0], k[3], k[4], k[5]
+    a2, a3 = k[7], k[8]
+    edge, singular_sin5 = k[24], k[25]
+    abs_d4 = abs(d4)
+    X = (
+        tool[0, 0], tool[0, 1], tool[0, 2], tool[0, 3], tool[1, 0], tool[1, 1],
+        tool[1, 2], tool[1, 3], tool[2, 0], tool[2, 1], tool[2, 2], tool[2, 3],
+    )  # fmt: skip
     for n in range(T.shape[0]):
         R = T[n]
-        x05 = R[0, 3] - _D6 * R[0, 2]
-        y05 = R[1, 3] - _D6 * R[1, 2]
-        r = math.hypot(x05, y05)
-        ok1 = r >= abs_d4
-        cphi = min(max(_D4 / r, -1.0), 1.0) if r > 0 else 1.0
-        sphi = _sin_of_acos(cphi)
-        phi = math.acos(cphi)
-        psi = math.atan2(y05, x05)
-        cpsi, spsi = (x05 / r, y05 / r) if r > 0 else (1.0, 0.0)
-        near1 = r - abs_d4 < _EDGE
         Tn = (
             R[0, 0], R[0, 1], R[0, 2], R[0, 3], R[1, 0], R[1, 1],
             R[1, 2], R[1, 3], R[2, 0], R[2, 1], R[2, 2], R[2, 3],
         )  # fmt: skip
+        if has_tool:
+            Tn = _mul(Tn, X)
+        x05 = Tn[3] - d6 * Tn[2]
+        y05 = Tn[7] - d6 * Tn[6]
+        r = math.hypot(x05, y05)
+        ok1 = r >= abs_d4
+        cphi = min(max(d4 / r, -1.0), 1.0) if r > 0 else 1.0
+        sphi = _sin_of_acos(cphi)
+        phi = math.acos(cphi)
+        psi = math.atan2(y05, x05)
+        cpsi, spsi = (x05 / r, y05 / r) if r > 0 else (1.0, 0.0)
+        near1 = r - abs_d4 < edge
         for i1 in range(2):
             sign1 = 1.0 if i1 == 0 else -1.0
             th1 = (psi + sign1 * phi) + math.pi / 2
             # sin, cos of psi +- phi + pi/2 by the angle-sum identities
             s1 = cpsi * cphi - sign1 * spsi * sphi
             c1 = -(spsi * cphi + sign1 * cpsi * sphi)
-            arg5 = (R[0, 3] * s1 - R[1, 3] * c1 - _D4) / _D6
+            arg5 = (Tn[3] * s1 - Tn[7] * c1 - d4) / d6
             ok5 = abs(arg5) <= 1.0
-            near5 = near1 or abs(arg5) > 1 - _EDGE
+            near5 = near1 or abs(arg5) > 1 - edge
             c5 = min(max(arg5, -1.0), 1.0)
             acos5 = math.acos(c5)
             # 0T1^-1 T, shared by both theta5 signs.
-            M = _mul(_inv(_dh(c1, s1, _D1, _AA[0], _CA[0], _SA[0])), Tn)
+            M = _mul(_inv(_dh(c1, s1, d1, k[6], k[12], k[18])), Tn)
             s5_pos = _sin_of_acos(c5)
             for i5 in range(2):
                 th5 = acos5 if i5 == 0 else -acos5
                 s5 = s5_pos if i5 == 0 else -s5_pos
-                y6 = (-R[0, 1] * s1 + R[1, 1] * c1) / s5
-                x6 = (R[0, 0] * s1 - R[1, 0] * c1) / s5
+                y6 = (-Tn[1] * s1 + Tn[5] * c1) / s5
+                x6 = (Tn[0] * s1 - Tn[4] * c1) / s5
                 th6 = math.atan2(y6, x6)
                 h6 = math.sqrt(x6 * x6 + y6 * y6)
-                ok56 = ok1 and ok5 and abs(s5) > _SINGULAR_SIN5
-                near56 = near5 or abs(s5) < _EDGE
+                ok56 = ok1 and ok5 and abs(s5) > singular_sin5
+                near56 = near5 or abs(s5) < edge
                 T46 = _mul(
-                    _dh(c5, s5, _D5, _AA[4], _CA[4], _SA[4]),
-                    _dh(x6 / h6, y6 / h6, _D6, _AA[5], _CA[5], _SA[5]),
+                    _dh(c5, s5, d5, k[10], k[16], k[22]),
+                    _dh(x6 / h6, y6 / h6, d6, k[11], k[17], k[23]),
                 )
                 T14 = _mul(M, _inv(T46))
                 px, py = T14[3], T14[7]
                 L2 = px * px + py * py
-                c3 = (L2 - _A2 * _A2 - _A3 * _A3) / (2 * _A2 * _A3)
+                c3 = (L2 - a2 * a2 - a3 * a3) / (2 * a2 * a3)
                 ok = ok56 and abs(c3) <= 1.0
-                near3 = near56 or abs(c3) > 1 - _EDGE
+                near3 = near56 or abs(c3) > 1 - edge
                 c3 = min(max(c3, -1.0), 1.0)  # clipped for acos once checked
                 acos3 = math.acos(c3)
                 L = math.sqrt(L2)
                 base2 = math.atan2(-py, -px)
                 base4 = math.atan2(T14[4], T14[0])
                 # asin is odd: one call serves both theta3 signs
-                arg2_pos = -_A3 * _sin_of_acos(c3) / L
+                arg2_pos = -a3 * _sin_of_acos(c3) / L
                 asin2_pos = math.asin(min(max(arg2_pos, -1.0), 1.0))
-                near2 = near3 or abs(arg2_pos) > 1 - _EDGE
+                near2 = near3 or abs(arg2_pos) > 1 - edge
                 for i3 in range(2):
                     b = 4 * i1 + 2 * i5 + i3
                     th3 = acos3 if i3 == 0 else -acos3
@@ -174,20 +193,24 @@ def _ik_kernel(T, residual_tol, q, valid):
                     qb = q[n, b]
                     qb[0], qb[1], qb[2] = _wrap(th1), _wrap(th2), _wrap(th3)
                     qb[3], qb[4], qb[5] = _wrap(th4), _wrap(th5), _wrap(th6)
-                    good = ok and (not near2 or _fk_residual(qb, R) < residual_tol)
+                    good = ok and (not near2 or _fk_residual(qb, Tn, k) < residual_tol)
                     valid[n, b] = good
                     if not good:
                         qb[:] = np.nan
 
 
 def ur5_ik_numba(
-    T_base_flange: np.ndarray, residual_tol: float = 1e-8
+    T_base_flange: np.ndarray, residual_tol: float = 1e-8, tool: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """All 8 closed-form solutions for flange poses (the compiled ``ur5_ik``).
 
     Args:
-        T_base_flange: (..., 4, 4) flange (tool0) poses in the DH base frame.
+        T_base_flange: (..., 4, 4) flange (tool0) poses in the DH base frame; with
+            ``tool``, poses P (..., 4, 4) whose flange pose is P @ tool.
         residual_tol: FK tolerance for solutions near a formula's domain edge (``ur5_ik``).
+        tool: (4, 4) rigid transform multiplied on the right of each pose inside the
+            kernel (``ur5_ik_numba(W, tool=T_tip_flange)`` is ``ur5_ik_numba(W @
+            T_tip_flange)`` up to rounding, without the (..., 4, 4) product in numpy).
     Returns:
         q: (..., 8, 6) joint angles [rad] wrapped to (-pi, pi], NaN where invalid.
         valid: (..., 8) bool.
@@ -195,7 +218,10 @@ def ur5_ik_numba(
     T = np.asarray(T_base_flange, dtype=float)
     batch = T.shape[:-2]
     flat = np.ascontiguousarray(T.reshape(-1, 4, 4))
+    X = _IDENTITY if tool is None else np.ascontiguousarray(tool, dtype=float)
+    if X.shape != (4, 4):
+        raise ValueError(f"tool: shape {X.shape}; give a (4, 4) transform")
     q = np.empty((len(flat), N_BRANCHES, 6))
     valid = np.empty((len(flat), N_BRANCHES), dtype=bool)
-    _ik_kernel(flat, float(residual_tol), q, valid)
+    _ik_kernel(flat, X, tool is not None, float(residual_tol), _K, q, valid)
     return q.reshape(*batch, N_BRANCHES, 6), valid.reshape(*batch, N_BRANCHES)

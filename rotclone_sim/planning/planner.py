@@ -294,7 +294,7 @@ class Planner:
         """The planner's IK: every closed-form solution (..., 8, 6) [rad] (NaN where invalid)
         and its validity (..., 8) for fork-tip poses W (..., 4, 4) in the world, by the
         compiled kernel ``ur5_ik_numba`` (the numpy ``ur5_ik`` is its test oracle)."""
-        return ur5_ik_numba(W @ self.T_tip_flange)
+        return ur5_ik_numba(W, tool=self.T_tip_flange)
 
     def path_cost(self, q: np.ndarray) -> np.ndarray:
         """The cost (``config.cost``) of paths q (..., T, 6) [rad] at the planning
