@@ -1,7 +1,15 @@
-"""Closed-form UR5 IK throughput: the numpy reference against the compiled (numba) kernel.
+"""Closed-form UR5 IK throughput through the planner's own call, against the numpy path.
 
-Poses come from FK of random configurations. Each figure is the best of several repeats
-(the machine is shared). Run on one core:
+The planner's call is ``Planner.tip_ik`` (the compiled kernel ``ur5_ik_numba``) on the
+world tip poses it solves for each cell: every waypoint of every rotation, (N, T, 4, 4).
+The numpy path is what the planner called before, ``ur5_ik(W @ T_tip_flange)`` (the
+reference, the tests' oracle). Both run in the same process on the same poses: the cells of
+a 0.1 m grid over the table, the planner's 16 rotations. The bare kernel on batches of FK
+poses of random configurations is printed beside them. Each figure is the best of several
+repeats, by the process's CPU time (the machine is shared: wall time counts the other
+jobs' share of the core too; the planner's call is printed by wall time as well). The
+first call's time in this (fresh) process is printed too: the compile, or the load from
+numba's disk cache. Run on one core:
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python benchmarks/bench_ik.py
 """
@@ -19,29 +27,78 @@ from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 BATCHES = (1000, 10_000)
 REPEATS = 7
 POSES_PER_REPEAT = 100_000
+GRID_STEP = 0.1
+"""Cell spacing [m] of the poses the planner's call is timed on (x, y in [-1, 1])."""
+
+
+def _best(run) -> tuple[float, float]:
+    """Best-of-``REPEATS`` (CPU time, wall time) [s] of ``run()``."""
+    cpu = wall = np.inf
+    for _ in range(REPEATS):
+        c0, w0 = time.process_time(), time.perf_counter()
+        run()
+        cpu, wall = min(cpu, time.process_time() - c0), min(wall, time.perf_counter() - w0)
+    return cpu, wall
 
 
 def poses_per_second(solve, T: np.ndarray) -> float:
-    """Best-of-``REPEATS`` throughput [poses/s] of ``solve`` on batches T (B, 4, 4)."""
+    """Throughput [poses/s of CPU time] of ``solve`` on batches T (B, 4, 4)."""
     calls = max(1, POSES_PER_REPEAT // len(T))
-    best = np.inf
-    for _ in range(REPEATS):
-        t0 = time.perf_counter()
+
+    def run():
         for _ in range(calls):
             solve(T)
-        best = min(best, time.perf_counter() - t0)
-    return calls * len(T) / best
+
+    return calls * len(T) / _best(run)[0]
+
+
+def cells_poses_per_second(solve, cells: list[np.ndarray]) -> tuple[float, float]:
+    """Throughput [poses/s] of ``solve`` called once per cell's poses: (by CPU time, by
+    wall time)."""
+    n = sum(W[..., 0, 0].size for W in cells)
+
+    def run():
+        for W in cells:
+            solve(W)
+
+    cpu, wall = _best(run)
+    return n / cpu, n / wall
 
 
 def main() -> None:
+    t0 = time.perf_counter()
+    ur5_ik_numba(forward(np.zeros((1, 6))))
+    first_call = time.perf_counter() - t0
+    print(f"first call in this process (compile or numba cache load): {first_call:.2f} s")
+
+    from rotclone_sim.constants import DEFAULT_DEMO
+    from rotclone_sim.planning.planner import PlannerConfig
+    from rotclone_sim.planning.registry import build_planner
+
+    planner = build_planner(DEFAULT_DEMO, PlannerConfig(rotations=16))
+    ticks = np.arange(-1.0, 1.0 + GRID_STEP / 2, GRID_STEP)
+    cells = [planner.world_tip_poses((x, y)) for x in ticks for y in ticks]
+
+    def numpy_path(W):
+        return ur5_ik(W @ planner.T_tip_flange)
+
+    (fast, fast_wall), (ref, ref_wall) = (
+        cells_poses_per_second(planner.tip_ik, cells),
+        cells_poses_per_second(numpy_path, cells),
+    )
+    print(
+        f"planner's call (Planner.tip_ik), {len(cells)} cells x {cells[0].shape[0]} rotations "
+        f"x {cells[0].shape[1]} waypoints: {fast / 1e6:6.3f} M poses/s; numpy path "
+        f"{ref / 1e6:6.3f} M poses/s; ratio {fast / ref:5.1f}x (CPU time; by wall time "
+        f"{fast_wall / 1e6:.3f} and {ref_wall / 1e6:.3f} M poses/s)"
+    )
     rng = np.random.default_rng(0)
-    ur5_ik_numba(forward(np.zeros((1, 6))))  # compile (or load the cache) before timing
     for batch in BATCHES:
         T = forward(rng.uniform(-np.pi, np.pi, (batch, 6)))
         ref, kernel = poses_per_second(ur5_ik, T), poses_per_second(ur5_ik_numba, T)
         print(
-            f"batch {batch:6d}: numpy {ref / 1e6:6.3f} M poses/s, numba {kernel / 1e6:6.3f} "
-            f"M poses/s, ratio {kernel / ref:5.1f}x"
+            f"bare kernel, batch {batch:6d}: numpy {ref / 1e6:6.3f} M poses/s, numba "
+            f"{kernel / 1e6:6.3f} M poses/s, ratio {kernel / ref:5.1f}x (CPU time)"
         )
 
 
