@@ -78,6 +78,15 @@ def _mul(P, Q):
 
 
 @_jit(inline="always")
+def _rows(M):
+    """The top 3 x 4 rows of a rigid transform M (4, 4) as a 12-tuple."""
+    return (
+        M[0, 0], M[0, 1], M[0, 2], M[0, 3], M[1, 0], M[1, 1],
+        M[1, 2], M[1, 3], M[2, 0], M[2, 1], M[2, 2], M[2, 3],
+    )  # fmt: skip
+
+
+@_jit(inline="always")
 def _inv(P):
     """Inverse of a rigid transform (12-tuple)."""
     tx = -(P[0] * P[3] + P[4] * P[7] + P[8] * P[11])
@@ -121,18 +130,9 @@ def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
     a2, a3 = k[7], k[8]
     edge, singular_sin5 = k[24], k[25]
     abs_d4 = abs(d4)
-    X = (
-        tool[0, 0], tool[0, 1], tool[0, 2], tool[0, 3], tool[1, 0], tool[1, 1],
-        tool[1, 2], tool[1, 3], tool[2, 0], tool[2, 1], tool[2, 2], tool[2, 3],
-    )  # fmt: skip
+    X = _rows(tool)
     for n in range(T.shape[0]):
-        R = T[n]
-        Tn = (
-            R[0, 0], R[0, 1], R[0, 2], R[0, 3], R[1, 0], R[1, 1],
-            R[1, 2], R[1, 3], R[2, 0], R[2, 1], R[2, 2], R[2, 3],
-        )  # fmt: skip
-        if has_tool:
-            Tn = _mul(Tn, X)
+        Tn = _mul(_rows(T[n]), X) if has_tool else _rows(T[n])
         x05 = Tn[3] - d6 * Tn[2]
         y05 = Tn[7] - d6 * Tn[6]
         r = math.hypot(x05, y05)
