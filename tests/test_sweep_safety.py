@@ -263,7 +263,7 @@ def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, m
     assert main(argv) == 130
     err = capsys.readouterr().err
     assert err == (
-        f"interrupted; finished work is kept in {out}; resume with: rotclone sweep --config "
+        f"interrupted: finished work is kept in {out}; resume with: rotclone sweep --config "
         f"{out / 'study.json'}\n"
     )
     monkeypatch.setattr(plots, "plot_reason_map", drawn)

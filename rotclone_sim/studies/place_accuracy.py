@@ -213,7 +213,7 @@ def run_place_accuracy(
     """Run (or resume) the study into ``out_dir`` (module docstring)."""
     from rotclone_sim.runfolder import row_from_json, run_jobs
     from rotclone_sim.studies.outputs import write_json, write_text
-    from rotclone_sim.studies.record import StudyInterrupted, write_study
+    from rotclone_sim.studies.record import StudyInterrupted, interrupted_detail, write_study
 
     for preset in config.presets:  # an unreachable plate is one line, before any run
         _plan(config, preset)
@@ -231,9 +231,9 @@ def run_place_accuracy(
             progress=STUDY if progress else None,
             describe=lambda r: f"{r.preset} {r.seed}: {r.outcome} {_mm(r.landing_error_m)} mm",
         )
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         write_study(out_dir, STUDY, config)
-        raise StudyInterrupted(STUDY, out_dir, f"interrupted; finished runs in {out_dir}") from None
+        raise StudyInterrupted(STUDY, out_dir, interrupted_detail(exc, out_dir)) from None
     doc = summary(run.rows)
     text = markdown(doc, config)
     rows = [dataclasses.asdict(r) for r in run.rows]

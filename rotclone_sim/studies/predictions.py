@@ -290,7 +290,7 @@ def run_predictions(
     ``predictions.md``. Ctrl-C raises ``StudyInterrupted`` once the finished runs and
     ``study.json`` are stored."""
     from rotclone_sim.studies.outputs import write_text
-    from rotclone_sim.studies.record import StudyInterrupted, write_study
+    from rotclone_sim.studies.record import StudyInterrupted, interrupted_detail, write_study
 
     out_dir = Path(out_dir)
     try:
@@ -307,11 +307,9 @@ def run_predictions(
                 f"{r.variant} {r.preset} {r.take} {r.depth_mm} mm x{r.load}: {r.outcome}"
             ),
         )
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         write_study(out_dir, STUDY, config)
-        raise StudyInterrupted(
-            STUDY, out_dir, f"interrupted; finished runs are in {out_dir}"
-        ) from None
+        raise StudyInterrupted(STUDY, out_dir, interrupted_detail(exc, out_dir)) from None
     doc = {
         "thresholds": thresholds(run.rows),
         "failing_mass_kg": {p: failing_mass(p) for p in ("firm", "ripe")},
