@@ -48,6 +48,16 @@ class UncutSkewer(skewer.Skewer):
         self.cut_per_length *= 1e6
 
 
+class MassStiffenedSkewer(skewer.Skewer):
+    """Negative control: model 3's links, whose stability limit grows with the node mass
+    whatever the slice weighs (no ``FLESH_DENSITY`` bound): a heavier slice gets stiffer
+    links."""
+
+    def __init__(self, model, data, preset, *args, **kwargs):
+        super().__init__(model, data, preset, *args, **kwargs)
+        self._stable /= min(1.0, skewer.FLESH_DENSITY / skewer.slice_density(preset))
+
+
 def _series(rig, variant, preset, take, depths, cls=skewer.Skewer):
     """Outcomes {depth [mm]: result} of a series on the rig."""
     out = {}
@@ -130,6 +140,29 @@ def _load_run(rig, preset, load, cls=skewer.Skewer):
 def test_half_the_failing_mass_holds_twice_does_not_firm(rig):
     assert _load_run(rig, "firm", 0.5).outcome == "held"
     assert _load_run(rig, "firm", 2.0).outcome != "held"
+
+
+def _heavier(rig, preset, factor, cls=skewer.Skewer):
+    """The tilt at the demo depth on a slice ``factor`` times as heavy from the start."""
+    p = tomato.get_preset(preset)
+    p = dataclasses.replace(p, mass=factor * p.mass)
+    return rig(RigRun(p, "tilt", 0.0055, skewer=cls))
+
+
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_a_heavier_slice_below_the_failing_mass_holds(rig, preset):
+    """Mass x2 and x4 (50 and 100 g) are below half of m* (285 g): held, as the statics
+    say, whatever the links' numerical limit would allow a heavier node."""
+    nominal = tomato.get_preset(preset).mass
+    for factor in (2.0, 4.0):
+        assert factor * nominal < 0.5 * failing_mass(preset)
+        assert _heavier(rig, preset, factor).outcome == "held"
+
+
+def test_links_that_stiffen_with_the_mass_tear_a_heavier_slice(rig):
+    """Negative control of the test above: with model 3's mass-scaled link limit the firm
+    slice of twice the mass tears out in the tilt (measured: 78 cuts from 4.07 s)."""
+    assert _heavier(rig, "firm", 2.0, MassStiffenedSkewer).outcome != "held"
 
 
 def test_a_model_without_the_cut_law_holds_twice_the_failing_mass(rig):

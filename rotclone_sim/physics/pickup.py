@@ -28,13 +28,16 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer, add_skewer
 
-PHYSICS_MODEL_VERSION = 3
+PHYSICS_MODEL_VERSION = 4
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
 3: channels in the slice's material coordinates (only flesh a tine was driven into along
 itself), compliant links capped by the grip and cut laws, the fork body kept out of the
-flesh, the take re-authored (the tips rise as the tines come flat, a slower lift)."""
+flesh, the take re-authored (the tips rise as the tines come flat, a slower lift).
+4: the links' stability limit taken at most at the flesh's density (``skewer.FLESH_DENSITY``),
+so a slice given more mass keeps the links of flesh; slices up to 1000 kg/m^3 (the presets:
+913) run as in model 3."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 

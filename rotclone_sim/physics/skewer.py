@@ -50,10 +50,18 @@ STABLE_STIFFNESS = 1.0
 """The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but,
 together on any node of the slice, no stiffer than this times ``m_node / h^2`` with ``h``
 the stiffness step (``Skewer.stiffness_step``, the model's 2 ms step unless a run says
-otherwise): the explicit forces then stay stable (at 3x a node rang at 5 mm/s at rest,
-measured). So a short channel is as stiff as the flesh, a long one on light nodes softer;
-the limit is a property of the model, not of the step a run takes (a run at half the step
-keeps the same links)."""
+otherwise) and ``m_node`` the node's mass at most at ``FLESH_DENSITY``: the explicit forces
+then stay stable (at 3x a node rang at 5 mm/s at rest, measured). So a short channel is as
+stiff as the flesh, a long one on light nodes softer; the limit is a property of the
+model's flesh, not of the step a run takes (a run at half the step keeps the same links)
+nor of a mass a run gives the slice beyond what flesh weighs."""
+FLESH_DENSITY = 1000.0
+"""Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050 kg/m^3; a general figure
+0.95-1.0 g/cm^3). A slice given more mass than flesh of its size weighs (a load test: mass
+x2 is 1830 kg/m^3) keeps the links of flesh of this density: heavier nodes would allow
+stiffer links, and in model 3 those rang past their caps while the tines turned (a slice
+of twice the nominal mass tore out in the tilt at 5.5 mm; kept as soft as the nominal
+slice's links, it held)."""
 DRIVE_SPEED = 2.0e-3
 """A channel opens only where the fork drives a tine forward along itself faster than this
 [m/s]. Opening flesh takes a crack as wide as the tine at the tip, ``G_c D`` (0.39 N a tine
@@ -102,6 +110,11 @@ def add_skewer(root) -> None:
         tine.conaffinity = TINE_CONAFFINITY
 
 
+def slice_density(preset: TomatoPreset) -> float:
+    """The slice's mass over its disc's volume [kg/m^3] (firm and ripe: 913)."""
+    return preset.mass / (np.pi * (preset.diameter / 2) ** 2 * preset.thickness)
+
+
 class Skewer:
     """The channels of the four tines and their links, updated once a physics step.
 
@@ -141,7 +154,8 @@ class Skewer:
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
-        self._stable = STABLE_STIFFNESS * self._node_mass / h**2
+        flesh = min(1.0, FLESH_DENSITY / slice_density(preset))
+        self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
             np.hypot(TINE_LENGTH, max(abs(o) for o in TINE_OFFSETS))
