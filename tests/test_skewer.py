@@ -1,4 +1,4 @@
-"""The skewer (physics model 3) on the fork rig: channels only where a tine was driven along
+"""The skewer (physics model 4) on the fork rig: channels only where a tine was driven along
 itself into the flesh, links that follow the laws, forces that balance."""
 
 from __future__ import annotations

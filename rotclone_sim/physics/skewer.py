@@ -1,5 +1,5 @@
 """The skewer: the channels fork tines open in the flesh, the links that join flesh to tine,
-and the laws that let the flesh follow, slide or be cut (physics model 3).
+and the laws that let the flesh follow, slide or be cut (physics model 4).
 
 MuJoCo cannot pierce a flex (a thin tine only sinks into it), so the tines pass through the
 slice (``TINE_CONTYPE``: no tine-slice contact) and their hold on the flesh is modelled, in
