@@ -73,8 +73,8 @@ def test_vertical_lift_releases_the_slice(tomato):
 
     The physical check is the outcome: the tines went into the flesh (far deeper than the
     prick below) and still the slice stayed on the board. How many skewer events it took is
-    a detail that differs across CPUs (``slips > 0`` failed on an AMD EPYC, issue 18; 75 and
-    83 here, 74 and 84 with the path moved by 1e-6 rad), so it is not asserted.
+    a detail that differs across CPUs (``slips > 0`` failed on an AMD EPYC, issue 18; model 3
+    gave 75 and 83 here, 74 and 84 with the path moved by 1e-6 rad), so it is not asserted.
     """
     r = pickup(_plan_raised(VERTICAL_DEMO, 0.0), tomato=tomato)
     assert r.outcome == "missed" and r.slice_height_m < 0.01

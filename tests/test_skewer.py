@@ -1,4 +1,4 @@
-"""The skewer (physics model 3) on the fork rig: channels only where a tine was driven along
+"""The skewer (physics model 4) on the fork rig: channels only where a tine was driven along
 itself into the flesh, links that follow the laws, forces that balance."""
 
 from __future__ import annotations
@@ -149,8 +149,8 @@ def test_the_vertical_lift_slides_the_slice_off_at_the_grip(rig):
     f_l = friction_per_length(FIRM.tissue_modulus, FIRM.steel_friction)
     assert f_l * r.max_embedded_m < FIRM.weight
     # slips > 0 is the claim here (the flesh slid off the tips, not cut), not a detail: 74
-    # slips and no tear, the same with the path moved by 1e-9 or 1e-6 m (issue 18's failing
-    # slip count was the UR5 pickup's, tests/test_pickup.py, under physics model 2).
+    # slips and no tear (model 3), the same with the path moved by 1e-9 or 1e-6 m (issue
+    # 18's failing slip count was the UR5 pickup's, tests/test_pickup.py, physics model 2).
     assert r.outcome == "missed" and r.slips > 0 and r.slice_height_m < 0.01
 
 

@@ -21,20 +21,23 @@ from rotclone_sim.models.robots import get_robot
 from rotclone_sim.models.scenes import build_scene, compile_scene
 from rotclone_sim.models.tomato import TomatoPreset, resolve_preset
 from rotclone_sim.physics.outcome import (
-    FORK_SENSOR,
     Measurements,
     PickupResult,
+    add_fork_physics,
 )
 from rotclone_sim.physics.servo import feedforward_ctrl
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 3
+PHYSICS_MODEL_VERSION = 4
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
 3: channels in the slice's material coordinates (only flesh a tine was driven into along
 itself), compliant links capped by the grip and cut laws, the fork body kept out of the
-flesh, the take re-authored (the tips rise as the tines come flat, a slower lift)."""
+flesh, the take re-authored (the tips rise as the tines come flat, a slower lift).
+4: the links' stability limit taken at most at the flesh's density (``skewer.FLESH_DENSITY``),
+so a slice given more mass keeps the links of flesh; slices up to 1000 kg/m^3 (the presets:
+913) run as in model 3."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 
@@ -44,15 +47,7 @@ def build_pickup_model(
     """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
     contact sensor added."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
-    add_skewer(root)
-    root.sensor.add(
-        "contact",
-        name=FORK_SENSOR,
-        subtree1="fork/fork",
-        subtree2="slice_wrapper",
-        data="force",
-        reduce="netforce",
-    )
+    add_fork_physics(root)
     return compile_scene(root)
 
 

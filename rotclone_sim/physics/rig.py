@@ -24,8 +24,8 @@ from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
 from rotclone_sim.models.plate import add_plate
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
 from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
-from rotclone_sim.physics.outcome import FORK_SENSOR, Measurements, PickupResult
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.outcome import Measurements, PickupResult, add_fork_physics
+from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz
 
 BOARD_TOP = 0.012
@@ -120,6 +120,27 @@ def take_time(take: str, phase: str) -> float:
     return float(trajectory.phases.until_s[index] - trajectory.t[0])
 
 
+def board_root(name: str, timestep: float):
+    """An mjcf root with the physics options at ``timestep`` [s] and a 0.20 x 0.20 m board
+    ``BOARD_TOP`` thick at the origin, accepting the tines' collision bit (as the composed
+    scenes' table does)."""
+    from dm_control import mjcf
+
+    root = mjcf.RootElement(model=name)
+    root.compiler.angle = "radian"
+    root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
+    root.worldbody.add(
+        "geom",
+        name="board",
+        type="box",
+        size=(0.1, 0.1, BOARD_TOP / 2),
+        pos=(0, 0, BOARD_TOP / 2),
+        friction=(0.5, 0.005, 0.0001),
+        conaffinity=3,
+    )
+    return root
+
+
 def build_rig_model(
     preset: TomatoPreset,
     timestep: float,
@@ -132,35 +153,14 @@ def build_rig_model(
     fork, a mocap body; the skewer's collision bits and the fork-slice contact sensor added.
     With ``plate_xy`` also a table under them (a plane at z = 0), the plate
     (``models.plate``) centred there and the sensors of ``physics.place``."""
-    from dm_control import mjcf
-
-    root = mjcf.RootElement(model="fork_rig")
-    root.compiler.angle = "radian"
-    root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=3,
-    )
+    root = board_root("fork_rig", timestep)
     if plate_xy is not None:
         root.worldbody.add("geom", name="table", type="plane", size=(1, 1, 0.1), conaffinity=3)
         add_plate(root, plate_xy)
     centre = (*slice_xy, BOARD_TOP + preset.thickness / 2)
     add_slice(root, centre, preset, yaw=slice_yaw, cells=cells)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR))).mocap = "true"
-    add_skewer(root)
-    root.sensor.add(
-        "contact",
-        name=FORK_SENSOR,
-        subtree1="fork/fork",
-        subtree2="slice_wrapper",
-        data="force",
-        reduce="netforce",
-    )
+    add_fork_physics(root)
     if plate_xy is not None:
         from rotclone_sim.physics.place import add_support_sensors
 
