@@ -57,7 +57,7 @@ class MassStiffenedSkewer(skewer.Skewer):
 
     def __init__(self, model, data, preset, *args, **kwargs):
         super().__init__(model, data, preset, *args, **kwargs)
-        self._stable /= min(1.0, skewer.FLESH_DENSITY / skewer.slice_density(preset))
+        self._stable /= min(1.0, skewer.FLESH_DENSITY / preset.density)
 
 
 def _series(rig, variant, preset, take, depths, cls=skewer.Skewer):

@@ -97,6 +97,11 @@ class TomatoPreset:
         """Weight of the slice [N] under standard gravity."""
         return self.mass * 9.81
 
+    @property
+    def density(self) -> float:
+        """The slice's mass over its disc's volume [kg/m^3] (firm and ripe: 913)."""
+        return self.mass / (np.pi * (self.diameter / 2) ** 2 * self.thickness)
+
 
 PRESETS: dict[str, TomatoPreset] = {
     "firm": TomatoPreset(

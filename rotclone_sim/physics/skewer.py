@@ -20,8 +20,7 @@ the slice's own material coordinates (``physics.slice_material``), resolved insi
   moment) on the fork body. So the skewer's forces on the slice are known exactly; whatever
   else carries the slice is a MuJoCo contact of the fork body (palm, neck, handle).
 
-Nothing is welded and nothing is moved by hand. ``Skewer`` writes ``data.xfrc_applied`` of
-the fork and the slice's nodes; call ``step_update`` after every ``mj_step``.
+Nothing is welded or moved by hand; call ``Skewer.step_update`` after every ``mj_step``.
 """
 
 from __future__ import annotations
@@ -41,27 +40,19 @@ from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 TINE_CONTYPE = 2
 """contype of the tines: bit 2 only, so the slice (bit 1) passes through them."""
 TINE_CONAFFINITY = 2
-"""conaffinity of the tines. A board or table that the tines should touch needs bit 2 in its
-conaffinity (for example 3)."""
+"""conaffinity of the tines: a board or table they should touch needs bit 2 (e.g. 3)."""
 LINK_SPACING = 0.00025
-"""Channel points along a tine [m]: 32 over the slice's 8 mm, so depth resolves to 0.25 mm
-(a cell of the flex is 8 mm thick)."""
+"""Channel points along a tine [m]: 32 over the 8 mm slice (one flex cell): 0.25 mm depth."""
 STABLE_STIFFNESS = 1.0
-"""The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but,
-together on any node of the slice, no stiffer than this times ``m_node / h^2`` with ``h``
-the stiffness step (``Skewer.stiffness_step``, the model's 2 ms step unless a run says
-otherwise) and ``m_node`` the node's mass at most at ``FLESH_DENSITY``: the explicit forces
-then stay stable (at 3x a node rang at 5 mm/s at rest, measured). So a short channel is as
-stiff as the flesh, a long one on light nodes softer; the limit is a property of the
-model's flesh, not of the step a run takes (a run at half the step keeps the same links)
-nor of a mass a run gives the slice beyond what flesh weighs."""
+"""The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but, together
+on a node, no stiffer than this times ``m_node / h^2``: ``h`` the stiffness step (the model's
+2 ms unless a run says otherwise), ``m_node`` the node's mass, at most at ``FLESH_DENSITY``.
+The explicit forces then stay stable (at 3x a node rang at 5 mm/s at rest, measured). The
+limit is the model flesh's, not that of a run's step or of a mass a run gives the slice."""
 FLESH_DENSITY = 1000.0
-"""Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050 kg/m^3; a general figure
-0.95-1.0 g/cm^3). A slice given more mass than flesh of its size weighs (a load test: mass
-x2 is 1830 kg/m^3) keeps the links of flesh of this density: heavier nodes would allow
-stiffer links, and in model 3 those rang past their caps while the tines turned (a slice
-of twice the nominal mass tore out in the tilt at 5.5 mm; kept as soft as the nominal
-slice's links, it held)."""
+"""Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050; 0.95-1.0 g/cm^3). A slice
+denser than this (mass x2: 1830) keeps the links of flesh of this density: in model 3 the
+stiffer links of heavier nodes rang past their caps in the tilt (mass x2 tore at 5.5 mm)."""
 DRIVE_SPEED = 2.0e-3
 """A channel opens only where the fork drives a tine forward along itself faster than this
 [m/s]. Opening flesh takes a crack as wide as the tine at the tip, ``G_c D`` (0.39 N a tine
@@ -110,11 +101,6 @@ def add_skewer(root) -> None:
         tine.conaffinity = TINE_CONAFFINITY
 
 
-def slice_density(preset: TomatoPreset) -> float:
-    """The slice's mass over its disc's volume [kg/m^3] (firm and ripe: 913)."""
-    return preset.mass / (np.pi * (preset.diameter / 2) ** 2 * preset.thickness)
-
-
 class Skewer:
     """The channels of the four tines and their links, updated once a physics step.
 
@@ -154,7 +140,7 @@ class Skewer:
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
-        flesh = min(1.0, FLESH_DENSITY / slice_density(preset))
+        flesh = min(1.0, FLESH_DENSITY / preset.density)
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
