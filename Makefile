@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 
 UR5_MESHES := assets/ur5_meshes/meshes.json
 
-.PHONY: meshes ur5-meshes-or-shells demo test test-all check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
+.PHONY: meshes ur5-meshes-or-shells demo test test-all test-ci check assets scenes record-demos plan sweep-quick fig3 fig4 video regress \
 	robustness strategies predictions place-accuracy plate planners planners-quick stills strip bench sysdeps report examples clean
 
 $(STAMP): pyproject.toml
@@ -42,13 +42,19 @@ demo: $(STAMP) sysdeps ur5-meshes-or-shells
 # The fast tier (pyproject.toml's addopts: no physics, render, wheel, study or slow test),
 # failing under 70 % of rotclone_sim's lines run; then every other tier, so each test runs
 # once (README, "Tests").
-TIERS := physics or render or wheel or study or slow
+CI_TIERS := physics or render or wheel or study
+TIERS := $(CI_TIERS) or slow
 
 test: $(STAMP) sysdeps
 	MUJOCO_GL=egl $(PY) -m pytest -q --cov=rotclone_sim --cov-report= --cov-fail-under=70
 
 test-all: test
 	MUJOCO_GL=egl $(PY) -m pytest -q -m "$(TIERS)"
+
+# What CI runs (.ci/run): every tier but the slow cross-checks, i.e. every test that CI ran
+# before the tiers were split out of `make test`; `make test-all` adds the slow ones.
+test-ci: test
+	MUJOCO_GL=egl $(PY) -m pytest -q -m "($(CI_TIERS)) and not slow"
 
 check: $(STAMP)
 	$(PY) -m ruff check rotclone_sim tests benchmarks examples

@@ -222,9 +222,24 @@ def test_half_the_failing_mass_holds_twice_does_not_ripe(rig):
     assert _load_run(rig, "ripe", 2.0).outcome != "held"
 
 
+REFINED_FLEX_MOVES_THE_FIRM_TILT = pytest.mark.xfail(
+    strict=True,
+    reason="known, issue 16: on the flex refined once the firm tilt threshold moves by one "
+    "depth step (0.75 -> 1.0 mm; its channel length stays: 0.78 vs 0.76 mm) and the firm "
+    "vertical holds nothing to 7.5 mm (docs/physics.md, Convergence); strict, so a fix shows",
+)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("variant", ["step / 2", "cells x2"])
-@pytest.mark.parametrize("preset", ["firm", "ripe"])
+@pytest.mark.parametrize(
+    "variant, preset",
+    [
+        ("step / 2", "firm"),
+        ("step / 2", "ripe"),
+        pytest.param("cells x2", "firm", marks=REFINED_FLEX_MOVES_THE_FIRM_TILT),
+        ("cells x2", "ripe"),  # its move 1.25 -> 1.5 mm is not seen by these depths (no 1.25)
+    ],
+)
 def test_outcomes_converge(rig, variant, preset):
     """Half the step, and a flex with twice the cells: the same outcomes at every depth
     of the thresholds' neighbourhoods (so the same thresholds)."""
