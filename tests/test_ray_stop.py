@@ -8,8 +8,8 @@ import signal
 import time
 
 import pytest
-from test_pool import alive, descendants
-from test_sweep_safety import _cli
+from test_pool import alive, descendants, none_alive
+from test_sweep_safety import _cli, _wait_for_a_row
 
 from tests.conftest import HANG_S
 
@@ -23,9 +23,7 @@ def test_ray_sweep_stops_and_leaves_no_process(tmp_path, sig, code):
     out = tmp_path / "ray"
     proc = _cli(out, "--workers=2", "--backend=ray")
     rows = out / "rows.jsonl"
-    while not (rows.exists() and rows.stat().st_size):
-        assert proc.poll() is None, proc.stderr.read()
-        time.sleep(0.05)
+    _wait_for_a_row(proc, rows)
     started = descendants(proc.pid)
     assert started  # Ray's processes run below the sweep
     t0 = time.monotonic()
@@ -36,9 +34,6 @@ def test_ray_sweep_stops_and_leaves_no_process(tmp_path, sig, code):
     assert returncode == code, err
     last = err.splitlines()[-1]  # Ray logs its start above
     assert last.startswith("interrupted: ") and "resume with: rotclone sweep --config" in last
-    deadline = time.monotonic() + 60  # Ray's processes may take a moment to see the exit
-    while any(alive(p) for p in started) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    left = sorted(p for p in started if alive(p))
-    assert not left, f"processes outlived the sweep: {left}"
+    # Ray's processes may take a moment to see the exit
+    assert none_alive(started, within_s=60), f"outlived the sweep: {sorted(filter(alive, started))}"
     print(f"ray stop after {sig.name}: exited in {stopped_s:.1f} s")

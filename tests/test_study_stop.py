@@ -9,11 +9,11 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
-from test_pool import alive, descendants
+from test_pool import descendants, none_alive
+from test_sweep_safety import _wait_for_a_row
 
 from tests.conftest import HANG_S
 
@@ -50,9 +50,7 @@ def test_a_study_stops_keeps_its_runs_and_leaves_no_worker(tmp_path, name, sig, 
     out = tmp_path / name
     proc = _study(name, out)
     rows = out / ROWS.get(name, "rows.jsonl")
-    while not (rows.exists() and rows.stat().st_size):
-        assert proc.poll() is None, proc.stderr.read()
-        time.sleep(0.1)
+    _wait_for_a_row(proc, rows)
     workers = descendants(proc.pid)
     proc.send_signal(sig)
     returncode = proc.wait(timeout=HANG_S)  # a hang guard only
@@ -61,10 +59,7 @@ def test_a_study_stops_keeps_its_runs_and_leaves_no_worker(tmp_path, name, sig, 
     last = err.splitlines()[-1]  # MuJoCo may warn above it about an unstable run
     assert last.startswith("interrupted: ") and "stored in " + str(out) in last, err
     assert f"resume with: rotclone {name} --config {out / 'study.json'}" in last, err
-    deadline = time.monotonic() + 60
-    while any(alive(p) for p in workers) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert not [p for p in workers if alive(p)], "a worker outlived the study"
+    assert none_alive(workers, within_s=60), "a worker outlived the study"
     stored = len(rows.read_text().splitlines())
     assert stored >= 1
     dry = subprocess.run(
