@@ -117,8 +117,8 @@ def _fk_residual(q, T, k):
     for i in range(1, 6):
         P = _mul(P, _dh(math.cos(q[i]), math.sin(q[i]), k[i], k[6 + i], k[12 + i], k[18 + i]))
     worst = 0.0
-    for k in range(12):
-        worst = max(worst, abs(P[k] - T[k]))
+    for j in range(12):
+        worst = max(worst, abs(P[j] - T[j]))
     return worst
 
 
