@@ -213,13 +213,13 @@ def run_place_accuracy(
     """Run (or resume) the study into ``out_dir`` (module docstring)."""
     from rotclone_sim.runfolder import row_from_json, run_jobs
     from rotclone_sim.studies.outputs import write_json, write_text
-    from rotclone_sim.studies.record import StudyInterrupted, interrupted_detail, write_study
+    from rotclone_sim.studies.record import recorded
 
     for preset in config.presets:  # an unreachable plate is one line, before any run
         _plan(config, preset)
     jobs = [(config, Job(p, k)) for p in config.presets for k in range(config.runs)]
     out_dir = Path(out_dir)
-    try:
+    with recorded(STUDY, out_dir, config) as record:
         run = run_jobs(
             out_dir,
             config.identity(),
@@ -231,15 +231,12 @@ def run_place_accuracy(
             progress=STUDY if progress else None,
             describe=lambda r: f"{r.preset} {r.seed}: {r.outcome} {_mm(r.landing_error_m)} mm",
         )
-    except KeyboardInterrupt as exc:
-        write_study(out_dir, STUDY, config)
-        raise StudyInterrupted(STUDY, out_dir, interrupted_detail(exc, out_dir)) from None
-    doc = summary(run.rows)
-    text = markdown(doc, config)
-    rows = [dataclasses.asdict(r) for r in run.rows]
-    written = (
-        write_json(out_dir / "place_accuracy.json", {"summary": doc, "rows": rows}),
-        write_text(out_dir / "place_accuracy.md", text),
-        write_study(out_dir, STUDY, config),
-    )
+        doc = summary(run.rows)
+        text = markdown(doc, config)
+        rows = [dataclasses.asdict(r) for r in run.rows]
+        written = (
+            write_json(out_dir / "place_accuracy.json", {"summary": doc, "rows": rows}),
+            write_text(out_dir / "place_accuracy.md", text),
+            record,
+        )
     return PlaceAccuracyResult(run.rows, doc, text, written)

@@ -290,10 +290,10 @@ def run_predictions(
     ``predictions.md``. Ctrl-C raises ``StudyInterrupted`` once the finished runs and
     ``study.json`` are stored."""
     from rotclone_sim.studies.outputs import write_text
-    from rotclone_sim.studies.record import StudyInterrupted, interrupted_detail, write_study
+    from rotclone_sim.studies.record import recorded
 
     out_dir = Path(out_dir)
-    try:
+    with recorded(STUDY, out_dir, config) as record:
         run = run_jobs(
             out_dir,
             config.identity(),
@@ -307,21 +307,18 @@ def run_predictions(
                 f"{r.variant} {r.preset} {r.take} {r.depth_mm} mm x{r.load}: {r.outcome}"
             ),
         )
-    except KeyboardInterrupt as exc:
-        write_study(out_dir, STUDY, config)
-        raise StudyInterrupted(STUDY, out_dir, interrupted_detail(exc, out_dir)) from None
-    doc = {
-        "thresholds": thresholds(run.rows),
-        "failing_mass_kg": {p: failing_mass(p) for p in ("firm", "ripe")},
-        "loads": [dataclasses.asdict(r) for r in run.rows if r.load != 1.0],
-        "held_balance": _balance(run.rows),
-    }
-    text = markdown(doc)
-    written = [
-        write_text(out_dir / "predictions.json", json.dumps(doc, indent=1) + "\n"),
-        write_text(out_dir / "predictions.md", text),
-        write_study(out_dir, STUDY, config),
-    ]
+        doc = {
+            "thresholds": thresholds(run.rows),
+            "failing_mass_kg": {p: failing_mass(p) for p in ("firm", "ripe")},
+            "loads": [dataclasses.asdict(r) for r in run.rows if r.load != 1.0],
+            "held_balance": _balance(run.rows),
+        }
+        text = markdown(doc)
+        written = [
+            write_text(out_dir / "predictions.json", json.dumps(doc, indent=1) + "\n"),
+            write_text(out_dir / "predictions.md", text),
+            record,
+        ]
     return PredictionsResult(out_dir, run.rows, doc, text, tuple(written))
 
 

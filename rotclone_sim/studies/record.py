@@ -64,15 +64,9 @@ def recorded(study: str, out: Path, config: Any) -> Iterator[Path]:
         try:
             yield record
         except KeyboardInterrupt as exc:
-            raise StudyInterrupted(study, out, interrupted_detail(exc, out)) from None
-
-
-def interrupted_detail(exc: KeyboardInterrupt, out: Path) -> str:
-    """What an interrupted study kept: the job runner's count ('interrupted: 3 of 16 runs
-    stored in DIR') when the jobs were stopped, else that the finished work is in ``out``."""
-    if isinstance(exc, JobsInterrupted):
-        return str(exc)
-    return f"interrupted: finished work is kept in {out}"
+            jobs = isinstance(exc, JobsInterrupted)
+            detail = str(exc) if jobs else f"interrupted: finished work is kept in {out}"
+            raise StudyInterrupted(study, out, detail) from None
 
 
 def config_to_json(config: Any) -> Any:
