@@ -9,7 +9,8 @@ from rotclone_sim.glbackend import ensure_gl_backend
 
 ensure_gl_backend()  # before any test module imports mujoco
 
-BOARD_TOP = 0.012
+from rotclone_sim.physics.rig import BOARD_TOP, board_root  # noqa: E402 (mujoco: after the GL)
+
 HANG_S = 1800
 """The one time limit of a test's subprocess or wait [s]: a hang guard only, never what a
 test checks, so a loaded or slow machine still finishes inside it and a hung process fails
@@ -22,7 +23,6 @@ def board_and_slice_root(preset, model: str = "board_and_slice", slice_yaw: floa
     """An mjcf root with the physics options, the rig's board (``physics.rig.board_root``)
     and the slice resting centred on it."""
     from rotclone_sim.models import tomato
-    from rotclone_sim.physics.rig import board_root
 
     root = board_root(model, tomato.PHYSICS_OPTIONS["timestep"])
     tomato.add_slice(root, (0.0, 0.0, BOARD_TOP + preset.thickness / 2), preset, yaw=slice_yaw)
