@@ -9,7 +9,10 @@ poses of random configurations is printed beside them. Each figure is the best o
 repeats, by the process's CPU time (the machine is shared: wall time counts the other
 jobs' share of the core too; the planner's call is printed by wall time as well). The
 first call's time in this (fresh) process is printed too: the compile, or the load from
-numba's disk cache. Run on one core:
+numba's disk cache. Last, the numeric IK starts of the arms without a closed form (the Niryo
+One, the Panda): the damped least-squares solve of every seed, the compiled kernel
+(``NumericIK.solve``, what the planner calls) against the numpy reference
+(``NumericIK.solve_reference``), on FK poses of random configurations. Run on one core:
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python benchmarks/bench_ik.py
 """
@@ -100,6 +103,36 @@ def main() -> None:
             f"bare kernel, batch {batch:6d}: numpy {ref / 1e6:6.3f} M poses/s, numba "
             f"{kernel / 1e6:6.3f} M poses/s, ratio {kernel / ref:5.1f}x (CPU time)"
         )
+
+    for name in ("niryo_one", "panda"):
+        numeric_starts(name)
+
+
+def numeric_starts(name: str, n_poses: int = 10) -> None:
+    """Print the seeded solves per second of arm ``name``'s numeric IK, kernel and numpy
+    reference, on ``n_poses`` FK poses of random configurations (CPU time, one pass)."""
+    from rotclone_sim.kinematics.chain import SerialChain
+    from rotclone_sim.kinematics.numeric_ik import NumericIK
+    from rotclone_sim.models.robots import get_robot
+    from rotclone_sim.planning.collision import planning_model
+
+    spec = get_robot(name)
+    chain = SerialChain.from_model(planning_model(spec.name), spec.joint_names, "fork/tip")
+    ik = NumericIK(chain, spec.lower, spec.upper)
+    lo, hi = np.maximum(spec.lower, -np.pi), np.minimum(spec.upper, np.pi)
+    poses = chain.forward(np.random.default_rng(1).uniform(lo, hi, (n_poses, len(lo))))
+    hold = -1 if len(lo) == 7 else None
+    ik.solve(poses[0], ik._seeds, hold)  # compile or load
+    rates = []
+    for solve in (ik.solve, ik.solve_reference):
+        c0 = time.process_time()
+        for T in poses:
+            solve(T, ik._seeds, hold)
+        rates.append(n_poses * ik.n_seeds / (time.process_time() - c0))
+    print(
+        f"numeric IK of {name}, {ik.n_seeds} seeds a pose: kernel {rates[0]:8.0f} solves/s, "
+        f"numpy {rates[1]:8.0f} solves/s, ratio {rates[0] / rates[1]:5.1f}x (CPU time)"
+    )
 
 
 if __name__ == "__main__":

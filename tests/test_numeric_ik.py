@@ -138,3 +138,33 @@ def test_an_unreachable_pose_has_no_start():
     chain = SerialChain.from_model(planning_model(spec.name), spec.joint_names, "fork/tip")
     far = make_transform(np.eye(3), np.array([1.5, 0.0, 0.1]))
     assert NumericIK(chain, spec.lower, spec.upper).starts(far).shape == (0, 6)
+
+
+@pytest.mark.parametrize("name", ["niryo_one", "panda"])
+def test_the_compiled_solve_is_the_numpy_reference(name):
+    """The kernel ``solve`` (numba) against ``solve_reference`` (numpy), from the planner's
+    seeds to reachable and unreachable poses, the Panda with its last joint held: the same
+    seeds reach, at the same configurations up to the rounding of converged iterates."""
+    spec = get_robot(name)
+    chain = SerialChain.from_model(planning_model(spec.name), spec.joint_names, "fork/tip")
+    ik = NumericIK(chain, spec.lower, spec.upper)
+    n = len(spec.joint_names)
+    lo, hi = np.maximum(spec.lower, -np.pi), np.minimum(spec.upper, np.pi)
+    poses = list(chain.forward(np.random.default_rng(4).uniform(lo, hi, (6, n))))
+    poses.append(make_transform(np.eye(3), np.array([1.5, 0.0, 0.1])))  # out of reach
+    hold = -1 if n == 7 else None
+    agree = compared = 0
+    for T in poses:
+        q, reached = ik.solve(T, ik._seeds, hold)
+        q_ref, reached_ref = ik.solve_reference(T, ik._seeds, hold)
+        assert ((q >= spec.lower) & (q <= spec.upper)).all()
+        if hold is not None:
+            held = np.clip(ik._seeds, ik.lower, ik.upper)[:, hold]
+            np.testing.assert_array_equal(q[:, hold], held)
+        both = reached & reached_ref
+        np.testing.assert_allclose(q[both], q_ref[both], atol=1e-8)
+        agree += int((reached == reached_ref).sum())
+        compared += len(reached)
+    assert not ik.solve(poses[-1], ik._seeds, hold)[1].any()
+    # a seed that ends within rounding of the tolerance may be counted on one side only
+    assert agree >= compared - 2, (agree, compared)

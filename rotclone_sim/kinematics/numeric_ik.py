@@ -23,6 +23,7 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.chain import SerialChain
+from rotclone_sim.kinematics.numeric_ik_numba import solve_seeds
 
 TWO_PI = 2 * np.pi
 
@@ -88,8 +89,24 @@ class NumericIK:
         self, T_target: np.ndarray, seeds: np.ndarray, hold: int | None = None
     ) -> tuple[np.ndarray, np.ndarray]:
         """Damped least squares from every seed (S, n) [rad] towards the site pose
-        T_target (4, 4), joint ``hold`` (an index) kept at its seed's angle. Returns q
-        (S, n) within the limits and reached (S,) bool."""
+        T_target (4, 4), joint ``hold`` (an index) kept at its seed's angle, by the
+        compiled kernel (``numeric_ik_numba``). Returns q (S, n) within the limits and
+        reached (S,) bool."""
+        c = self.chain
+        q = solve_seeds(
+            np.asarray(T_target, float), np.asarray(seeds, float), self.lower, self.upper,
+            c.T_fixed, c.anchors, c.axes, c.T_last_site,
+            -1 if hold is None else hold % c.n_joints,
+            self.max_iterations, self.damping, self.max_step,
+            0.1 * self.pos_tol, 0.1 * self.rot_tol,
+        )  # fmt: skip
+        return q, self._reached(T_target, q)
+
+    def solve_reference(
+        self, T_target: np.ndarray, seeds: np.ndarray, hold: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``solve`` in numpy, all seeds together: the oracle the kernel is tested
+        against."""
         q = np.clip(np.array(seeds, float), self.lower, self.upper)
         eye = np.eye(6)
         active = np.ones(len(q), bool)
@@ -111,11 +128,15 @@ class NumericIK:
             big = np.abs(dq).max(axis=1, keepdims=True)
             dq *= np.minimum(1.0, self.max_step / np.maximum(big, 1e-300))
             q[active] = np.clip(q[active] + dq, self.lower, self.upper)
+        return q, self._reached(T_target, q)
+
+    def _reached(self, T_target: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(S,) bool: q (S, n) [rad] puts the site within ``pos_tol`` and ``rot_tol`` of
+        T_target (4, 4)."""
         e = pose_error(T_target, self.chain.forward(q))
-        reached = (np.linalg.norm(e[:, :3], axis=1) < self.pos_tol) & (
+        return (np.linalg.norm(e[:, :3], axis=1) < self.pos_tol) & (
             np.linalg.norm(e[:, 3:], axis=1) < self.rot_tol
         )
-        return q, reached
 
     def starts(self, T_target: np.ndarray) -> np.ndarray:
         """The distinct solutions (K, n) [rad] of the site pose T_target (4, 4), K <=
