@@ -32,7 +32,6 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar, TypedDict
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
@@ -310,6 +309,8 @@ class _Search:
         def cost(theta: float) -> float:
             v = self.verdict(float(theta), branch)
             return v.cost if v.feasible and v.cost is not None else penalty
+
+        from scipy.optimize import minimize_scalar  # here: a grid sweep never loads it
 
         minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": tol})
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 LATTICE_M = 0.002
 """Lattice spacing of the position offsets [m]."""
@@ -34,6 +33,8 @@ def offset_poses(T_slice_tip: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     """Tip poses (..., 4, 4) moved by offsets (..., 5) (module docstring), slice frame."""
     axes = tilt_axes(T_slice_tip)  # (..., 2, 3)
     rotvec = np.einsum("...k,...kj->...j", offsets[..., 3:], axes)
+    from scipy.spatial.transform import Rotation  # here: a grid sweep never loads it
+
     R = Rotation.from_rotvec(rotvec.reshape(-1, 3)).as_matrix().reshape(*rotvec.shape, 3)
     out = np.broadcast_to(T_slice_tip, (*offsets.shape[:-1], 4, 4)).copy()
     out[..., :3, :3] = R @ T_slice_tip[..., :3, :3]

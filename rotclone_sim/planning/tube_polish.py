@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.optimize import minimize
 
 from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.models.ur_arms import UrDh
@@ -115,6 +114,8 @@ class TubePolish:
 
     def run(self, offsets: np.ndarray) -> np.ndarray:
         """SLSQP from ``offsets`` (T, 5); the result (T, 5) scaled back inside the tube."""
+        from scipy.optimize import minimize  # here: a grid sweep never loads it
+
         result = minimize(
             self.fun,
             offsets[self.free],

@@ -8,8 +8,6 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from scipy.stats import binomtest
-
 CONFIDENCE = 0.95
 """The intervals' confidence level."""
 
@@ -19,6 +17,8 @@ def wilson_interval(successes: int, n: int) -> tuple[float, float]:
     without runs."""
     if n == 0:
         return (0.0, 1.0)
+    from scipy.stats import binomtest  # here: a sweep never loads it
+
     ci = binomtest(int(successes), int(n)).proportion_ci(CONFIDENCE, method="wilson")
     return (float(ci.low), float(ci.high))
 
