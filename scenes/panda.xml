@@ -20,7 +20,7 @@
     <body name="panda_link0" childclass="panda">
       <geom name="base" class="collision" type="cylinder"
         size="0.06 0.07" pos="0 0 0.07"/>
-      <body name="panda_link1" pos="0.0 -0.0 0.333" quat="1.0 0.0 0.0 0.0">
+      <body name="panda_link1" pos="0.0 0.0 0.333" quat="1.0 0.0 0.0 0.0">
         <inertial pos="0 0 0" mass="4.9707" diaginertia="0.007157808 0.007157808 0.007157808"/>
         <joint name="panda_joint1" range="-2.8973 2.8973"/>
         <geom name="link1" class="collision" size="0.06" fromto="0.0 0.0 -0.19 0.0 0.0 -0.06"/>
@@ -32,7 +32,7 @@
             <inertial pos="0 0 0" mass="3.2286" diaginertia="0.004649184000000001 0.004649184000000001 0.004649184000000001"/>
             <joint name="panda_joint3" range="-2.8973 2.8973"/>
             <geom name="link3" class="collision" size="0.055" fromto="0.0 0.0 -0.12 0.0 0.0 -0.03"/>
-            <body name="panda_link4" pos="0.0825 -0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
+            <body name="panda_link4" pos="0.0825 0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
               <inertial pos="0 0 0" mass="3.5879" diaginertia="0.005166576 0.005166576 0.005166576"/>
               <joint name="panda_joint4" range="-3.0718 -0.0698"/>
               <geom name="elbow" class="collision" size="0.055" fromto="0.0 0.0 -0.05 0.0 0.0 0.05"/>
@@ -41,11 +41,11 @@
                 <inertial pos="0 0 0" mass="1.2259" diaginertia="0.001765296 0.001765296 0.001765296"/>
                 <joint name="panda_joint5" range="-2.8973 2.8973"/>
                 <geom name="link5" class="collision" size="0.05" fromto="0.0 0.0 -0.22 0.0 0.0 -0.08"/>
-                <body name="panda_link6" pos="0.0 -0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
+                <body name="panda_link6" pos="0.0 0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
                   <inertial pos="0 0 0" mass="1.6666" diaginertia="0.0023999040000000004 0.0023999040000000004 0.0023999040000000004"/>
                   <joint name="panda_joint6" range="-0.0175 3.7525"/>
                   <geom name="link6" class="collision" size="0.045" fromto="0.0 0.0 -0.03 0.088 0.0 -0.03"/>
-                  <body name="panda_link7" pos="0.088 -0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
+                  <body name="panda_link7" pos="0.088 0.0 0.0" quat="0.7071067811865476 0.7071067811865475 0.0 0.0">
                     <inertial pos="0 0 0" mass="1.4655" diaginertia="0.00211032 0.00211032 0.00211032"/>
                     <joint name="panda_joint7" range="-2.8973 2.8973"/>
                     <geom name="link7" class="collision" size="0.04" fromto="0.0 0.0 -0.03 0.0 0.0 0.06"/>

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from rotclone_sim.models.mjcf_text import arm_tail, numbers
 from rotclone_sim.models.panda_arm import (
     PANDA_FLANGE_D,
     PANDA_LOWER,
@@ -44,12 +45,10 @@ CAPSULES: tuple[tuple[tuple[str, float, tuple[float, ...]], ...], ...] = (
 )
 """Per body: (name, radius [m], fromto in the body frame [m]) of its collision capsules
 (module docstring: an estimate)."""
+WHY = "link 1 stands on it at every angle, link 2 turns about joint 2 above it."
+"""Why the base's contacts with links 1 and 2 are excluded (a comment in the file)."""
 BASE_RADIUS, BASE_HEIGHT = 0.06, 0.14
 """The base column under link 1 [m] (an estimate)."""
-
-
-def _num(values) -> str:
-    return " ".join(repr(float(v)) for v in values)
 
 
 def _body(i: int, indent: str) -> list[str]:
@@ -58,15 +57,16 @@ def _body(i: int, indent: str) -> list[str]:
     quat = (math.cos(alpha / 2), math.sin(alpha / 2), 0.0, 0.0)
     inertia = 0.4 * PANDA_MASSES[i] * 0.06**2
     lines = [
-        f'{indent}<body name="{BODIES[i]}" pos="{_num(pos)}" quat="{_num(quat)}">',
+        f'{indent}<body name="{BODIES[i]}" pos="{numbers(pos)}" quat="{numbers(quat)}">',
         f'{indent}  <inertial pos="0 0 0" mass="{PANDA_MASSES[i]!r}" '
-        f'diaginertia="{_num((inertia,) * 3)}"/>',
-        f'{indent}  <joint name="{JOINTS[i]}" range="{_num((PANDA_LOWER[i], PANDA_UPPER[i]))}"/>',
+        f'diaginertia="{numbers((inertia,) * 3)}"/>',
+        f'{indent}  <joint name="{JOINTS[i]}" '
+        f'range="{numbers((PANDA_LOWER[i], PANDA_UPPER[i]))}"/>',
     ]
     for name, radius, fromto in CAPSULES[i]:
         lines.append(
             f'{indent}  <geom name="{name}" class="collision" size="{radius!r}" '
-            f'fromto="{_num(fromto)}"/>'
+            f'fromto="{numbers(fromto)}"/>'
         )
     if i + 1 < len(PANDA_MDH):
         lines += _body(i + 1, indent + "  ")
@@ -77,11 +77,10 @@ def _body(i: int, indent: str) -> list[str]:
 
 def panda_mjcf() -> str:
     """The arm-only MJCF of the Panda (module docstring)."""
-    home = _num(PANDA_READY)
     actuators = [
         f'    <position name="actuator{i + 1}" joint="{j}" '
-        f'ctrlrange="{_num((PANDA_LOWER[i], PANDA_UPPER[i]))}" '
-        f'forcerange="{_num((-PANDA_MAX_TORQUE[i], PANDA_MAX_TORQUE[i]))}"/>'
+        f'ctrlrange="{numbers((PANDA_LOWER[i], PANDA_UPPER[i]))}" '
+        f'forcerange="{numbers((-PANDA_MAX_TORQUE[i], PANDA_MAX_TORQUE[i]))}"/>'
         for i, j in enumerate(JOINTS)
     ]
     body = "\n".join(_body(0, "      "))
@@ -111,22 +110,7 @@ def panda_mjcf() -> str:
     </body>
   </worldbody>
 
-  <contact>
-    <!-- The base is welded to the world, so MuJoCo's parent-child filter does not apply to
-         it; link 1 stands on it at every angle, link 2 turns about joint 2 above it. -->
-    <exclude body1="panda_link0" body2="panda_link1"/>
-    <exclude body1="panda_link0" body2="panda_link2"/>
-  </contact>
-
-  <actuator>
-{chr(10).join(actuators)}
-  </actuator>
-
-  <keyframe>
-    <key name="home" qpos="{home}" ctrl="{home}"/>
-  </keyframe>
-</mujoco>
-"""
+{arm_tail("panda_link0", ("panda_link1", "panda_link2"), WHY, actuators, PANDA_READY)}"""
 
 
 def write_panda_mjcf(out_dir: Path) -> Path:

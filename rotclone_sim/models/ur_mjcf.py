@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
+from rotclone_sim.models.mjcf_text import arm_tail, numbers
 from rotclone_sim.models.ur_arms import UR_JOINT_NAMES, UrDh, UrJointLimits
 
 UR5_RADII = {"shoulder": 0.060, "upper_arm": 0.054, "elbow": 0.060, "forearm": 0.040}
@@ -57,6 +58,8 @@ JOINTS = UR_JOINT_NAMES
 ACTUATORS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3")
 HOME = (0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0)
 """The home keyframe [rad] (the UR5 scene's)."""
+WHY = "the shoulder sits on it at every pan angle."
+"""Why the base's contacts with the shoulder and upper arm are excluded (a file comment)."""
 _TWO_PI = repr(2 * math.pi)
 _PI = repr(math.pi)
 
@@ -69,13 +72,8 @@ def _fixed(dh: UrDh, i: int) -> np.ndarray:
     )
 
 
-def _num(values) -> str:
-    """Space-separated shortest round-trip floats (exact in the file)."""
-    return " ".join(repr(float(v) + 0.0) for v in values)
-
-
 def _capsule(name: str, radius: float, p0, p1, cls: str = "collision") -> str:
-    return f'<geom name="{name}" class="{cls}" size="{radius!r}" fromto="{_num((*p0, *p1))}"/>'
+    return f'<geom name="{name}" class="{cls}" size="{radius!r}" fromto="{numbers((*p0, *p1))}"/>'
 
 
 def _in_body(dh: UrDh, i: int, p) -> np.ndarray:
@@ -121,7 +119,7 @@ def _inertial(dh: UrDh, i: int, geoms) -> str:
     m = dh.masses[i]
     inertia = max(m * (3 * radius**2 + length**2) / 12, m * radius**2 / 2)
     pos = _in_body(dh, i, dh.centers_of_mass[i])
-    return f'<inertial pos="{_num(pos)}" mass="{m!r}" diaginertia="{_num([inertia] * 3)}"/>'
+    return f'<inertial pos="{numbers(pos)}" mass="{m!r}" diaginertia="{numbers([inertia] * 3)}"/>'
 
 
 def _body_lines(dh: UrDh, i: int, geoms, indent: str) -> list[str]:
@@ -131,7 +129,8 @@ def _body_lines(dh: UrDh, i: int, geoms, indent: str) -> list[str]:
     else:
         T = _fixed(dh, i - 1)
         half = dh.alpha[i - 1] / 2
-        place = f'pos="{_num(T[:3, 3])}" quat="{_num((math.cos(half), math.sin(half), 0, 0))}"'
+        quat = numbers((math.cos(half), math.sin(half), 0, 0))
+        place = f'pos="{numbers(T[:3, 3])}" quat="{quat}"'
     wrist = ' class="size_wrist"' if i >= 3 else ""
     limit = f' range="-{_PI} {_PI}"' if JOINTS[i] == "elbow_joint" else ""
     inner = indent + "  "
@@ -147,7 +146,7 @@ def _body_lines(dh: UrDh, i: int, geoms, indent: str) -> list[str]:
         lines += _body_lines(dh, i + 1, geoms, inner)
     else:
         lines.append(
-            f'{inner}<site name="flange" pos="{_num((0, 0, dh.d[5]))}" size="0.005" '
+            f'{inner}<site name="flange" pos="{numbers((0, 0, dh.d[5]))}" size="0.005" '
             'rgba="1 0.5 0 1" group="4"/>'
         )
     return [*lines, f"{indent}</body>"]
@@ -158,7 +157,6 @@ def ur_mjcf(name: str, dh: UrDh, limits: UrJointLimits) -> str:
     limits of ``limits`` (module docstring)."""
     geoms = link_geoms(dh)
     base_r = 0.075 * abs(dh.a[1]) / UR5_A2
-    home = _num(HOME)
     actuators = []
     for i, (act, joint) in enumerate(zip(ACTUATORS, JOINTS, strict=True)):
         cls = "size_wrist" if i >= 3 else name
@@ -203,22 +201,7 @@ def ur_mjcf(name: str, dh: UrDh, limits: UrJointLimits) -> str:
     </body>
   </worldbody>
 
-  <contact>
-    <!-- The base is welded to the world, so MuJoCo's parent-child filter does not apply to
-         it; the shoulder sits on it at every pan angle. -->
-    <exclude body1="base" body2="shoulder_link"/>
-    <exclude body1="base" body2="upper_arm_link"/>
-  </contact>
-
-  <actuator>
-{chr(10).join(actuators)}
-  </actuator>
-
-  <keyframe>
-    <key name="home" qpos="{home}" ctrl="{home}"/>
-  </keyframe>
-</mujoco>
-"""
+{arm_tail("base", ("shoulder_link", "upper_arm_link"), WHY, actuators, HOME)}"""
 
 
 def write_ur_mjcf(name: str, dh: UrDh, limits: UrJointLimits, out_dir: Path) -> Path:
