@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from rotclone_sim.cli.main import main
+from rotclone_sim.studies.workload import PARTS
 from rotclone_sim.writer import TEMP_MARK
 from tests.conftest import HANG_S
 
@@ -33,6 +34,7 @@ def kill(at, path):
             os._exit(9)
 writer.on_checkpoint = kill
 from rotclone_sim.cli.main import main
+from rotclone_sim.studies.workload import PARTS
 sys.exit(main(sys.argv[4:]))
 """
 
@@ -159,3 +161,14 @@ def test_dry_run_reads_only_and_fresh_starts_over(reference, tmp_path, capsys):
     manifest = json.loads((out / "manifest.json").read_text())
     assert [s["computed"] for s in manifest["sessions"]] == [25]  # all of it again
     _resumes_byte_equal(out, (out / "rows.jsonl").read_bytes(), reference)
+
+
+@pytest.mark.parametrize("command", sorted(PARTS))
+def test_every_long_study_has_a_dry_run(command, tmp_path, capsys):
+    """``--dry-run`` of each long study (``workload.PARTS``) into an empty folder: its
+    estimate, nothing written (the planners' dry run once raised on a renamed field)."""
+    out = tmp_path / command
+    assert main([command, "--dry-run", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "nothing was run" in text and " to run (about " in text
+    assert not out.exists() or not any(out.iterdir())

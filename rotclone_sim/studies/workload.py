@@ -166,7 +166,7 @@ def _planners(config: Any, out: Path | None) -> list[Part]:
 
     plans = config.plans
     jobs = plans.jobs()
-    each = sum(_plan_cpu(plans.spec(j.spec).planner, plans.rotations) for j in jobs) / len(jobs)
+    each = sum(_plan_cpu(plans.spec(j.spec).name, plans.rotations) for j in jobs) / len(jobs)
     parts = [
         Part(
             "plans (maps and series)",
