@@ -9,7 +9,7 @@ measured across solver noise and across machines (issue 18):
 - the same code on two CPUs (physics model 2): carried fractions 0.99995 and 0.9999985;
 - model 3, an AMD EPYC against model 3's copy of this file (written on another machine):
   carried fraction 5.4e-6 (firm) and 2.1e-7 (ripe) apart, channel length 1.46e-4 m and
-  4.2e-7 m apart (model 4's copy was written on that EPYC: the same figures to 1e-12);
+  4.2e-7 m apart (models 4 and 5 wrote their copies on that EPYC: the same figures to 1e-12);
 - model 3 on that EPYC, the path moved by Gaussian noise of 1e-12 / 1e-9 / 1e-6 rad
   (4 / 2 / 2 runs a preset): carried fraction within 3e-12 / 2.3e-10 / 4.2e-6, channel
   length within 2e-12 / 9e-10 / 1.3e-4 m of the unmoved run; outcomes and tears the same.

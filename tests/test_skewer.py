@@ -1,7 +1,9 @@
-"""The skewer (physics model 4) on the fork rig: channels only where a tine was driven along
+"""The skewer (physics model 5) on the fork rig: channels only where a tine was driven along
 itself into the flesh, links that follow the laws, forces that balance."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import mujoco
 import numpy as np
@@ -14,7 +16,7 @@ from rotclone_sim.models import tomato
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.physics import skewer
 from rotclone_sim.physics.rig import RigRun
-from rotclone_sim.physics.tissue import friction_per_length
+from rotclone_sim.physics.tissue import STANDARD_GRAVITY, friction_per_length
 
 FIRM, RIPE = tomato.get_preset("firm"), tomato.get_preset("ripe")
 
@@ -182,3 +184,42 @@ def test_turning_the_slice_grid_leaves_the_outcome(rig, nominal):
     turned = rig(RigRun(FIRM, "tilt", 0.0055, slice_yaw=np.radians(30.0)))
     assert turned.outcome == nominal[0].outcome
     assert turned.max_embedded_m == pytest.approx(nominal[0].max_embedded_m, abs=0.001)
+
+
+class StretchReleaseSkewer(skewer.Skewer):
+    """Negative control: model 4's slip rule, a link released as soon as its flesh point
+    lies past the tip, though its place on the tine has not slid there (the link's
+    compliance alone stretched the flesh past the tip)."""
+
+    def _remove(self, data, torn, slipped, across_per_m):
+        tip, R_tip = self.tip_frame(data)
+        tips = (tip + self._offsets @ R_tip.T)[self.tine]
+        nodes = self.material.node_positions(data)
+        flesh = np.einsum("nk,nkj->nj", self._w, nodes[self._idx])
+        past = np.einsum("nj,j->n", flesh - tips, R_tip[:, 2]) > 0.0
+        return super()._remove(data, torn, slipped | past, across_per_m)
+
+
+@pytest.mark.physics
+def test_the_channel_survives_the_links_turn_to_the_lift(rig):
+    """After the vertical pierce (at the slice centre, 7.5 mm) the links drag the flesh down
+    at their grip; the lift turns them up, which stretches them by twice their grip over
+    their (stability-limited) stiffness. That stretch alone must not release flesh: the
+    slice leaves the board on channels whose grip beats its weight and the lift's inertia,
+    and is held. The negative control (model 4's rule) releases the flesh the turn stretches
+    past the tips: it leaves the board on shorter channels (measured: 0.52 against 0.25 mm
+    lost a tine; the test asks for more than one link spacing in all)."""
+    from rotclone_sim.physics.rig import take_lift_acceleration
+    from rotclone_sim.studies.predictions import Case, variant_run
+
+    run = variant_run(Case("nominal", "firm", "vertical", 7.5))
+    r = rig(run)
+    assert r.outcome == "held" and r.embedded_at_lift_m is not None
+    f_l = friction_per_length(FIRM.tissue_modulus, FIRM.steel_friction)
+    load = FIRM.mass * (STANDARD_GRAVITY + take_lift_acceleration("vertical"))
+    assert f_l * r.embedded_at_lift_m > load
+    control = rig(dataclasses.replace(run, skewer=StretchReleaseSkewer))
+    assert control.embedded_at_lift_m is not None
+    lost = r.max_embedded_m - r.embedded_at_lift_m
+    lost_control = control.max_embedded_m - control.embedded_at_lift_m
+    assert lost_control > lost + skewer.LINK_SPACING

@@ -67,10 +67,11 @@ def _numpy_laws(s):
     cap_along, cap_across = s["grip"] * s["length"], s["cut"] * s["length"]
     k = s["k"]
     stretch = np.clip(r_along, -cap_along / k, cap_along / k)
-    anchor[:, 2] = np.clip(anchor[:, 2] - (r_along - stretch), -TINE_LENGTH, 0.0)
+    slid = anchor[:, 2] - (r_along - stretch)
+    anchor[:, 2] = np.clip(slid, -TINE_LENGTH, 0.0)
     r_along = (tips - p) @ axis + anchor[:, 2]
     across_per_m = k * np.linalg.norm(r_across, axis=1) / s["length"]
-    slipped = (tips - p) @ axis < 0.0
+    slipped = (slid > 0.0) & ((tips - p) @ axis < 0.0)
     force = k[:, None] * (r_along[:, None] * axis + r_across)
     places = tips + anchor @ s["R_tip"].T
     v_flesh = np.einsum("nk,nkj->nj", s["w"], s["v_nodes"][s["idx"]])

@@ -28,7 +28,7 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 4
+PHYSICS_MODEL_VERSION = 5
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
@@ -37,7 +37,10 @@ itself), compliant links capped by the grip and cut laws, the fork body kept out
 flesh, the take re-authored (the tips rise as the tines come flat, a slower lift).
 4: the links' stability limit taken at most at the flesh's density (``skewer.FLESH_DENSITY``),
 so a slice given more mass keeps the links of flesh; slices up to 1000 kg/m^3 (the presets:
-913) run as in model 3."""
+913) run as in model 3. 5: flesh slides off a tine when its link's place slides past the tip
+(with the flesh point past it), not as soon as the link's compliance stretches the flesh
+point past the tip: the channel no longer shortens when the links turn from the pierce's
+drag to the lift's load."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 

@@ -1,5 +1,5 @@
 """The skewer: the channels fork tines open in the flesh, the links that join flesh to tine,
-and the laws that let the flesh follow, slide or be cut (physics model 4).
+and the laws that let the flesh follow, slide or be cut (physics model 5).
 
 MuJoCo cannot pierce a flex (a thin tine only sinks into it), so the tines pass through the
 slice (``TINE_CONTYPE``: no tine-slice contact) and their hold on the flesh is modelled, in
@@ -14,7 +14,11 @@ the slice's own material coordinates (``physics.slice_material``), resolved insi
   (``physics.tissue``): along the tine by the grip ``f_l`` per metre (beyond it the flesh
   slides: the link's place on the tine moves), across it by the fracture toughness
   ``G_c`` per metre (beyond it the tine cuts through that flesh: the link is gone and the
-  tine never engages that flesh again). A channel point slid past the tip is released.
+  tine never engages that flesh again). A channel point slid off the tine is released:
+  its flesh lies past the tip and its place on the tine slides past the tip too. (The
+  links are softer than the flesh where the stability limit binds, ``STABLE_STIFFNESS``:
+  their stretch alone, as when they turn from the pierce's drag to the lift's load, carries
+  flesh points past the tip that still hold.)
 - **Forces** are applied explicitly (``data.xfrc_applied``): each link's force on the flesh
   goes to the nodes of its cell by its trilinear weights, the opposite force (and its
   moment) on the fork body. So the skewer's forces on the slice are known exactly; whatever

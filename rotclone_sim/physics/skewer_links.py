@@ -32,7 +32,9 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     Returns:
         r_along (n,) the spring's stretch along the tine after sliding, r_across (n, 3) its
         stretch across, across_per_m (n,) the across force per metre of channel [N/m], and
-        slipped (n,) bool: the flesh point has slid past the tip.
+        slipped (n,) bool: the flesh slid off the tine: the flesh point lies past the tip
+        and the link's place slides past it too (a point the link's compliance stretches
+        past the tip while it holds stays; so does one the tip pushes ahead).
     """
     n = len(tine)
     r_along = np.empty(n)
@@ -50,14 +52,15 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
             tip_along += (tip[a] - p[a]) * R_tip[a, 2]
         bound = cap_along[link] / k[link]
         stretch = min(max(along, -bound), bound)
-        anchor[link, 2] = min(max(anchor[link, 2] - (along - stretch), -tine_length), 0.0)
+        slid = anchor[link, 2] - (along - stretch)
+        anchor[link, 2] = min(max(slid, -tine_length), 0.0)
         r_along[link] = tip_along + anchor[link, 2]
         norm2 = 0.0
         for a in range(3):
             r_across[link, a] = r[a] - along * R_tip[a, 2]
             norm2 += r_across[link, a] ** 2
         across_per_m[link] = k[link] * math.sqrt(norm2) / length[link]
-        slipped[link] = tip_along < 0.0
+        slipped[link] = slid > 0.0 and tip_along < 0.0
     return r_along, r_across, across_per_m, slipped
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 
 from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, get_preset
 from rotclone_sim.motion.takes import PEEL_S, START_X
+from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
 from rotclone_sim.physics.rig import (
     LOAD_RAMP_S,
     RigRun,
@@ -268,8 +269,13 @@ class PredictionsConfig:
     """the nominal depth and load series only, at four depths (about 20 runs)"""
 
     def identity(self) -> dict:
-        """What a folder's rows belong to (``runfolder.run_jobs``)."""
-        return {"kind": STUDY, "cases": [dataclasses.asdict(c) for c in cases(self.quick)]}
+        """What a folder's rows belong to (``runfolder.run_jobs``): the cases and the
+        physics model (rows of another model are not resumed)."""
+        return {
+            "kind": STUDY,
+            "cases": [dataclasses.asdict(c) for c in cases(self.quick)],
+            "physics_model_version": PHYSICS_MODEL_VERSION,
+        }
 
 
 @dataclass(frozen=True)
