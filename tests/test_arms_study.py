@@ -47,6 +47,23 @@ def test_the_table_counts_the_sweeps_cells(arms):
         assert saved >= 0.0  # the best of 2 rotations includes the unrotated one
         assert float(row["s_per_cell"]) > 0.0
     assert (out / "arms.md").read_text().count("| ur") == 2
+    assert out / "maps.png" in result.written and "](maps.png)" in (out / "arms.md").read_text()
+
+
+def test_the_maps_figure_has_a_row_an_arm():
+    """``plot_arm_maps``: two maps a row, each row's maps on one colour scale."""
+    import matplotlib.pyplot as plt
+
+    from rotclone_sim.show.plots import plot_arm_maps
+    from tests.test_summary import _cell as cell
+
+    flat = [cell(0.0, 0.0, 1.0), cell(0.1, 0.0, None)]
+    turned = [cell(0.0, 0.0, 0.5), cell(0.1, 0.0, 2.0)]
+    fig = plot_arm_maps([("a", flat, turned), ("b", turned, turned)])
+    images = [ax.images[0] for ax in fig.axes if ax.images]
+    assert len(images) == 4
+    assert images[0].get_clim() == images[1].get_clim()
+    plt.close(fig)
 
 
 def test_a_rerun_resumes_every_sweep(arms):

@@ -7,7 +7,8 @@ Per arm two sweeps (``studies.sweep.run_sweep_study``, each resumable in its own
 (their cells cost seconds: ``studies.workload``). Then ``arms.md`` and ``table.csv``: per
 arm the feasible area unrotated and rotated, the cells rotating gains, the mean cost it saves
 on the cells feasible both ways, and the time a cell took one worker (the rotated sweep's
-wall time times its workers over its cells, from its manifest).
+wall time times its workers over its cells, from its manifest); ``maps.png`` puts every
+arm's Figure 3 beside its Figure 4.
 """
 
 from __future__ import annotations
@@ -130,7 +131,8 @@ def table_markdown(rows: list[ArmRow], rotations: int) -> str:
         f"\n## {r.arm}\n\n![fig3]({r.arm}/fig3/cost_map.png) ![fig4]({r.arm}/fig4/cost_map.png)"
         for r in rows
     ]
-    return head + "\n".join(lines) + "\n" + "\n".join(maps) + "\n"
+    both = "\n![Figure 3 beside Figure 4, each arm](maps.png)\n"
+    return head + "\n".join(lines) + "\n" + both + "\n".join(maps) + "\n"
 
 
 def run_arms(
@@ -142,9 +144,10 @@ def run_arms(
 ) -> ArmsResult:
     """Sweep every arm into ``out/<arm>/fig3`` and ``fig4`` (resumed where stored;
     ``workers``, ``backend`` and ``progress`` as ``sweep.run_sweep``), then the table
-    (module docstring). Ctrl-C or SIGTERM raises ``StudyInterrupted``; a rerun resumes."""
+    (module docstring) and ``maps.png``, every arm's two maps side by side. Ctrl-C or
+    SIGTERM raises ``StudyInterrupted``; a rerun resumes."""
     out = Path(out)
-    rows = []
+    rows, maps = [], []
     with recorded(STUDY, out, config) as record:
         for arm in config.arms:
             fig3, fig4 = out / arm / "fig3", out / arm / "fig4"
@@ -156,6 +159,7 @@ def run_arms(
                 fig4, workers, backend, progress,
             )  # fmt: skip
             summary = summarize(flat.cells, turned.cells, config.step(arm))
+            maps.append((arm, flat.cells, turned.cells))
             rows.append(
                 ArmRow(arm, config.step(arm), len(turned.cells), summary, seconds_per_cell(fig4))
             )
@@ -163,7 +167,10 @@ def run_arms(
         writer = csv.writer(table, lineterminator="\n")
         writer.writerow(COLUMNS)
         writer.writerows(r.values() for r in rows)
+        from rotclone_sim.show.plots import plot_arm_maps, save
+
         written = [
+            save(plot_arm_maps(maps), out / "maps.png"),
             write_text(out / "table.csv", table.getvalue()),
             write_text(out / "arms.md", table_markdown(rows, config.rotations)),
             record,
