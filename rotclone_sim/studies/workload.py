@@ -26,18 +26,19 @@ CPU_S = {
     "pickup": 7.4,
     "pickup_hold_5s": 6.6,
     "rig": 6.2,
-    "numeric_rotation": 0.39,
-    "numeric_rotation_7dof": 8.0,
+    "numeric_rotation": 0.024,
+    "numeric_rotation_7dof": 0.46,
 }
 """CPU time of one job [s], measured in one process on the development machine (Intel
 Xeon, 2 cores, shared: load about 3.5): a grid plan of one cell per rotation (81 cells at 1
 and 16 rotations: 6.2 and 80 ms a cell), a plan of one cell by each other planner (at
 (0.5, 0) m), a pickup in physics (a regression run, 1 s hold), a strategies trial (5 s
 hold) and a fork-rig run of the predictions. ``numeric_rotation``: a grid plan of one cell
-per rotation of an arm without a closed form (numeric starts, mink tracking), measured
-otherwise: the Niryo One's 121 cells of ``rotclone figure2`` at 1 rotation in 47 s, one
-process on a shared 2-core AMD EPYC; ``numeric_rotation_7dof``: the same for the Panda
-(q7 sampled at 8 angles), 6-10 s a cell and rotation there."""
+per rotation of an arm without a closed form (numeric starts by the compiled solve, mink
+tracking), measured otherwise: the Niryo One's ``rotclone arms`` sweep at 10 cm and 16
+rotations, 441 cells in 165 s, one process on a 2-core AMD EPYC shared with one other job;
+``numeric_rotation_7dof``: the same for the Panda (q7 sampled at 8 angles), 441 cells in
+1610 s on 2 workers."""
 
 
 @dataclass(frozen=True)
