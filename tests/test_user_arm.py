@@ -26,11 +26,18 @@ SPEEDS = (math.pi,) * 6
 
 
 def dh_arm_xml(
-    d=UR5_D, a=UR5_A, alpha=UR5_ALPHA, flange: bool = True, ranged: bool = True, speeds=SPEEDS
+    d=UR5_D,
+    a=UR5_A,
+    alpha=UR5_ALPHA,
+    flange: bool = True,
+    ranged: bool = True,
+    speeds=SPEEDS,
+    joints: int = 6,
 ) -> str:
     """A UR5-shaped 6-DOF MJCF from a DH table: body i is DH frame i-1 turned by joint i
     about z, so qpos are the DH angles and the site 'flange' is 0T6(q); thin capsules on
-    the upper arm and forearm, a column at the base."""
+    the upper arm and forearm, a column at the base. ``joints`` < 6 leaves the last joints
+    out (their bodies welded)."""
     limits = ' range="-6.283185307179586 6.283185307179586"' if ranged else ""
     inertial = '<inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>'
     body = ""
@@ -46,7 +53,9 @@ def dh_arm_xml(
         if i in (1, 2):  # the upper arm and the forearm along x of DH frames 2 and 3
             geom = f'<geom type="capsule" size="0.03" fromto="0 0 0.12 {a[i]} 0 0.12"/>'
         body += f'<body name="link{i + 1}" pos="{pos}" quat="{quat}">{inertial}'
-        body += f'<joint name="j{i + 1}" axis="0 0 1"{limits}/>{geom}'
+        if i < joints:
+            body += f'<joint name="j{i + 1}" axis="0 0 1"{limits}/>'
+        body += geom
         tail += "</body>"
     site = f"{math.cos(alpha[5] / 2)} {math.sin(alpha[5] / 2)} 0 0"
     if flange:
@@ -144,6 +153,38 @@ def test_the_ur5_model_file_as_a_user_arm_gets_the_closed_form_planners_verdicts
             if v.reason
         )
         assert got == want
+
+
+def test_the_panda_model_file_as_a_user_arm_plans_as_the_registered_panda(tmp_path):
+    """Seven joints: scenes/panda.xml with Franka's joint speeds added as ``max_velocity``
+    plans as ``--robot panda`` (the same starts, reasons and best cost)."""
+    from rotclone_sim.models.panda_arm import PANDA_MAX_VELOCITY
+
+    speeds = " ".join(repr(v) for v in PANDA_MAX_VELOCITY)
+    text = (
+        (SCENES_DIR / "panda.xml")
+        .read_text()
+        .replace(
+            "</mujoco>",
+            f'<custom><numeric name="max_velocity" size="7" data="{speeds}"/></custom></mujoco>',
+        )
+    )
+    path = tmp_path / "panda_copy.xml"
+    path.write_text(text)
+    assert len(get_robot(str(path)).joint_names) == 7
+    xy = (0.45, 0.10)
+    registered = PlannerChoice(robot="panda", rotations=2).build().plan(xy)
+    mine = PlannerChoice(robot=str(path), rotations=2).build().plan(xy)
+    assert [(v.reason, v.cost) for v in mine.candidates] == [
+        (v.reason, v.cost) for v in registered.candidates
+    ]
+
+
+def test_an_arm_of_five_joints_is_refused(tmp_path):
+    path = tmp_path / "arm.xml"
+    path.write_text(dh_arm_xml(joints=5, speeds=None))
+    with pytest.raises(ConfigError, match="give 6 or 7 hinge joints, base to tip"):
+        get_robot(str(path))
 
 
 @pytest.mark.parametrize(

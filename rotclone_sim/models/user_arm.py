@@ -1,11 +1,12 @@
 """A user's own arm from an MJCF file (``--robot path/to/arm.xml``).
 
 What the file must hold: a site named ``flange`` whose z axis is the flange normal (the
-fork's handle is mounted along it, as on the UR arms), and six hinge joints, each with a
-``range``, that move the flange as one serial chain, base to tip (one joint a body). The
-arm's base frame is the world frame of the file: mounted on the table top at the origin,
-z up. Joint speed limits are read from an optional ``<custom><numeric
-name="max_velocity" size="6" data="..."/></custom>`` [rad/s]; without it every joint gets
+fork's handle is mounted along it, as on the UR arms), and six or seven hinge joints, each
+with a ``range``, that move the flange as one serial chain, base to tip (one joint a body;
+a seventh is the redundant joint, sampled over its range as the Panda's q7). The arm's base
+frame is the world frame of the file: mounted on the table top at the origin, z up. Joint
+speed limits are read from an optional ``<custom><numeric name="max_velocity" size="6"
+data="..."/></custom>`` [rad/s] (one per joint); without it every joint gets
 ``DEFAULT_MAX_VELOCITY``. The arm has no closed-form IK: the planner finds its starts
 numerically (``kinematics.numeric_ik``) and tracks them with mink.
 """
@@ -24,8 +25,8 @@ from rotclone_sim.models.robots import RobotSpec
 DEFAULT_MAX_VELOCITY = np.pi
 """Joint speed limit [rad/s] of a user arm whose file names none: 180 deg/s, the UR5's
 (reference/facts.md)."""
-N_JOINTS = 6
-"""Joints a user arm has (the planner's paths are (T, 6))."""
+JOINT_COUNTS = (6, 7)
+"""Joints a user arm may have (what the numeric IK starts solve, ``kinematics.numeric_ik``)."""
 
 
 def user_arm_spec(path: str) -> RobotSpec:
@@ -57,11 +58,11 @@ def _read(path: str, _mtime: int) -> RobotSpec:
         body = int(model.body_parentid[body])
     joints.reverse()
     names = [model.joint(j).name for j in joints]
-    if len(joints) != N_JOINTS or any(
+    if len(joints) not in JOINT_COUNTS or any(
         model.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE for j in joints
     ):
         raise ConfigError(
-            f"robot: {path}: the joints moving site 'flange' are {names}; give {N_JOINTS} "
+            f"robot: {path}: the joints moving site 'flange' are {names}; give 6 or 7 "
             "hinge joints, base to tip"
         )
     for j, name in zip(joints, names, strict=True):
@@ -71,15 +72,15 @@ def _read(path: str, _mtime: int) -> RobotSpec:
             raise ConfigError(
                 f'robot: {path}: joint {name!r} has no range; give it range="lower upper" [rad]'
             )
-    speed = np.full(N_JOINTS, DEFAULT_MAX_VELOCITY)
+    speed = np.full(len(joints), DEFAULT_MAX_VELOCITY)
     numeric = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_velocity")
     if numeric >= 0:
         adr, size = model.numeric_adr[numeric], model.numeric_size[numeric]
         speed = np.array(model.numeric_data[adr : adr + size], float)
-        if len(speed) != N_JOINTS or not (np.isfinite(speed).all() and (speed > 0).all()):
+        if len(speed) != len(joints) or not (np.isfinite(speed).all() and (speed > 0).all()):
             raise ConfigError(
                 f"robot: {path}: numeric max_velocity is {speed.tolist()}; give "
-                f"{N_JOINTS} positive joint speeds [rad/s]"
+                f"{len(joints)} positive joint speeds [rad/s]"
             )
     ranges = model.jnt_range[joints]
     return RobotSpec(
