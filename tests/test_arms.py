@@ -244,13 +244,20 @@ def test_the_flag_with_a_bad_name_names_the_field_and_the_choices(command, capsy
     assert not (tmp_path / "s").exists()
 
 
-@pytest.mark.parametrize("command", ["pickup", "compare"])
-def test_physics_commands_refuse_another_arm_in_one_line(command, capsys):
-    assert main([command, "--robot", "ur3"]) == 2
+@pytest.mark.parametrize(
+    ("command", "robot", "runs"),
+    [
+        ("pickup", "panda", "ur3, ur5, ur5e, ur10, niryo_one"),
+        ("compare", "panda", "ur3, ur5, ur5e, ur10, niryo_one"),
+        ("place-accuracy", "ur3", "ur5"),
+    ],
+)
+def test_physics_commands_refuse_another_arm_in_one_line(command, robot, runs, capsys):
+    assert main([command, "--robot", robot]) == 2
     err = capsys.readouterr().err.strip()
     assert err == (
-        f"rotclone {command}: error: robot: ur3; physics runs only ur5 so far; plan it with "
-        "`rotclone plan --robot ur3` (or sweep), or leave --robot out"
+        f"rotclone {command}: error: robot: {robot}; this physics runs only {runs} so far; "
+        f"plan it with `rotclone plan --robot {robot}` (or sweep), or leave --robot out"
     )
 
 

@@ -85,8 +85,8 @@ def run_pickup(
     """Run one pickup in physics.
 
     Args:
-        q_ref: (T, 6) joint path [rad] of the arm's joints; t_ref: (T,) its times [s].
-        robot: 'ur5' or 'niryo_one'.
+        q_ref: (T, n) joint path [rad] of the arm's n joints; t_ref: (T,) its times [s].
+        robot: a registered arm's name or a path to an MJCF arm (``models.robots``).
         slice_xy: where the slice actually lies (x, y) [m].
         tomato: the slice: a preset or its name ('firm' or 'ripe').
         hold_s: hold at the last configuration [s]; settle_s: slice settling first [s].
@@ -94,15 +94,18 @@ def run_pickup(
             read (render); it must not change the state.
         model: a model from ``build_pickup_model`` for these arguments, to reuse it.
     """
+    spec = get_robot(robot)
+    n = len(spec.joint_names)
     q_ref = np.asarray(q_ref, float)
     t_ref = np.asarray(t_ref, float) - float(t_ref[0])
-    if q_ref.ndim != 2 or q_ref.shape[1] != 6 or len(t_ref) != len(q_ref) or len(q_ref) < 2:
-        raise ConfigError(f"q_ref: shape {q_ref.shape}; give (T, 6) with T = len(t_ref) >= 2")
+    if q_ref.ndim != 2 or q_ref.shape[1] != n or len(t_ref) != len(q_ref) or len(q_ref) < 2:
+        raise ConfigError(
+            f"q_ref: shape {q_ref.shape}; give (T, {n}) for {robot} with T = len(t_ref) >= 2"
+        )
     if not (np.isfinite(q_ref).all() and np.all(np.diff(t_ref) > 0)):
         raise ConfigError("q_ref/t_ref: NaN or non-increasing times; give a planned path")
     if not (np.isfinite(hold_s) and hold_s >= 0 and np.isfinite(settle_s) and settle_s >= 0):
         raise ConfigError(f"hold_s/settle_s: {hold_s}, {settle_s}; give durations >= 0 [s]")
-    spec = get_robot(robot)
     preset = resolve_preset(tomato)
     model = model or build_pickup_model(robot, slice_xy, tomato)
     data = mujoco.MjData(model)
@@ -114,7 +117,7 @@ def run_pickup(
     mujoco.mj_forward(model, data)
     skewer = Skewer(model, data, preset)
     reference = _Reference(q_ref, t_ref)
-    gain = feedforward_ctrl(model, np.zeros(6), np.ones(6), act)  # kv / kp of each actuator
+    gain = feedforward_ctrl(model, np.zeros(n), np.ones(n), act)  # kv / kp of each actuator
     t_end = settle_s + t_ref[-1] + hold_s
     measure = Measurements(model, data, skewer, t_end, settle_s + t_ref[-1])
     max_err, next_frame = 0.0, 0.0
@@ -161,7 +164,8 @@ def pickup(
     on_frame: FrameCallback | None = None,
     frame_dt: float = 1 / 30,
 ) -> PickupResult:
-    """Execute a plan (``rotclone_sim.planning.planner.Plan``) on the UR5 in physics.
+    """Execute a plan (``rotclone_sim.planning.planner.Plan``) in physics on its arm
+    (``plan.config["robot"]``, the UR5 where absent).
 
     The slice lies at the plan's target, moved by ``slice_error_m`` in a seeded direction
     (``perturbed_slice_xy``); the physics itself is deterministic.
@@ -172,7 +176,7 @@ def pickup(
     return run_pickup(
         plan.path_q,
         plan.path_t,
-        "ur5",
+        plan.config.get("robot", "ur5"),
         slice_xy,
         tomato,
         hold_s,

@@ -54,9 +54,9 @@ class PlaceAccuracyConfig:
     def __post_init__(self) -> None:
         from rotclone_sim.models.tomato import PRESETS
         from rotclone_sim.studies.place import parse_place
-        from rotclone_sim.studies.plan import check_physics_robot
+        from rotclone_sim.studies.plan import PLACE_ROBOTS, check_physics_robot
 
-        check_physics_robot(self.planner)
+        check_physics_robot(self.planner, PLACE_ROBOTS)
 
         if parse_place(self.place) is None:
             raise ConfigError("place: empty; give the plate's centre X,Y [m]")

@@ -44,16 +44,24 @@ class PlanResult:
     written: tuple[Path, ...]
 
 
-PHYSICS_ROBOTS = ("ur5",)
-"""The arms the physics scenes run (``physics`` builds the UR5's pickup scene and servo)."""
+PICKUP_ROBOTS = ("ur3", "ur5", "ur5e", "ur10", "niryo_one")
+"""The arms a pickup runs in physics (pickup, compare, demo, strip): the scene is built from
+the arm's own MJCF and its position servos track the plan (measured: the UR3, UR5e and UR10
+at a reachable cell hold both presets, tracking within 0.003 rad; the Niryo One within
+0.016 rad). Not the Panda: its estimated servo gains do not track its plans (1.6 rad off at
+(0.45, 0.10), measured), nor a user's MJCF arm, which may have no actuators."""
+PLACE_ROBOTS = ("ur5",)
+"""The arms the pick-and-place runs (place-accuracy, plate): ``physics.pick_place`` builds
+the UR5's scene."""
 
 
-def check_physics_robot(choice: PlannerChoice) -> None:
-    """ConfigError unless the arm of ``choice`` is one physics runs (``PHYSICS_ROBOTS``):
-    the commands that run a pickup refuse another arm before any work."""
-    if choice.robot not in PHYSICS_ROBOTS:
+def check_physics_robot(choice: PlannerChoice, robots: tuple[str, ...] = PICKUP_ROBOTS) -> None:
+    """ConfigError unless the arm of ``choice`` is one of ``robots`` (``PICKUP_ROBOTS``, or
+    ``PLACE_ROBOTS`` for the deposit): the commands that run physics refuse another arm
+    before any work."""
+    if choice.robot not in robots:
         raise ConfigError(
-            f"robot: {choice.robot}; physics runs only {', '.join(PHYSICS_ROBOTS)} so far; "
+            f"robot: {choice.robot}; this physics runs only {', '.join(robots)} so far; "
             f"plan it with `rotclone plan --robot {choice.robot}` (or sweep), or leave --robot out"
         )
 
