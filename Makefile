@@ -44,17 +44,20 @@ demo: $(STAMP) sysdeps ur5-meshes-or-shells
 # once (README, "Tests").
 CI_TIERS := physics or render or wheel or study
 TIERS := $(CI_TIERS) or slow
+# The marked tiers run their test files on every core (pytest-xdist), a file's tests on one
+# worker so that its module fixtures are built once.
+PARALLEL := -n auto --dist loadfile
 
 test: $(STAMP) sysdeps
 	MUJOCO_GL=egl $(PY) -m pytest -q --cov=rotclone_sim --cov-report= --cov-fail-under=70
 
 test-all: test
-	MUJOCO_GL=egl $(PY) -m pytest -q -m "$(TIERS)"
+	MUJOCO_GL=egl $(PY) -m pytest -q $(PARALLEL) -m "$(TIERS)"
 
 # What CI runs (.ci/run): every tier but the slow cross-checks, i.e. every test that CI ran
 # before the tiers were split out of `make test`; `make test-all` adds the slow ones.
 test-ci: test
-	MUJOCO_GL=egl $(PY) -m pytest -q -m "($(CI_TIERS)) and not slow"
+	MUJOCO_GL=egl $(PY) -m pytest -q $(PARALLEL) -m "($(CI_TIERS)) and not slow"
 
 check: $(STAMP)
 	$(PY) -m ruff check rotclone_sim tests benchmarks examples
