@@ -207,7 +207,7 @@ def test_the_channel_survives_the_links_turn_to_the_lift(rig):
     their (stability-limited) stiffness. That stretch alone must not release flesh: the
     slice leaves the board on channels whose grip beats its weight and the lift's inertia,
     and is held. The negative control (model 4's rule) releases the flesh the turn stretches
-    past the tips: it leaves the board on shorter channels (measured: 0.52 against 0.25 mm
+    past the tips: it leaves the board on shorter channels (measured: 0.51 against 0.25 mm
     lost a tine; the test asks for more than one link spacing in all)."""
     from rotclone_sim.physics.rig import take_lift_acceleration
     from rotclone_sim.studies.predictions import Case, variant_run
