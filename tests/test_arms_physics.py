@@ -33,3 +33,14 @@ def test_the_arm_picks_the_slice_up(plan, tomato):
     assert r.max_tracking_error_rad < TRACKING_RAD
     assert r.balance.net_ratio == pytest.approx(1.0, abs=0.05)
     assert r.fork_penetration_m <= 0.001
+
+
+def test_compare_runs_every_rotation_on_the_plans_arm():
+    """``rotclone compare`` on the UR3: each feasible rotation runs on the UR3 (it once ran
+    the UR3's joint path on the UR5, whose fork then missed the slice by 25-44 cm)."""
+    from rotclone_sim.studies.rotations import compare_rotations
+
+    planner = PlannerChoice(robot="ur3", rotations=8).build()
+    outcomes = compare_rotations(planner, CELLS["ur3"], workers=1)
+    assert outcomes and all(o.result.outcome == "held" for o in outcomes)
+    assert max(o.result.slice_to_tip_m for o in outcomes) < 0.05

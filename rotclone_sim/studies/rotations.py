@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
 from rotclone_sim.physics.place import PlaceResult
@@ -45,8 +46,8 @@ class RotationOutcome:
 
 
 def _run(args) -> PickupResult:
-    q, t, slice_xy, tomato = args
-    return run_pickup(q, t, "ur5", slice_xy, tomato)
+    q, t, slice_xy, tomato, robot = args
+    return run_pickup(q, t, robot, slice_xy, tomato)
 
 
 def _run_place(args) -> PlaceResult:
@@ -96,11 +97,14 @@ def compare_rotations(
         if s.feasible and (rotation_indices is None or s.rotation_index in rotation_indices)
     ]
     slice_xy = perturbed_slice_xy(plan.target_xy, seed, slice_error_m)
+    robot = plan.config.get("robot", "ur5")
+    if place and robot != "ur5":
+        raise ConfigError(f"robot: {robot}; the pick and place runs only ur5 so far")
     tasks = []
     runs = [(v, "grid") for v in verdicts]
     for v in verdicts:
         t, q = planner.dense_path(plan.target_xy, v)
-        tasks.append((q, t, slice_xy, tomato, place) if place else (q, t, slice_xy, tomato))
+        tasks.append((q, t, slice_xy, tomato, place) if place else (q, t, slice_xy, tomato, robot))
     best = plan.best
     if (
         with_plan_path
@@ -110,7 +114,7 @@ def compare_rotations(
     ):
         runs.append((best, plan.planner_name))
         own = (plan.path_q, plan.path_t, slice_xy, tomato)
-        tasks.append((*own, place) if place else own)
+        tasks.append((*own, place) if place else (*own, robot))
     outcomes = []
     run: Callable[[tuple], PickupResult | PlaceResult] = _run_place if place else _run
     for (v, name), r in zip(runs, map_tasks(run, tasks, workers), strict=True):
