@@ -376,12 +376,12 @@ def plot_level_rates(label: str, levels: list[float], rates: dict[str, list], pe
 def plot_arm_maps(arms: list[tuple[str, list[Cell], list[Cell]]]):
     """Figure 3 beside Figure 4 of each arm, a row an arm: (name, unrotated cells, rotated
     cells); a row's two maps on the same colour limits (``robust_limits``)."""
+    cost = COSTS["path_length"]
     fig, axes = plt.subplots(len(arms), 2, figsize=(9.0, 4.0 * len(arms)), squeeze=False)
     for (name, flat, turned), row in zip(arms, axes, strict=True):
         vmin, vmax = robust_limits(flat, turned)
         for ax, cells, kind in ((row[0], flat, "Fig. 3 unrotated"), (row[1], turned, "Fig. 4")):
             xs, ys, Z = _grid(cells, lambda c: c.best_cost)
-            cost = COSTS["path_length"]
             label = f"min {cost.label} [{cost.unit}]" if ax is row[1] else None
             _map_axes(ax, xs, ys, Z, "viridis", label, vmin, vmax, fig if label else None)
             ax.set_title(f"{name}: {kind}")
