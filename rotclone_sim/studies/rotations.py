@@ -20,6 +20,7 @@ from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.pickup import PickupResult, perturbed_slice_xy, run_pickup
 from rotclone_sim.physics.place import PlaceResult
 from rotclone_sim.pool import map_tasks
+from rotclone_sim.studies.plan import PLACE_ROBOTS
 from rotclone_sim.studies.rates import wilson_interval
 from rotclone_sim.writer import Appender
 
@@ -98,8 +99,10 @@ def compare_rotations(
     ]
     slice_xy = perturbed_slice_xy(plan.target_xy, seed, slice_error_m)
     robot = plan.config.get("robot", "ur5")
-    if place and robot != "ur5":
-        raise ConfigError(f"robot: {robot}; the pick and place runs only ur5 so far")
+    if place and robot not in PLACE_ROBOTS:
+        raise ConfigError(
+            f"robot: {robot}; the pick and place runs only {', '.join(PLACE_ROBOTS)} so far"
+        )
     tasks = []
     runs = [(v, "grid") for v in verdicts]
     for v in verdicts:
