@@ -7,6 +7,7 @@ import pytest
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning import REASONS, Planner, PlannerConfig
+from rotclone_sim.planning.plan import best_rotation
 
 LOCATIONS = [(0.45, 0.10), (0.30, -0.40), (-0.50, 0.20), (0.0, 0.55), (-0.35, -0.45)]
 
@@ -85,6 +86,35 @@ def test_joint_paths_respect_limits_and_speeds(planner16):
     assert ((q >= spec.lower) & (q <= spec.upper)).all()
     speed = np.abs(np.diff(q, axis=0)) / np.diff(plan.t)[:, None]
     assert (speed <= spec.max_velocity).all()
+
+
+CELL_CASES = [*LOCATIONS, (-0.1, -0.1), (0.05, -0.1), (-1.0, -1.0)]
+"""Feasible cells, a self-collision, a speed failure and an unreachable cell (N = 16)."""
+
+
+def test_the_cells_best_is_the_best_of_every_rotations(planner16, monkeypatch):
+    """``cheapest`` (one cost order over every rotation, a waypoint contact settling a
+    candidate) against the best of the per-rotation summaries, with fewer contact checks
+    in the feasible cells."""
+    checks = {"calls": 0}
+    contact_verdict = planner16.contact_verdict
+
+    def counted(*args, **kwargs):
+        checks["calls"] += 1
+        return contact_verdict(*args, **kwargs)
+
+    monkeypatch.setattr(planner16, "contact_verdict", counted)
+    reasons, calls = set(), []
+    for xy in CELL_CASES:
+        before = checks["calls"]
+        best = planner16.cheapest(xy)
+        mid = checks["calls"]
+        assert best == best_rotation(planner16.best_per_rotation(xy)), xy
+        calls.append((mid - before, checks["calls"] - mid))
+        reasons.add(best.reason)
+    assert reasons == {"", "self_collision", "speed", "unreachable"}
+    feasible = calls[: len(LOCATIONS)]
+    assert all(c < e for c, e in feasible), calls
 
 
 @pytest.mark.slow

@@ -11,7 +11,7 @@ from rotclone_sim.errors import ConfigError
 from rotclone_sim.provenance import config_hash
 from rotclone_sim.sweep import SweepConfig, load_rows, read_cells_csv, run_sweep
 
-SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3)  # 5 x 5 cells
+SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3, every_rotation=True)  # 5 x 5
 
 
 def _sweep(tmp_path, name, backend="inline", workers=1, **kw):
@@ -39,6 +39,26 @@ def test_outputs(reference):
     session = manifest["sessions"][-1]
     assert session["started"] and session["finished"] and session["computed"] == 25
     assert any(c.feasible for c in cells) and not all(c.feasible for c in cells)
+
+
+def test_a_cells_best_alone_gives_the_same_cells(reference, tmp_path):
+    """The default sweep stores a row a cell, its best (``Planner.cheapest``): the cells
+    are those of every rotation's rows (``every_rotation``, the reference), and a folder
+    of every rotation's rows is not resumed as one of cells' bests."""
+    best = _sweep(tmp_path, "best", every_rotation=False)
+    assert best.cells == reference.cells
+    rows = (best.out_dir / "rows.jsonl").read_text().splitlines()
+    assert len(rows) == 25
+    out = tmp_path / "every"
+    shutil.copytree(reference.out_dir, out)
+    with pytest.raises(ConfigError, match="every_rotation"):
+        run_sweep(SweepConfig(**{**SMALL, "every_rotation": False, "rotations": 4}), out,
+                  backend="inline", progress=False)  # fmt: skip
+
+
+def test_every_rotation_is_a_grid_setting():
+    with pytest.raises(ConfigError, match="every_rotation: planner 'refined'"):
+        SweepConfig(**SMALL, planner="refined")
 
 
 def test_killed_sweep_resumes_without_losing_rows(reference, tmp_path):

@@ -102,18 +102,21 @@ def test_one_row_per_cell_and_the_planner_in_the_manifest(folders):
     tube = json.loads((folders / "tube" / "manifest.json").read_text())["config"]
     assert (tube["eps_m"], tube["delta_deg"]) == (0.002, 0.0)
     grid_rows = (folders / "grid" / "rows.jsonl").read_text().splitlines()
-    assert len(grid_rows) == 3 * ROTATIONS
+    assert len(grid_rows) == 3  # the grid's too: a cell's best (not --every-rotation)
 
 
 def test_grid_sweep_is_unchanged(folders):
-    """The grid's identity holds no planner field, so its rows' config hash is the one it
-    had before sweeps took other planners; its cells are the exhaustive plan's."""
+    """The grid's identity holds no planner field, so with ``every_rotation`` its rows'
+    config hash is the one it had before sweeps took other planners and stored a cell's
+    best alone (``every_rotation`` named only when off); its cells are the exhaustive
+    plan's."""
     identity = SweepConfig(**THREE, rotations=ROTATIONS).identity()
     assert not {"planner", "eps_m", "delta_deg"} & set(identity)
+    assert identity["every_rotation"] is False
+    every = SweepConfig(**THREE, rotations=ROTATIONS, every_rotation=True).identity()
+    assert every == {k: v for k, v in identity.items() if k != "every_rotation"}
     manifest = json.loads((folders / "grid" / "manifest.json").read_text())
     assert manifest["config"] == identity
-    rows = [json.loads(line) for line in (folders / "grid" / "rows.jsonl").read_text().splitlines()]
-    assert {r["rotation_index"] for r in rows} == set(range(ROTATIONS))
     _assert_cells_are_plans(read_cells_csv(folders / "grid" / "cells.csv"), _direct("grid"))
 
 

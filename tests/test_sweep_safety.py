@@ -22,7 +22,7 @@ from rotclone_sim.sweep import SweepConfig, load_rows, run_sweep
 from tests.conftest import HANG_S
 
 ROOT = Path(__file__).resolve().parents[1]
-SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3, rotations=4)  # 5 x 5 cells
+SMALL = dict(xmin=-0.6, xmax=0.6, ymin=-0.6, ymax=0.6, step=0.3, rotations=4, every_rotation=True)
 BIG = dict(xmin=-0.8, xmax=0.8, ymin=-0.8, ymax=0.8, step=0.1)  # 17 x 17 cells, N = 16
 BIG_FLAGS = [f"--{k}={v}" for k, v in BIG.items()]
 
@@ -122,7 +122,7 @@ def test_ctrl_c_stops_keeps_rows_and_resumes(clean_big, tmp_path):
     assert proc.wait(timeout=HANG_S) == 130
     stored = rows.read_text()
     err = proc.stderr.read()
-    n = len(stored.splitlines()) // 16
+    n = len(stored.splitlines())  # a row a cell: its best
     assert err == (
         f"interrupted: {n} of 289 cells stored in {out}; resume with: rotclone sweep "
         f"--config {out / 'study.json'}\n"
@@ -269,8 +269,9 @@ def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, m
         return drawn(*args, **kwargs)
 
     monkeypatch.setattr(plots, "plot_reason_map", pressed)
-    flags = [f"--{k}={v}" for k, v in SMALL.items()]
-    argv = ["sweep", *flags, "--backend=inline", "--no-progress", "--out", str(out)]
+    flags = [f"--{k}={v}" for k, v in SMALL.items() if k != "every_rotation"]
+    argv = ["sweep", *flags, "--every-rotation", "--backend=inline", "--no-progress"]
+    argv += ["--out", str(out)]
     assert main(argv) == 130
     err = capsys.readouterr().err
     assert err == (

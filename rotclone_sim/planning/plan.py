@@ -8,7 +8,9 @@ verdict says whether it passed every check and, if not, the first check it faile
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Protocol, TypeVar
 
 import numpy as np
 
@@ -210,3 +212,22 @@ def summarize_rotations(candidates: tuple[Verdict, ...] | list[Verdict]) -> list
             )
         )
     return out
+
+
+class _Ranked(Protocol):
+    @property
+    def reason(self) -> str: ...
+    @property
+    def cost(self) -> float | None: ...
+    @property
+    def rotation_index(self) -> int: ...
+
+
+R = TypeVar("R", bound=_Ranked)
+
+
+def best_rotation(rows: Sequence[R]) -> R:
+    """The row (a sweep's ``SweepRow`` or a ``RotationSummary``) a cell keeps: the
+    cheapest feasible rotation, else the furthest failure (``selection_key``, ties to the
+    lower rotation index)."""
+    return min(rows, key=lambda r: selection_key(r.reason, r.cost, r.rotation_index))

@@ -30,16 +30,23 @@ from typing import Any, ClassVar
 import mujoco
 import numpy as np
 
-from rotclone_sim.constants import BOARD_TOP_Z, MAX_ROTATIONS, SLICE_DIAMETER, SLICE_THICKNESS
 from rotclone_sim.errors import ConfigError
-from rotclone_sim.kinematics.tracking import TRACKERS, ClosedFormTracker, MinkTracker, Tracker
+from rotclone_sim.kinematics.tracking import ClosedFormTracker, MinkTracker, Tracker
 from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
-from rotclone_sim.models.robots import check_target_robot, get_robot
+from rotclone_sim.models.robots import get_robot
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning.candidates import NumericCandidates, closed_form_candidates
 from rotclone_sim.planning.collision import CollisionChecker
 from rotclone_sim.planning.costs import CostContext, get_cost
-from rotclone_sim.planning.plan import Plan, RotationSummary, Verdict, cost_key, summarize_rotations
+from rotclone_sim.planning.plan import (
+    Plan,
+    RotationSummary,
+    Verdict,
+    best_rotation,
+    cost_key,
+    summarize_rotations,
+)
+from rotclone_sim.planning.planner_config import PlannerConfig
 from rotclone_sim.planning.prechecks import Candidates, pre_contact_verdicts
 from rotclone_sim.transforms import invert
 
@@ -49,59 +56,6 @@ plan (a 3600-rotation plan held them all at once: 966 MB) without costing speed:
 per-rotation contact checks, about 36 ms a rotation on this project's 2-core machine, are
 most of a plan's time; the block's IK and tracking about 1 ms a rotation (measured on 720
 rotations: 0.86 s before contacts, 25.8 s in all)."""
-
-
-@dataclass(frozen=True)
-class PlannerConfig:
-    """Planner settings.
-
-    Attributes:
-        rotations: N, the number of rotations theta_k = 2 pi k / N (1: the unrotated clone;
-            at most ``MAX_ROTATIONS``).
-        tracker: a name of ``rotclone_sim.kinematics.TRACKERS``: 'closed-form' (fast) or
-            'mink' (differential IK).
-        cost: a name registered in ``rotclone_sim.planning.costs.COSTS``.
-        max_step_m: largest tip move between planning waypoints [m].
-        max_step_deg: largest tip turn between planning waypoints [deg].
-        slice_diameter_m, slice_thickness_m: the slice planned for [m]: the demo's tip
-            poses are placed at its centre (half its thickness above the board) and its
-            rigid stand-in is the slice of the contact checks.
-        robot: the target arm: a name of ``models.robots.TARGET_ROBOTS`` or a path to an
-            MJCF arm (``models.user_arm``). An arm without a closed-form IK (the Niryo
-            One, an MJCF arm) starts from numeric IK and is tracked by mink: its
-            ``tracker`` 'closed-form' reads as 'mink'.
-    """
-
-    rotations: int = 16
-    tracker: str = "closed-form"
-    cost: str = "path_length"
-    max_step_m: float = 0.01
-    max_step_deg: float = 5.0
-    slice_diameter_m: float = SLICE_DIAMETER
-    slice_thickness_m: float = SLICE_THICKNESS
-    robot: str = "ur5"
-
-    def __post_init__(self) -> None:
-        check_target_robot(self.robot)
-        if self.tracker == "closed-form" and get_robot(self.robot).dh is None:
-            object.__setattr__(self, "tracker", "mink")  # no closed form to track with
-        if not isinstance(self.rotations, int) or not 1 <= self.rotations <= MAX_ROTATIONS:
-            raise ConfigError(
-                f"rotations: {self.rotations!r}; give an integer N from 1 to {MAX_ROTATIONS} "
-                f"({360 / MAX_ROTATIONS} deg apart)"
-            )
-        if self.tracker not in TRACKERS:
-            raise ConfigError(f"tracker: {self.tracker!r}; use one of {sorted(TRACKERS)}")
-        get_cost(self.cost)
-        for name in ("max_step_m", "max_step_deg", "slice_diameter_m", "slice_thickness_m"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ConfigError(f"{name}: {value!r}; give a positive number")
-
-    @property
-    def slice_center_z(self) -> float:
-        """Height of the slice centre resting on the board [m]."""
-        return BOARD_TOP_Z + self.slice_thickness_m / 2
 
 
 @dataclass(frozen=True)
@@ -287,17 +241,37 @@ class Planner:
         branches' candidates that passed every earlier check are omitted too.
         """
         xy = _finite_xy(target_xy)
-        thetas = np.asarray(thetas, float)
         verdicts = []
-        for first in range(0, len(thetas), ROTATION_BLOCK):
-            block = thetas[first : first + ROTATION_BLOCK]
-            for rotation in self.pre_contact(xy, block):
-                rotation = [replace(v, rotation_index=v.rotation_index + first) for v in rotation]
-                verdicts += self._rotation_verdicts(xy, rotation, exhaustive, branches)
-            if self.rotation_progress is not None:
-                self.rotation_progress(first + len(block), len(thetas))
+        for rotation in self._pre_contact_rotations(xy, np.asarray(thetas, float)):
+            verdicts += self._rotation_verdicts(xy, rotation, exhaustive, branches)
         verdicts.sort(key=lambda v: (v.rotation_index, v.start_index))
         return verdicts
+
+    def cheapest(self, target_xy: tuple[float, float]) -> RotationSummary:
+        """The cell's best rotation, ``best_rotation(best_per_rotation(target_xy))`` (the
+        cheapest feasible candidate, else the furthest failure), with fewer contact checks:
+        the candidates of every rotation in one cost order, a contact at a waypoint settling
+        one at once, up to the first feasible one; only if none is, every rotation checked
+        as ``best_per_rotation`` does (the failures' reasons)."""
+        xy = _finite_xy(target_xy)
+        rotations = list(self._pre_contact_rotations(xy, self.thetas))
+        pending = [v for rotation in rotations for v in rotation if v.reason == "pending"]
+        pending.sort(key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index))
+        for v in pending:
+            final = self.contact_verdict(xy, v, fail_fast=True)
+            if final.feasible:
+                return summarize_rotations([final])[0]
+        verdicts = [v for r in rotations for v in self._rotation_verdicts(xy, r, False, None)]
+        return best_rotation(summarize_rotations(verdicts))
+
+    def _pre_contact_rotations(self, xy: tuple[float, float], thetas: np.ndarray):
+        """``pre_contact`` of ``thetas`` (N,) [rad] in blocks of ``ROTATION_BLOCK``: yields
+        each rotation's verdicts, ``rotation_index`` indexing ``thetas``."""
+        for first in range(0, len(thetas), ROTATION_BLOCK):
+            for rotation in self.pre_contact(xy, thetas[first : first + ROTATION_BLOCK]):
+                yield [replace(v, rotation_index=v.rotation_index + first) for v in rotation]
+            if self.rotation_progress is not None:
+                self.rotation_progress(min(first + ROTATION_BLOCK, len(thetas)), len(thetas))
 
     def _rotation_verdicts(
         self,

@@ -34,13 +34,16 @@ def sweep_planner(config: SweepConfig) -> Planner:
     return _WORKER_PLANNER[1]
 
 
-def cell_summaries(planner: Planner, xy: tuple[float, float]) -> list[RotationSummary]:
-    """What a sweep stores for a slice at ``xy``: for the grid planner itself, one summary
-    per rotation (``best_per_rotation``, the same as its ``plan``); for any other planner,
-    whose ``plan`` goes beyond the grid, one: its plan's (``plan_summary``)."""
-    if type(planner) is Planner:
-        return planner.best_per_rotation(xy)
-    return [plan_summary(planner.plan(xy))]
+def cell_summaries(
+    planner: Planner, xy: tuple[float, float], every_rotation: bool = False
+) -> list[RotationSummary]:
+    """What a sweep stores for a slice at ``xy``: for the grid planner its best rotation
+    (``Planner.cheapest``), or with ``every_rotation`` one summary per rotation
+    (``best_per_rotation``, the same as its ``plan``); for any other planner, whose
+    ``plan`` goes beyond the grid, its plan's (``plan_summary``)."""
+    if type(planner) is not Planner:
+        return [plan_summary(planner.plan(xy))]
+    return planner.best_per_rotation(xy) if every_rotation else [planner.cheapest(xy)]
 
 
 def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
@@ -49,7 +52,7 @@ def plan_cells(config: SweepConfig, cells: Task) -> list[SweepRow]:
     return [
         SweepRow.at(ix, iy, x, y, s)
         for ix, iy, x, y in cells
-        for s in cell_summaries(planner, (x, y))
+        for s in cell_summaries(planner, (x, y), config.every_rotation)
     ]
 
 

@@ -24,13 +24,18 @@ PLANNER_FIELDS: dict[str, object] = {
 """The planner fields of a config and the value at which ``identity`` leaves each out: a
 grid sweep's identity (and so its rows' config hash) is the one it had before sweeps took
 other planners and arms, and a stored config without them is a grid sweep of the UR5."""
+IDENTITY_DEFAULTS: dict[str, object] = {**PLANNER_FIELDS, "every_rotation": True}
+"""Every field ``identity`` may leave out, and the value a stored config without it has: the
+planner fields, and ``every_rotation`` (a sweep stored every rotation's row before it stored
+a cell's best; ``identity`` names it only where it changes the rows: a grid sweep of more
+than one rotation that stores the best alone)."""
 
 
 @dataclass(frozen=True)
 class SweepConfig(PlannerChoice):
     """Everything that changes a sweep's numbers (its identity guards resuming): the
-    planner (``PlannerChoice``: ``grid`` stores one row per cell and rotation, the others
-    one row per cell, their plan's best) and the grid of slice centres below."""
+    planner (``PlannerChoice``; a cell stores one row, its best, or with ``grid`` and
+    ``every_rotation`` one per rotation) and the grid of slice centres below."""
 
     xmin: float = -1.0
     """grid xmin [m]"""
@@ -42,6 +47,9 @@ class SweepConfig(PlannerChoice):
     """grid ymax [m]"""
     step: float = 0.025
     """grid spacing [m]; at most 1000000 cells a sweep"""
+    every_rotation: bool = False
+    """grid: store every rotation's best, not only the cell's (slower: each rotation's
+    candidates are contact-checked up to its own first feasible one)"""
 
     def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax", "step"):
@@ -60,6 +68,11 @@ class SweepConfig(PlannerChoice):
                 f"{MAX_CELLS}; give a coarser --step or smaller bounds"
             )
         super().__post_init__()
+        if self.every_rotation and self.planner != "grid":
+            raise ConfigError(
+                f"every_rotation: planner {self.planner!r} stores one row a cell, its plan's; "
+                "leave out --every-rotation or use planner grid"
+            )
 
     def _count(self, lo: float, hi: float) -> int:
         """Grid points from lo to hi inclusive (``axis``), counted without listing them."""
@@ -71,8 +84,9 @@ class SweepConfig(PlannerChoice):
 
     @property
     def rows_per_cell(self) -> int:
-        """Rows a cell stores: one per rotation for ``grid``, else one (the plan's best)."""
-        return rows_per_cell({"planner": self.planner, "rotations": self.rotations})
+        """Rows a cell stores: one per rotation for ``grid`` with ``every_rotation``, else
+        one (the cell's best)."""
+        return rows_per_cell(asdict(self))
 
     def axis(self, lo: float, hi: float) -> list[float]:
         """Grid coordinates from lo to hi inclusive [m]."""
@@ -88,7 +102,9 @@ class SweepConfig(PlannerChoice):
         when shipped (else absolute), with the content hash of the file and its sidecar; an
         MJCF arm (``robot`` a path) with the content hash of its file."""
         doc = asdict(self)
-        for name, omitted in PLANNER_FIELDS.items():
+        if self.planner != "grid" or self.rotations == 1:
+            doc["every_rotation"] = True  # one row a cell either way: the old identity
+        for name, omitted in IDENTITY_DEFAULTS.items():
             if doc[name] == omitted:
                 del doc[name]
         doc["demo"], doc["demo_sha256"] = demo_identity(Path(self.demo))
@@ -99,10 +115,13 @@ class SweepConfig(PlannerChoice):
 
 def identity_value(identity: dict, name: str) -> object:
     """A field of a stored config identity, a planner field left out read as its value
-    there (``PLANNER_FIELDS``)."""
-    return identity.get(name, PLANNER_FIELDS.get(name))
+    there (``IDENTITY_DEFAULTS``)."""
+    return identity.get(name, IDENTITY_DEFAULTS.get(name))
 
 
 def rows_per_cell(identity: dict) -> int:
     """Rows a cell of this config (``SweepConfig`` fields or a stored identity) stores."""
-    return identity["rotations"] if identity_value(identity, "planner") == "grid" else 1
+    every = identity_value(identity, "planner") == "grid" and identity_value(
+        identity, "every_rotation"
+    )
+    return identity["rotations"] if every else 1

@@ -1,32 +1,11 @@
-"""The typed records of a sweep: one row per cell x rotation (one per cell for planners
-other than ``grid``), one cell per grid point."""
+"""The typed records of a sweep: one row per cell, its best (``SweepConfig.every_rotation``:
+one per cell x rotation for ``grid``), one cell per grid point."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from typing import Protocol, TypeVar
 
-from rotclone_sim.planning.plan import Plan, RotationSummary, selection_key
-
-
-class _Ranked(Protocol):
-    @property
-    def reason(self) -> str: ...
-    @property
-    def cost(self) -> float | None: ...
-    @property
-    def rotation_index(self) -> int: ...
-
-
-R = TypeVar("R", bound=_Ranked)
-
-
-def best_rotation(rows: Sequence[R]) -> R:
-    """The row (a ``SweepRow`` or ``RotationSummary``) a cell keeps: the cheapest feasible
-    rotation, else the furthest failure (``selection_key``, ties to the lower rotation
-    index)."""
-    return min(rows, key=lambda r: selection_key(r.reason, r.cost, r.rotation_index))
+from rotclone_sim.planning.plan import Plan, RotationSummary, best_rotation
 
 
 def plan_summary(plan: Plan) -> RotationSummary:

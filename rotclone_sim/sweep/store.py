@@ -17,10 +17,11 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.planning.plan import best_rotation
 from rotclone_sim.rowfile import RunFormat, scan_rows
 from rotclone_sim.runfolder import read_manifest
-from rotclone_sim.sweep.config import PLANNER_FIELDS, rows_per_cell
-from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow, best_rotation
+from rotclone_sim.sweep.config import IDENTITY_DEFAULTS, rows_per_cell
+from rotclone_sim.sweep.records import CELL_COLUMNS, Cell, SweepRow
 from rotclone_sim.writer import write_text
 
 
@@ -57,10 +58,11 @@ SWEEP_FORMAT = RunFormat(
     part_of=_rotation,
     parts=rows_per_cell,
     config_problem=_sweep_config_problem,
-    defaults=PLANNER_FIELDS,
+    defaults=IDENTITY_DEFAULTS,
 )
-"""A sweep's rows (``runfolder.run_jobs``): one per cell and rotation for ``grid`` (a
-cell complete with ``rows_per_cell`` distinct rotations), one per cell otherwise."""
+"""A sweep's rows (``runfolder.run_jobs``): one per cell and rotation for ``grid`` with
+``every_rotation`` (a cell complete with ``rows_per_cell`` distinct rotations), one per
+cell otherwise."""
 
 
 def load_rows(out_dir: Path, rows_per_cell: int, config: str) -> list[SweepRow]:
