@@ -251,16 +251,23 @@ class Planner:
         """The cell's best rotation, ``best_rotation(best_per_rotation(target_xy))`` (the
         cheapest feasible candidate, else the furthest failure), with fewer contact checks:
         the candidates of every rotation in one cost order, a contact at a waypoint settling
-        one at once, up to the first feasible one; only if none is, every rotation checked
-        as ``best_per_rotation`` does (the failures' reasons)."""
+        one at once (the waypoint of the last contact tried first), up to the first
+        feasible one; only if none is, every rotation checked as ``best_per_rotation``
+        does (the failures' reasons)."""
         xy = _finite_xy(target_xy)
         rotations = list(self._pre_contact_rotations(xy, self.thetas))
         pending = [v for rotation in rotations for v in rotation if v.reason == "pending"]
         pending.sort(key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index))
+        hint = 0  # the waypoint of the last contact found: a likely one for the next
         for v in pending:
+            assert v.q is not None  # pending candidates carry their path
+            if self.checker.collides(v.q[min(hint, len(v.q) - 1)]):
+                continue  # infeasible; its reason is not needed unless none is feasible
             final = self.contact_verdict(xy, v, fail_fast=True)
             if final.feasible:
                 return summarize_rotations([final])[0]
+            if final.waypoint is not None and final.reason != "speed":
+                hint = final.waypoint
         verdicts = [v for r in rotations for v in self._rotation_verdicts(xy, r, False, None)]
         return best_rotation(summarize_rotations(verdicts))
 
@@ -269,7 +276,11 @@ class Planner:
         each rotation's verdicts, ``rotation_index`` indexing ``thetas``."""
         for first in range(0, len(thetas), ROTATION_BLOCK):
             for rotation in self.pre_contact(xy, thetas[first : first + ROTATION_BLOCK]):
-                yield [replace(v, rotation_index=v.rotation_index + first) for v in rotation]
+                if first:  # the first block's indices are already those of ``thetas``
+                    rotation = [
+                        replace(v, rotation_index=v.rotation_index + first) for v in rotation
+                    ]
+                yield rotation
             if self.rotation_progress is not None:
                 self.rotation_progress(min(first + ROTATION_BLOCK, len(thetas)), len(thetas))
 
