@@ -54,8 +54,8 @@ test: $(STAMP) sysdeps
 test-all: test
 	MUJOCO_GL=egl $(PY) -m pytest -q $(PARALLEL) -m "$(TIERS)"
 
-# What CI runs (.ci/run): every tier but the slow cross-checks, i.e. every test that CI ran
-# before the tiers were split out of `make test`; `make test-all` adds the slow ones.
+# Every tier but the slow cross-checks (about 40 min less than `make test-all`, which is
+# what CI runs: .ci/run).
 test-ci: test
 	MUJOCO_GL=egl $(PY) -m pytest -q $(PARALLEL) -m "($(CI_TIERS)) and not slow"
 
