@@ -3,7 +3,8 @@
 The labeller follows README "Checks, in order" literally: IK at every waypoint of a rotation
 (``ur5_ik``, the numpy reference, where the planner calls the compiled kernel), then per
 start branch the tracked path's joint limits, speeds, and MuJoCo contacts at every executed
-sample (the closed-form tracker over the reference's solutions at every recorded sample).
+sample (the numpy reference walk of the closed-form tracker over the reference's solutions at
+every recorded sample).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 from rotclone_sim.constants import SLICE_CENTER_Z
-from rotclone_sim.kinematics.tracking import ClosedFormTracker
+from rotclone_sim.kinematics.tracking import walk_reference
 from rotclone_sim.kinematics.ur5_ik import ur5_ik
 from rotclone_sim.planning import Planner, PlannerConfig
 
@@ -37,10 +38,10 @@ def brute_force_reasons(planner: Planner, xy: tuple[float, float]) -> list[tuple
             continue
         dense = planner.trajectory.placed(center, theta)
         starts = np.where(valid[0][:, None], solutions[0], np.nan)
-        tracker = ClosedFormTracker(spec)
-        tracked = tracker.track_solutions(solutions[None], valid[None], starts[None])
-        executed = tracker.track_solutions(
-            *(a[None] for a in ur5_ik(dense @ planner.T_tip_flange)), starts[None]
+        step = planner.tracker.max_joint_step
+        tracked = walk_reference(solutions[None], valid[None], starts[None], step)
+        executed = walk_reference(
+            *(a[None] for a in ur5_ik(dense @ planner.T_tip_flange)), starts[None], step
         )
         labels = []
         for b in range(8):

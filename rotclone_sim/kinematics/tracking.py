@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.kinematics.branch_walk_numba import JUMP, UNREACHABLE, walk
 from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
 from rotclone_sim.models.robots import UR5, RobotSpec
 from rotclone_sim.transforms import invert, rotation_angle_between
@@ -71,79 +72,75 @@ class ClosedFormTracker:
         return self.track_solutions(solutions, valid, starts)
 
     def track_path(self, T_world_tip: np.ndarray, start: np.ndarray) -> TrackResult:
-        """``track`` of one trajectory (T, 4, 4) from one start (6,) [rad]; the same result,
-        computed without the per-waypoint loop while the path keeps one IK branch."""
-        # (T, 8, 6), (T, 8)
-        solutions, valid = ur5_ik_numba(T_world_tip, tool=self.T_tip_flange, dh=self.dh)
-        q = self._one_branch(solutions, valid, start)
-        if q is None:
-            return self.track_solutions(solutions[None], valid[None], start[None, None])
-        return TrackResult(q[None, None], np.full((1, 1), -1), np.full((1, 1), "", "<U11"))
-
-    def _one_branch(self, solutions, valid, start) -> np.ndarray | None:
-        """The tracked path (T, 6) if, at every waypoint, the nearest solution is on the
-        branch picked at waypoint 1 and no step jumps; else None (the loop decides)."""
-        two_pi = 2 * np.pi
-
-        def nearest_to(prev, cand):  # cand (..., 8, 6) unwrapped next to prev (..., 6)
-            return cand + two_pi * np.round((prev[..., None, :] - cand) / two_pi)
-
-        if len(solutions) < 2 or np.isnan(start).any():
-            return None
-        d2 = np.where(valid[1], np.square(nearest_to(start, solutions[1]) - start).sum(-1), np.inf)
-        b = int(np.argmin(d2))
-        if not valid[1:, b].all():
-            return None
-        sol = solutions[1:, b]  # (T-1, 6)
-        turns = np.round((start - sol[0]) / two_pi) + np.concatenate(
-            [np.zeros((1, 6)), np.cumsum(np.round((sol[:-1] - sol[1:]) / two_pi), axis=0)]
-        )
-        q = np.concatenate([start[None], sol + two_pi * turns])
-        d2 = np.square(nearest_to(q[:-1], solutions[1:]) - q[:-1, None]).sum(-1)
-        picked = np.argmin(np.where(valid[1:], d2, np.inf), axis=-1)
-        steady = np.abs(np.diff(q, axis=0)).max() <= self.max_joint_step
-        return q if steady and (picked == b).all() else None
+        """``track`` of one trajectory (T, 4, 4) from one start (6,) [rad]."""
+        return self.track(T_world_tip[None], start[None, None])
 
     def track_solutions(
         self, solutions: np.ndarray, valid: np.ndarray, starts: np.ndarray
     ) -> TrackResult:
-        """Walk precomputed IK solutions (R, T, 8, 6), valid (R, T, 8) from starts (R, S, 6).
-
-        Only the paths still alive are advanced at each waypoint.
-        """
+        """Walk precomputed IK solutions (R, T, 8, 6), valid (R, T, 8) from starts (R, S, 6)
+        (the compiled ``branch_walk_numba.walk``; ``walk_reference`` is its oracle)."""
         R, T = solutions.shape[:2]
         S = starts.shape[1]
         q = np.empty((R * S, T, 6))
-        q[:, 0] = starts.reshape(R * S, 6)
-        row = np.repeat(np.arange(R), S)  # trajectory of each path
-        failed_at = np.where(np.isnan(q[:, 0]).any(-1), 0, -1)
-        code = np.where(failed_at == 0, 1, 0)  # 0: reached, 1: unreachable, 2: jump
-        two_pi = 2 * np.pi
-        alive = np.flatnonzero(failed_at < 0)
-        for t in range(1, T):
-            if not alive.size:
-                break
-            prev = q[alive, t - 1]  # (A, 6)
-            cand = solutions[row[alive], t]  # (A, 8, 6)
-            cand = cand + two_pi * np.round((prev[:, None] - cand) / two_pi)
-            d2 = np.square(cand - prev[:, None]).sum(-1)  # (A, 8)
-            d2 = np.where(valid[row[alive], t], d2, np.inf)
-            best = np.argmin(d2, axis=-1)
-            pick = np.arange(len(alive))
-            chosen = cand[pick, best]
-            lost = ~np.isfinite(d2[pick, best])
-            jumped = ~lost & (np.abs(chosen - prev).max(-1) > self.max_joint_step)
-            ok = ~(lost | jumped)
-            q[alive[ok], t] = chosen[ok]
-            dead = alive[~ok]
-            failed_at[dead] = t
-            code[dead] = np.where(lost[~ok], 1, 2)
-            alive = alive[ok]
-        for p in np.flatnonzero(failed_at > 0):  # the last reached row repeats
-            q[p, failed_at[p] :] = q[p, failed_at[p] - 1]
-        q[failed_at == 0] = q[failed_at == 0, :1]
-        failure = np.array(["", "unreachable", "jump"], dtype="<U11")[code]
-        return TrackResult(q.reshape(R, S, T, 6), failed_at.reshape(R, S), failure.reshape(R, S))
+        failed_at = np.empty(R * S, dtype=np.int64)
+        code = np.empty(R * S, dtype=np.int64)
+        walk(
+            np.ascontiguousarray(solutions, dtype=float),
+            np.ascontiguousarray(valid, dtype=bool),
+            np.repeat(np.arange(R), S),
+            np.ascontiguousarray(starts.reshape(R * S, 6), dtype=float),
+            float(self.max_joint_step),
+            q,
+            failed_at,
+            code,
+        )
+        return _result(q.reshape(R, S, T, 6), failed_at.reshape(R, S), code.reshape(R, S))
+
+
+def walk_reference(
+    solutions: np.ndarray, valid: np.ndarray, starts: np.ndarray, max_joint_step: float
+) -> TrackResult:
+    """``ClosedFormTracker.track_solutions`` in numpy, all live paths one waypoint at a
+    time: the reference the tests hold the compiled walk to. Solutions (R, T, 8, 6),
+    valid (R, T, 8), starts (R, S, 6) [rad]."""
+    R, T = solutions.shape[:2]
+    S = starts.shape[1]
+    q = np.empty((R * S, T, 6))
+    q[:, 0] = starts.reshape(R * S, 6)
+    row = np.repeat(np.arange(R), S)  # trajectory of each path
+    failed_at = np.where(np.isnan(q[:, 0]).any(-1), 0, -1)
+    code = np.where(failed_at == 0, UNREACHABLE, 0)
+    two_pi = 2 * np.pi
+    alive = np.flatnonzero(failed_at < 0)
+    for t in range(1, T):
+        if not alive.size:
+            break
+        prev = q[alive, t - 1]  # (A, 6)
+        cand = solutions[row[alive], t]  # (A, 8, 6)
+        cand = cand + two_pi * np.round((prev[:, None] - cand) / two_pi)
+        d2 = np.square(cand - prev[:, None]).sum(-1)  # (A, 8)
+        d2 = np.where(valid[row[alive], t], d2, np.inf)
+        best = np.argmin(d2, axis=-1)
+        pick = np.arange(len(alive))
+        chosen = cand[pick, best]
+        lost = ~np.isfinite(d2[pick, best])
+        jumped = ~lost & (np.abs(chosen - prev).max(-1) > max_joint_step)
+        ok = ~(lost | jumped)
+        q[alive[ok], t] = chosen[ok]
+        dead = alive[~ok]
+        failed_at[dead] = t
+        code[dead] = np.where(lost[~ok], UNREACHABLE, JUMP)
+        alive = alive[ok]
+    for p in np.flatnonzero(failed_at > 0):  # the last reached row repeats
+        q[p, failed_at[p] :] = q[p, failed_at[p] - 1]
+    q[failed_at == 0] = q[failed_at == 0, :1]
+    return _result(q.reshape(R, S, T, 6), failed_at.reshape(R, S), code.reshape(R, S))
+
+
+def _result(q: np.ndarray, failed_at: np.ndarray, code: np.ndarray) -> TrackResult:
+    """The ``TrackResult`` of a walk's q (R, S, T, 6), failed_at (R, S) and codes (R, S)."""
+    return TrackResult(q, failed_at, np.array(["", "unreachable", "jump"], dtype="<U11")[code])
 
 
 class MinkTracker:
