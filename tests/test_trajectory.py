@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from rotclone_sim.constants import SHIPPED_DEMOS
 from rotclone_sim.errors import DemoError
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.transforms import rotation_angle_between
@@ -83,3 +84,15 @@ def test_malformed_pose_files_raise_one_clear_error(tmp_path, content, match):
     with pytest.raises(DemoError, match=match) as err:
         TaskTrajectory.from_pose_csv(path)
     assert str(path) in str(err.value)
+
+
+@pytest.mark.parametrize("place_xy", [None, (0.3, -0.2)])
+def test_placed_each_is_placed_at_each_angle(place_xy):
+    """The (N, T, 4, 4) batch equals ``placed`` one angle at a time, to the bit (without a
+    place target it is one array job; with one, the place part turns with each angle)."""
+    take = TaskTrajectory.from_file(SHIPPED_DEMOS["place" if place_xy else "tilt"])
+    take = take if place_xy is None else take.with_place_target(place_xy)
+    center = np.array([0.45, 0.1, 0.03])
+    thetas = np.linspace(0, 2 * np.pi, 7, endpoint=False)
+    each = take.placed_each(center, thetas)
+    np.testing.assert_array_equal(each, np.stack([take.placed(center, th) for th in thetas]))

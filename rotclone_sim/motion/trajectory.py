@@ -122,8 +122,10 @@ class TaskTrajectory:
         """(T, 4, 4) the tip poses in S for a slice at ``slice_xy`` turned by ``theta``
         [rad] (a number, or (T,) one per sample): ``T_slice_tip`` itself unless a place
         target is set, else with the carry's shift (module docstring)."""
-        if self.place_xy is None or self.carry is None or self.place_offset is None:
+        if self._turn_free():
             return self.T_slice_tip
+        assert self.place_xy is not None and self.carry is not None  # not _turn_free
+        assert self.place_offset is not None
         theta = np.broadcast_to(np.asarray(theta, float), self.t.shape)
         d = np.array(self.place_xy) - np.asarray(slice_xy, float)[:2]
         c, s = np.cos(theta), np.sin(theta)
@@ -138,6 +140,21 @@ class TaskTrajectory:
         place target: its place part about the target, ``slice_frame_poses``)."""
         center = np.asarray(slice_center, float)
         return make_transform(rot_z(theta), center) @ self.slice_frame_poses(center, theta)
+
+    def placed_each(self, slice_center: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+        """``placed`` at each angle of ``thetas`` (N,) [rad]: (N, T, 4, 4); one array job
+        where the slice-frame poses do not depend on the turn (no place target)."""
+        center = np.asarray(slice_center, float)
+        if self._turn_free():
+            return make_transform(rot_z(np.asarray(thetas, float)), center)[:, None] @ (
+                self.T_slice_tip
+            )
+        return np.stack([self.placed(center, theta) for theta in thetas])
+
+    def _turn_free(self) -> bool:
+        """Whether the tip poses in the slice frame are the same at every turn: no place
+        target (``slice_frame_poses``)."""
+        return self.place_xy is None or self.carry is None or self.place_offset is None
 
     def sparsified(self, max_step_m: float = 0.01, max_step_rad: float = math.radians(5)):
         """The subsequence of waypoints in which consecutive kept poses differ by at most

@@ -149,8 +149,7 @@ class Planner:
         """(N, T, 4, 4) tip poses for a slice at target_xy, one per rotation angle of
         ``thetas`` (N,) [rad] (default: the planner's theta_k = 2 pi k / N)."""
         center = np.array([target_xy[0], target_xy[1], self.config.slice_center_z])
-        thetas = self.thetas if thetas is None else thetas
-        return np.stack([self.waypoints.placed(center, th) for th in thetas])
+        return self.waypoints.placed_each(center, self.thetas if thetas is None else thetas)
 
     def plan(self, target_xy: tuple[float, float]) -> Plan:
         """Every candidate fully checked; the cheapest feasible one is the plan."""
