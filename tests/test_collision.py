@@ -15,6 +15,10 @@ HOME = np.array([0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0])
 def checker():
     return CollisionChecker()
 
+SHOULDER_TABLE = {"shoulder_collision", "table"}
+"""A pair whose capsules overlap in every configuration (-38 mm) though the cylinders are
+22 mm apart."""
+
 
 def test_home_is_free(checker):
     assert checker.contacts(HOME) == []
@@ -137,3 +141,29 @@ def test_the_midphase_would_hide_pairs_within_the_margin():
     broken = CollisionChecker()
     broken._distance_model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
     assert _overestimates(broken, 100) > 0.01
+
+
+def test_refined_clearances_stay_below_the_exact_distance(checker):
+    """Where only overlapping capsules leave a segment unproven, the real geoms' distance
+    replaces theirs: still a lower bound in free configurations, and above the capsules'
+    for the pairs that overlap as capsules in every configuration (the shoulder and the
+    table)."""
+    rng = np.random.default_rng(11)
+    names = checker._geom_names
+    shoulder = next(
+        i for i, (a, b) in enumerate(checker.pairs) if {names[a], names[b]} == SHOULDER_TABLE
+    )
+    free = [q for q in rng.uniform(-np.pi, np.pi, (400, 6)) if not checker.collides(q)][:60]
+    path = np.array(free)
+    d = checker.clearances(path)
+    only_shoulder = np.zeros((len(path) - 1, len(checker.pairs)))
+    only_shoulder[:, shoulder] = 1.0  # the shoulder pair alone unproven on every segment
+    refined = checker._refined(path, d, only_shoulder)  # bound [m]: 1 m for that pair
+    exact = np.array([_distances(checker, q) for q in path])
+    assert (refined <= exact + 1e-12).all()
+    assert (d[:, shoulder] < 0).all() and (refined[:, shoulder] > 0.02).all()
+    # a pair with clear ends left unproven too: those segments are sampled anyway, so the
+    # capsules are not refined
+    clear = np.flatnonzero((d > 0).all(axis=0))[0]
+    only_shoulder[:, clear] = 1.0
+    np.testing.assert_array_equal(checker._refined(path, d, only_shoulder), d)

@@ -17,7 +17,9 @@ total variation of joint j over the executed samples of the segment [rad] and r_
 configuration-independent bound on the point's distance from joint j's axis [m] (the chain
 of offsets from the joint anchor to the geom, plus the geom's bounding radius). So the
 pair's distance changes by at most the sum of V_j r_j over those joints (``pair_reach``).
-Only the other segments are checked sample by sample.
+Where only pairs whose capsules (the distance model's stand-ins for cylinders) overlap
+leave a segment unproven, their real distances are read (``_refined``) and the segment
+tried again. Only the other segments are checked sample by sample.
 """
 
 from __future__ import annotations
@@ -181,7 +183,7 @@ class CollisionChecker:
         steps = np.abs(np.diff(dense[: samples[-1] + 1], axis=0))  # (samples[-1], 6)
         variation = np.add.reduceat(steps, samples[:-1], axis=0)  # (T-1, 6) [rad]
         bound = variation @ self.pair_reach  # (T-1, P) [m]
-        d = self.clearances(waypoints)
+        d = self._refined(waypoints, self.clearances(waypoints), bound)
         unsafe = np.flatnonzero((d[:-1] + d[1:] <= bound).any(axis=1))
         for i in unsafe:
             for s in range(samples[i] + 1, samples[i + 1]):
@@ -189,6 +191,36 @@ class CollisionChecker:
                     pair = self.contacts(dense[s])[0]
                     return Collision(int(i), collision_kind(pair), pair)
         return None
+
+    def _refined(self, waypoints: np.ndarray, d: np.ndarray, bound: np.ndarray) -> np.ndarray:
+        """The clearances d (T, P) [m] of ``waypoints`` (T, 6) [rad], with the real geoms'
+        distance where a pair's capsules overlap at an end of a segment that only such
+        pairs leave unproven (``bound`` (T-1, P) [m]: how far each pair can close on each
+        segment). The capsule of a short wide cylinder reaches far past it: the shoulder
+        and the table overlap as capsules in every configuration (measured: -38 mm as
+        capsules, +22 mm as cylinders), which left no segment provably free. The real
+        distance is ``mj_geomDistance`` less ``model.opt.ccd_tolerance`` (its convex
+        solver's tolerance, 1e-6 m by default); a segment that a pair with clear ends
+        leaves unproven is checked sample by sample anyway, so it is not refined."""
+        unproven = d[:-1] + d[1:] <= bound  # (T-1, P)
+        overlap = (d <= 0.0)[:-1] | (d <= 0.0)[1:]
+        only_overlaps = unproven.any(axis=1) & ~(unproven & ~overlap).any(axis=1)
+        if not only_overlaps.any():
+            return d
+        d = d.copy()
+        ends = np.zeros(len(d), dtype=bool)
+        ends[:-1] |= only_overlaps
+        ends[1:] |= only_overlaps
+        model, data = self.model, self.data
+        for k in np.flatnonzero(ends):
+            pairs = np.flatnonzero(d[k] <= 0.0)
+            data.qpos[self._qadr] = waypoints[k]
+            mujoco.mj_kinematics(model, data)
+            for i in pairs:
+                a, b = self.pairs[i]
+                exact = mujoco.mj_geomDistance(model, data, a, b, CLEARANCE_MARGIN, None)
+                d[k, i] = max(d[k, i], exact - model.opt.ccd_tolerance - DISTANCE_SLACK)
+        return d
 
     def collides(self, q: np.ndarray) -> bool:
         """Whether one configuration q (6,) [rad] has any contact."""
