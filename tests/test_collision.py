@@ -15,6 +15,7 @@ HOME = np.array([0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0])
 def checker():
     return CollisionChecker()
 
+
 SHOULDER_TABLE = {"shoulder_collision", "table"}
 """A pair whose capsules overlap in every configuration (-38 mm) though the cylinders are
 22 mm apart."""
