@@ -4,6 +4,7 @@ pinned by its sha256, a bad cache deleted and fetched again, every failure one l
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import http.server
 import io
@@ -29,9 +30,13 @@ READ_ONLY = "/proc/rotclone-test"
 
 
 def _archive() -> bytes:
-    """A small tar.gz standing in for the archive."""
+    """A small tar.gz standing in for the archive; the same bytes in every process (gzip's
+    time stamp 0), so the tests' ids agree across pytest-xdist workers."""
     buffer = io.BytesIO()
-    with tarfile.open(fileobj=buffer, mode="w:gz") as tar:
+    with (
+        gzip.GzipFile(fileobj=buffer, mode="wb", mtime=0) as gz,
+        tarfile.open(fileobj=gz, mode="w") as tar,
+    ):
         data = b"<robot/>"
         info = tarfile.TarInfo("rtb-data-1.0.1/README")
         info.size = len(data)
@@ -114,7 +119,7 @@ def test_an_archive_of_another_hash_is_not_kept(index, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
-@pytest.mark.parametrize("cached", [ARCHIVE[:100], b"garbage"])
+@pytest.mark.parametrize("cached", [ARCHIVE[:100], b"garbage"], ids=["cut", "foreign"])
 def test_a_bad_cached_archive_is_deleted_and_fetched_again(index, tmp_path, capsys, cached):
     (tmp_path / NAME).write_bytes(cached)
     index.serve()
