@@ -12,7 +12,10 @@ first call's time in this (fresh) process is printed too: the compile, or the lo
 numba's disk cache. Last, the numeric IK starts of the arms without a closed form (the Niryo
 One, the Panda): the damped least-squares solve of every seed, the compiled kernel
 (``NumericIK.solve``, what the planner calls) against the numpy reference
-(``NumericIK.solve_reference``), on FK poses of random configurations. Run on one core:
+(``NumericIK.solve_reference``), on FK poses of random configurations. And the closed-form
+tracker's walk over those solutions (``ClosedFormTracker.track_solutions``, compiled)
+against its numpy reference (``tracking.walk_reference``) on the same cells. Run on one
+core:
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python benchmarks/bench_ik.py
 """
@@ -95,6 +98,7 @@ def main() -> None:
         f"{ref / 1e6:6.3f} M poses/s; ratio {fast / ref:5.1f}x (CPU time; by wall time "
         f"{fast_wall / 1e6:.3f} and {ref_wall / 1e6:.3f} M poses/s)"
     )
+    tracker_walk(planner, cells)
     rng = np.random.default_rng(0)
     for batch in BATCHES:
         T = forward(rng.uniform(-np.pi, np.pi, (batch, 6)))
@@ -106,6 +110,31 @@ def main() -> None:
 
     for name in ("niryo_one", "panda"):
         numeric_starts(name)
+
+
+def tracker_walk(planner, cells: list[np.ndarray]) -> None:
+    """Print the closed-form tracker's walk from every start branch over each cell's IK
+    solutions: compiled against the numpy reference, paths per second of CPU time."""
+    from rotclone_sim.kinematics.tracking import walk_reference
+
+    solved = [planner.tip_ik(W) for W in cells]
+    step = planner.tracker.max_joint_step
+
+    def compiled():
+        for q, valid in solved:
+            planner.tracker.track_solutions(q, valid, q[:, 0])
+
+    def reference():
+        for q, valid in solved:
+            walk_reference(q, valid, q[:, 0], step)
+
+    paths = sum(q.shape[0] * q.shape[2] for q, _ in solved)  # rotations x 8 starts
+    fast, ref = paths / _best(compiled)[0], paths / _best(reference)[0]
+    print(
+        f"tracker walk, the same cells ({paths} paths of {cells[0].shape[1]} waypoints): "
+        f"compiled {fast:8.0f} paths/s, numpy {ref:8.0f} paths/s, ratio {fast / ref:5.1f}x "
+        "(CPU time)"
+    )
 
 
 def numeric_starts(name: str, n_poses: int = 10) -> None:
