@@ -86,6 +86,20 @@ def _assert_same_files(api: Path, cli: Path) -> None:
 
 
 @pytest.mark.study
+def test_the_symmetry_test_on_the_sweeps_workers_is_the_one_in_process(tmp_path):
+    """``--symmetry`` on two worker processes writes the ``symmetry.csv`` of the inline
+    backend (every ring point planned in this process), byte for byte."""
+    grid = SweepConfig(rotations=4, xmin=0.4, xmax=0.4, ymin=0.0, ymax=0.0, step=0.1)
+    config = studies.SweepStudyConfig(grid, symmetry=True)
+    for backend, workers in (("inline", 1), ("process", 2)):
+        out = tmp_path / backend
+        studies.run_sweep_study(config, out, workers, backend, progress=False)
+    pooled = (tmp_path / "process" / "symmetry.csv").read_text()
+    assert pooled == (tmp_path / "inline" / "symmetry.csv").read_text()
+    assert len(pooled.splitlines()) == 1 + 4 * 72  # header, 4 rings of 72 points
+
+
+@pytest.mark.study
 def test_sweep_from_python_and_from_the_command_line(tmp_path):
     grid = {"xmin": 0.2, "xmax": 0.6, "ymin": -0.2, "ymax": 0.2, "step": 0.2}
     config = studies.SweepStudyConfig(SweepConfig(rotations=4, **grid), symmetry=False)

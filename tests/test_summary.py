@@ -8,7 +8,14 @@ import statistics
 import numpy as np
 import pytest
 
-from rotclone_sim.sweep import Cell, SymmetryRing, read_cells_csv, summarize, symmetry_rings
+from rotclone_sim.sweep import (
+    Cell,
+    SweepConfig,
+    SymmetryRing,
+    read_cells_csv,
+    summarize,
+    symmetry_rings,
+)
 from rotclone_sim.sweep.store import write_cells_csv
 
 
@@ -61,8 +68,18 @@ def test_symmetry_rings_equal_the_exhaustive_plan(planner16):
     """Each ring point's best cost is the exhaustive plan's best cost at that point, to the
     1e-6 rad within which candidates tie (``cost_key``: a wrist flip gives the same path
     length to about 1e-10, and the two orders may pick either)."""
-    rings = symmetry_rings(planner16, radii=(0.45,), n_angles=6)
+    rings = symmetry_rings(SweepConfig(rotations=16), radii=(0.45,), n_angles=6)
     for a, cost in zip(rings[0].angles, rings[0].cost, strict=True):
         plan = planner16.plan((0.45 * np.cos(a), 0.45 * np.sin(a)))
         expected = plan.best.cost if plan.best is not None else np.nan
         np.testing.assert_allclose(cost, expected, rtol=0, atol=1e-6)
+
+
+def test_symmetry_rings_on_two_workers_are_the_rings_in_this_process():
+    """The pool's rows (two spawned workers) give the same rings as the planning in this
+    process, to the bit (a grid planner, 4 rotations, one ring of 8 points: 2 tasks)."""
+    config = SweepConfig(rotations=4)
+    inline = symmetry_rings(config, workers=1, radii=(0.45,), n_angles=8)
+    pooled = symmetry_rings(config, workers=2, radii=(0.45,), n_angles=8)
+    np.testing.assert_array_equal(pooled[0].cost, inline[0].cost)
+    assert np.isfinite(inline[0].cost).any()

@@ -193,7 +193,8 @@ def test_summary_figures_and_report_name_the_planner(folders):
 @pytest.mark.slow
 def test_symmetry_rings_of_refined_are_its_plans():
     planner = _direct("refined")
-    (ring,) = symmetry_rings(planner, radii=(0.45,), n_angles=2)
+    config = SweepConfig(rotations=ROTATIONS, planner="refined")
+    (ring,) = symmetry_rings(config, radii=(0.45,), n_angles=2)
     for a, cost in zip(ring.angles, ring.cost, strict=True):
         plan = planner.plan((0.45 * np.cos(a), 0.45 * np.sin(a)))
         np.testing.assert_equal(cost, plan.best.cost if plan.best is not None else np.nan)

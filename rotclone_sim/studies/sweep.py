@@ -25,6 +25,7 @@ from rotclone_sim.studies.texts import sweep_label
 from rotclone_sim.sweep import SweepConfig, read_cells_csv, run_sweep
 from rotclone_sim.sweep.backends import sweep_planner
 from rotclone_sim.sweep.records import Cell
+from rotclone_sim.sweep.run import check_workers
 from rotclone_sim.sweep.summary import SymmetryRing
 
 STUDY = "sweep"
@@ -76,7 +77,7 @@ def run_sweep_study(
     with recorded(STUDY, out, config) as record:
         result = run_sweep(config.grid, out, workers=workers, backend=backend, progress=progress)
         cells = result.cells
-        lines, written = draw_sweep(config, out, cells)
+        lines, written = draw_sweep(config, out, cells, workers, backend)
         if lines:
             written.append(write_text(out / "summary.txt", "\n".join(lines) + "\n"))
     n_ok = sum(c.feasible for c in cells)
@@ -93,9 +94,16 @@ def run_sweep_study(
     return SweepStudyResult(cells, result.computed_cells, result.wall_s, text, tuple(written))
 
 
-def draw_sweep(config: SweepStudyConfig, out: Path, cells: list[Cell]):
+def draw_sweep(
+    config: SweepStudyConfig,
+    out: Path,
+    cells: list[Cell],
+    workers: int | None = None,
+    backend: str = "process",
+):
     """The figures of a finished sweep, the baseline comparison and the symmetry test:
-    (summary lines, files written)."""
+    (summary lines, files written). The symmetry test's points are planned on ``workers``
+    processes (as ``run_sweep``'s; in this process for the 'inline' backend)."""
     from rotclone_sim.show import plots
 
     grid = config.grid
@@ -129,7 +137,7 @@ def draw_sweep(config: SweepStudyConfig, out: Path, cells: list[Cell]):
     if config.symmetry:
         from rotclone_sim.sweep.summary import symmetry_rings
 
-        rings = symmetry_rings(planner)
+        rings = symmetry_rings(grid, 1 if backend == "inline" else check_workers(workers))
         lines += ["rotational symmetry (best cost over the polar angle):"]
         lines += ["  " + ring.line(cost.unit) for ring in rings]
         figures.append((plots.plot_symmetry(rings, cost), out / "symmetry.png"))

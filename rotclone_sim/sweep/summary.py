@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rotclone_sim.sweep.backends import cell_summaries
-from rotclone_sim.sweep.config import identity_value
+from rotclone_sim.pool import map_tasks
+from rotclone_sim.sweep.backends import plan_cells
+from rotclone_sim.sweep.config import SweepConfig, identity_value
 from rotclone_sim.sweep.records import Cell
+
+RING_TASK = 8
+"""Ring points planned per task of ``symmetry_rings`` (36 tasks for the 288 points)."""
 
 
 @dataclass(frozen=True)
@@ -149,19 +154,27 @@ class SymmetryRing:
 
 
 def symmetry_rings(
-    planner, radii: tuple[float, ...] = (0.3, 0.45, 0.6, 0.75), n_angles: int = 72
+    config: SweepConfig,
+    workers: int = 1,
+    radii: tuple[float, ...] = (0.3, 0.45, 0.6, 0.75),
+    n_angles: int = 72,
 ) -> list[SymmetryRing]:
-    """Best cost at points on circles about the base, as a sweep finds it
-    (``backends.cell_summaries``: over the grid planner's rotations, or another planner's
-    plan)."""
-    rings = []
+    """Best cost at points on circles about the base, as a sweep of ``config`` finds it
+    (``backends.plan_cells``, a cell's best: the grid planner's best rotation, or another
+    planner's plan), the points planned on ``workers`` processes (``pool.map_tasks``; one:
+    in this process). The sweep's own process then never plans, so it holds no planner's
+    compiled kernels beside its figures."""
     angles = 2 * np.pi * np.arange(n_angles) / n_angles
-    for r in radii:
-        cost = np.full(n_angles, np.nan)
-        for i, a in enumerate(angles):
-            summaries = cell_summaries(planner, (r * np.cos(a), r * np.sin(a)))
-            feasible = [s.cost for s in summaries if s.feasible and s.cost is not None]
-            if feasible:
-                cost[i] = min(feasible)
-        rings.append(SymmetryRing(r, angles, cost))
-    return rings
+    points = [
+        (i, k, r * math.cos(a), r * math.sin(a))
+        for i, r in enumerate(radii)
+        for k, a in enumerate(angles)
+    ]
+    tasks = [points[first : first + RING_TASK] for first in range(0, len(points), RING_TASK)]
+    work = functools.partial(plan_cells, replace(config, every_rotation=False))
+    cost = np.full((len(radii), n_angles), np.nan)
+    for rows in map_tasks(work, tasks, workers):
+        for row in rows:
+            if row.feasible and row.cost is not None:
+                cost[row.ix, row.iy] = np.fmin(cost[row.ix, row.iy], row.cost)
+    return [SymmetryRing(r, angles, cost[i]) for i, r in enumerate(radii)]
