@@ -6,7 +6,7 @@ floating-point operations per joint; only the sum of the six squared steps may r
 differently, which can matter only between two equally near solutions).
 
 Faster because each path is walked in registers, one waypoint after another, with no
-(paths, 8, 6) temporaries per waypoint (measured in ``benchmarks/bench_sweep.py``).
+(paths, 8, 6) temporaries per waypoint (``benchmarks/bench_ik.py`` prints the two).
 """
 
 from __future__ import annotations

@@ -174,7 +174,7 @@ def symmetry_rings(
     work = functools.partial(plan_cells, replace(config, every_rotation=False))
     cost = np.full((len(radii), n_angles), np.nan)
     for rows in map_tasks(work, tasks, workers):
-        for row in rows:
+        for row in rows:  # one a point; ix, iy: its ring and angle
             if row.feasible and row.cost is not None:
-                cost[row.ix, row.iy] = np.fmin(cost[row.ix, row.iy], row.cost)
+                cost[row.ix, row.iy] = row.cost
     return [SymmetryRing(r, angles, cost[i]) for i, r in enumerate(radii)]
