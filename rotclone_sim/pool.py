@@ -5,11 +5,16 @@ Workers ignore SIGINT (the parent stops them), run BLAS on one thread, and on Li
 with their parent (``PR_SET_PDEATHSIG``), so even a parent killed by SIGKILL leaves no
 worker computing. Stopping terminates the workers (SIGTERM), waits ``STOP_GRACE_S`` and
 kills what is left: no child process outlives the pool.
+
+Within ``shared_workers()`` the calls of ``map_tasks`` with the same number of workers run
+on one set of workers, started once (a study that maps twice pays the start-up once, and
+the workers keep what they cached).
 """
 
 from __future__ import annotations
 
 import collections
+import contextlib
 import itertools
 import multiprocessing
 import os
@@ -81,13 +86,11 @@ def map_tasks(
     if workers <= 1 or len(tasks) <= 1:
         yield from map(func, tasks)
         return
-    limit_blas_threads()
-    pool = ProcessPoolExecutor(
-        max_workers=min(workers, len(tasks)),
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=init_worker,
-        initargs=(os.getpid(),),
-    )
+    if _shared is None:
+        pool = _start(min(workers, len(tasks)))
+    else:
+        pool = _shared.get(workers) or _start(workers)
+        _shared[workers] = pool
     try:
         queue = iter(tasks)
         pending = collections.deque(
@@ -103,9 +106,46 @@ def map_tasks(
             pending.extend(pool.submit(func, task) for task in itertools.islice(queue, 1))
             yield result
     except BaseException:
+        if _shared is not None:
+            _shared.pop(workers, None)
         _stop(pool)
         raise
-    pool.shutdown()
+    if _shared is None:
+        pool.shutdown()
+
+
+_shared: dict[int, ProcessPoolExecutor] | None = None
+"""Inside ``shared_workers``: the running pools by number of workers; else None."""
+
+
+@contextlib.contextmanager
+def shared_workers() -> Iterator[None]:
+    """Within this block ``map_tasks`` calls with the same ``workers`` share one pool (its
+    workers started at the first call), shut down on leaving; a call that stops (an error,
+    Ctrl-C) stops the pool's workers at once, and the next call starts new ones."""
+    global _shared
+    outer, _shared = _shared, {}
+    try:
+        yield
+    except BaseException:
+        for pool in _shared.values():
+            _stop(pool)
+        raise
+    finally:
+        pools, _shared = _shared, outer
+        for pool in pools.values():
+            pool.shutdown()
+
+
+def _start(workers: int) -> ProcessPoolExecutor:
+    """``workers`` spawned processes (``init_worker``), BLAS at one thread in each."""
+    limit_blas_threads()
+    return ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=init_worker,
+        initargs=(os.getpid(),),
+    )
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:

@@ -103,3 +103,28 @@ def test_workers_die_with_a_parent_killed_by_sigkill():
     proc.kill()
     proc.communicate(timeout=HANG_S)
     assert none_alive(workers), [p for p in workers if alive(p)]  # PR_SET_PDEATHSIG
+
+
+def worker_pid(_task: object) -> int:
+    return os.getpid()
+
+
+def fail_on(task: int) -> int:
+    if task == 0:
+        raise ValueError("the task that fails")
+    return os.getpid()
+
+
+def test_shared_workers_serve_every_map_in_the_block_and_only_there():
+    from rotclone_sim.pool import map_tasks, shared_workers
+
+    with shared_workers():
+        first = set(map_tasks(worker_pid, range(8), 2))
+        second = set(map_tasks(worker_pid, range(8), 2))
+        assert second <= first and os.getpid() not in first  # the same spawned workers
+        with pytest.raises(ValueError, match="the task that fails"):
+            list(map_tasks(fail_on, range(4), 2))
+        assert not first & set(map_tasks(worker_pid, range(8), 2))  # stopped: new ones
+        assert none_alive(first)
+    apart = set(map_tasks(worker_pid, range(8), 2))
+    assert not apart & first and none_alive(apart)  # outside: a pool a call, shut down

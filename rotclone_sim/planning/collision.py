@@ -149,20 +149,33 @@ class CollisionChecker:
         """(T, P) lower bound on the distance [m] of each pair of ``pairs`` at each
         configuration of a path (T, 6) [rad], capped at ``CLEARANCE_MARGIN`` (negative:
         penetration): the contacts of ``distance_model`` (its cylinders are capsules),
-        ``mj_geomDistance`` for pairs of boxes, less ``DISTANCE_SLACK``."""
+        ``mj_geomDistance`` for pairs of boxes, less ``DISTANCE_SLACK``. The contacts of
+        all configurations are gathered and reduced to their pairs' minima at once (one
+        ``np.minimum.at`` a configuration took a third of the time, measured)."""
         model, data = self._distance_model, self._distance_data
-        out = np.full((len(path), len(self.pairs)), CLEARANCE_MARGIN)
+        boxes = [tuple(self.pairs[i].tolist()) for i in self._box_pairs]
+        box_distance = np.empty((len(path), len(boxes)))
+        geom1, geom2, dist, count = [], [], [], []
         for k, q in enumerate(path):
             data.qpos[self._qadr] = q
             mujoco.mj_kinematics(model, data)
             mujoco.mj_collision(model, data)
-            pair = self._pair_of[data.contact.geom1, data.contact.geom2]
-            if (pair < 0).any():  # collidable_pairs must cover what mj_collision reports
-                raise RuntimeError("clearances: a contact outside collidable_pairs")
-            np.minimum.at(out[k], pair, data.contact.dist)
-            for i in self._box_pairs:
-                a, b = self.pairs[i]
-                out[k, i] = mujoco.mj_geomDistance(model, data, a, b, CLEARANCE_MARGIN, None)
+            contact = data.contact  # its arrays are views of data: copied
+            geom1.append(contact.geom1.copy())
+            geom2.append(contact.geom2.copy())
+            dist.append(contact.dist.copy())
+            count.append(data.ncon)
+            for j, (a, b) in enumerate(boxes):
+                box_distance[k, j] = mujoco.mj_geomDistance(
+                    model, data, a, b, CLEARANCE_MARGIN, None
+                )
+        pair = self._pair_of[np.concatenate(geom1), np.concatenate(geom2)]
+        if (pair < 0).any():  # collidable_pairs must cover what mj_collision reports
+            raise RuntimeError("clearances: a contact outside collidable_pairs")
+        out = np.full((len(path), len(self.pairs)), CLEARANCE_MARGIN)
+        at = np.repeat(np.arange(len(path)), count)
+        np.minimum.at(out, (at, pair), np.concatenate(dist))
+        out[:, self._box_pairs] = box_distance
         return out - DISTANCE_SLACK
 
     def first_collision_between(

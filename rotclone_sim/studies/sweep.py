@@ -19,6 +19,7 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.planning import get_cost
+from rotclone_sim.pool import shared_workers
 from rotclone_sim.studies.outputs import save_figure, write_json, write_text
 from rotclone_sim.studies.record import recorded
 from rotclone_sim.studies.texts import sweep_label
@@ -74,7 +75,7 @@ def run_sweep_study(
     sweep or the figures, raises ``StudyInterrupted`` (``record.recorded``)."""
     out = Path(out)
     sweep_planner(config.grid)  # a bad demo fails here, before the folder is touched
-    with recorded(STUDY, out, config) as record:
+    with recorded(STUDY, out, config) as record, shared_workers():  # the rings reuse them
         result = run_sweep(config.grid, out, workers=workers, backend=backend, progress=progress)
         cells = result.cells
         lines, written = draw_sweep(config, out, cells, workers, backend)
