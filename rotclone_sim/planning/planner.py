@@ -47,7 +47,7 @@ from rotclone_sim.planning.plan import (
     summarize_rotations,
 )
 from rotclone_sim.planning.planner_config import PlannerConfig
-from rotclone_sim.planning.prechecks import Candidates, pre_contact_verdicts
+from rotclone_sim.planning.prechecks import Candidates, PreContact
 from rotclone_sim.transforms import invert
 
 ROTATION_BLOCK = 64
@@ -254,34 +254,39 @@ class Planner:
         feasible one; only if none is, every rotation checked as ``best_per_rotation``
         does (the failures' reasons)."""
         xy = _finite_xy(target_xy)
-        rotations = list(self._pre_contact_rotations(xy, self.thetas))
-        pending = [v for rotation in rotations for v in rotation if v.reason == "pending"]
-        pending.sort(key=lambda v: (cost_key(v.cost), v.rotation_index, v.start_index))
+        tables = list(self._pre_contact_tables(xy, self.thetas))
+        pending = [(cost, t.first_index + k, b, t) for t in tables for k, b, cost in t.pending()]
+        pending.sort(key=lambda p: (cost_key(p[0]), p[1], p[2]))
         hint = 0  # the waypoint of the last contact found: a likely one for the next
-        for v in pending:
-            assert v.q is not None  # pending candidates carry their path
-            if self.checker.collides(v.q[min(hint, len(v.q) - 1)]):
+        for _, k, b, table in pending:
+            q = table.path(k - table.first_index, b)
+            if self.checker.collides(q[min(hint, len(q) - 1)]):
                 continue  # infeasible; its reason is not needed unless none is feasible
-            final = self.contact_verdict(xy, v, fail_fast=True)
+            final = self.contact_verdict(xy, table.verdict(k - table.first_index, b), True)
             if final.feasible:
                 return summarize_rotations([final])[0]
             if final.waypoint is not None and final.reason != "speed":
                 hint = final.waypoint
-        verdicts = [v for r in rotations for v in self._rotation_verdicts(xy, r, False, None)]
+        verdicts = [
+            v
+            for table in tables
+            for rotation in table.rotations()
+            for v in self._rotation_verdicts(xy, rotation, False, None)
+        ]
         return best_rotation(summarize_rotations(verdicts))
 
-    def _pre_contact_rotations(self, xy: tuple[float, float], thetas: np.ndarray):
-        """``pre_contact`` of ``thetas`` (N,) [rad] in blocks of ``ROTATION_BLOCK``: yields
-        each rotation's verdicts, ``rotation_index`` indexing ``thetas``."""
+    def _pre_contact_tables(self, xy: tuple[float, float], thetas: np.ndarray):
+        """``pre_contact_table`` of ``thetas`` (N,) [rad] in blocks of ``ROTATION_BLOCK``,
+        ``rotation_index`` indexing ``thetas``."""
         for first in range(0, len(thetas), ROTATION_BLOCK):
-            for rotation in self.pre_contact(xy, thetas[first : first + ROTATION_BLOCK]):
-                if first:  # the first block's indices are already those of ``thetas``
-                    rotation = [
-                        replace(v, rotation_index=v.rotation_index + first) for v in rotation
-                    ]
-                yield rotation
+            yield self.pre_contact_table(xy, thetas[first : first + ROTATION_BLOCK], first)
             if self.rotation_progress is not None:
                 self.rotation_progress(min(first + ROTATION_BLOCK, len(thetas)), len(thetas))
+
+    def _pre_contact_rotations(self, xy: tuple[float, float], thetas: np.ndarray):
+        """Each rotation's verdicts of ``_pre_contact_tables``."""
+        for table in self._pre_contact_tables(xy, thetas):
+            yield from table.rotations()
 
     def _rotation_verdicts(
         self,
@@ -313,6 +318,13 @@ class Planner:
         before contacts (reach, joint limits, speed); those that passed have reason
         'pending', their cost and their path (shifted into the limits). The slice of the
         contact checker is moved to ``target_xy``."""
+        return self.pre_contact_table(target_xy, thetas).rotations()
+
+    def pre_contact_table(
+        self, target_xy: tuple[float, float], thetas: np.ndarray, first_index: int = 0
+    ) -> PreContact:
+        """``pre_contact``'s checks, their verdicts made on demand (``PreContact``), with
+        ``rotation_index`` ``first_index`` + k for ``thetas[k]``."""
         xy = _finite_xy(target_xy)
         self.checker.set_slice_xy(xy)
         W = self.world_tip_poses(xy, thetas)  # (N, T, 4, 4)
@@ -322,12 +334,13 @@ class Planner:
             q, failed_at, failure, reachable = closed_form_candidates(
                 W, *self.tip_ik(W), self.tracker
             )
-        return pre_contact_verdicts(
+        return PreContact(
             Candidates(q, failed_at, failure, reachable, np.asarray(thetas, float)),
             self.spec,
             self.waypoints.t,
             self.path_cost,
             self.tracker.max_joint_step,
+            first_index,
         )
 
     def tip_ik(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -40,14 +40,11 @@ class Candidates:
     thetas: np.ndarray
 
 
-def pre_contact_verdicts(
-    c: Candidates,
-    spec: RobotSpec,
-    t: np.ndarray,
-    path_cost: Callable[[np.ndarray], np.ndarray],
-    max_joint_step: float,
-) -> list[list[Verdict]]:
-    """Reach, joint-limit and speed verdicts of all (N, S) candidates, vectorized.
+class PreContact:
+    """Reach, joint-limit and speed checks of all (N, S) candidates, vectorized; a
+    candidate's ``Verdict`` is made when asked for (``verdict``), so a caller that needs
+    only the pending ones (``pending``) builds no other (building all 128 of a 16-rotation
+    cell took 0.45 of the checks' 1.28 ms, measured).
 
     Args:
         c: the candidates.
@@ -55,63 +52,101 @@ def pre_contact_verdicts(
         t: (T,) waypoint times [s].
         path_cost: costs of paths (..., T, 6) [rad]: (...).
         max_joint_step: the tracker's jump limit [rad] (named in a 'jump' failure).
+        first_index: the ``rotation_index`` of rotation 0.
 
-    Returns:
-        Per rotation, the S verdicts; candidates that pass get reason 'pending' (contacts
-        still to check), with the path shifted by 2 pi per joint into the limits.
+    A candidate that passes gets reason 'pending' (contacts still to check), with its path
+    shifted by 2 pi per joint into the limits (``path``) and its cost.
     """
-    shifted, fits = fit_joint_limits(c.q, spec.lower, spec.upper)
-    cost = path_cost(np.where(fits[..., None, None], shifted, c.q))
-    speed = np.abs(np.diff(shifted, axis=-2)) / np.diff(t)[:, None]
-    over = speed > spec.max_velocity  # (N, 8, T-1, 6)
-    first_over = np.argmax(over.reshape(*over.shape[:2], -1), axis=-1)
-    # Plain Python lists: the loop below reads one element at a time.
-    failed_l, failure_l, fits_l = c.failed_at.tolist(), c.failure.tolist(), fits.tolist()
-    over_l, cost_l = np.asarray(over.any(axis=(-1, -2))).tolist(), cost.tolist()
-    names = spec.joint_names
-    out = []
-    for k, theta in enumerate(c.thetas.tolist()):
-        row = []
-        for b in range(c.q.shape[1]):
-            failed = partial(Verdict.failed, rotation_index=k, rotation_rad=theta, start_index=b)
-            i = failed_l[k][b]
-            if i >= 0 and failure_l[k][b] == "jump":
-                why = (
-                    f"waypoint {i} not reached continuously: a joint step above "
-                    f"{max_joint_step} rad or a singularity on the way"
-                )
-                row.append(failed("speed", i, why))
-            elif i > 0 and failure_l[k][b] == "limit":  # numeric tracking, within the limits
-                last = c.q[k, b, i - 1]
-                near = int(np.argmin(np.minimum(last - spec.lower, spec.upper - last)))
-                why = (
-                    f"{names[near]} meets its limit on the way to waypoint {i} (the pose has "
-                    "other IK solutions)"
-                )
-                row.append(failed("joint_limit", i, why))
-            elif i > 0 and c.reachable[k] and failure_l[k][b] == "unreachable":
-                why = f"waypoint {i} has no IK solution (none found numerically)"
-                row.append(failed("unreachable", i, why))
-            elif i >= 0 and c.reachable[k]:
-                row.append(failed("unreachable", 0, f"branch {b} has no IK solution at the start"))
-            elif i >= 0:
-                row.append(failed("unreachable", i, f"waypoint {i} has no IK solution"))
-            elif not fits_l[k][b]:
-                out_of = (c.q[k, b] < spec.lower) | (c.q[k, b] > spec.upper)
-                wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
-                why = f"{names[j]} cannot stay within its limits (no 2 pi shift fits)"
-                row.append(failed("joint_limit", int(wp), why, cost_l[k][b], c.q[k, b]))
-            elif over_l[k][b]:
-                wp, j = np.unravel_index(first_over[k, b], over.shape[2:])
-                why = (
-                    f"{names[j]} at {speed[k, b, wp, j]:.3g} rad/s > "
-                    f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}"
-                )
-                row.append(failed("speed", int(wp) + 1, why, cost_l[k][b], shifted[k, b]))
-            else:
-                row.append(failed("pending", None, "", cost_l[k][b], shifted[k, b]))
-        out.append(row)
-    return out
+
+    def __init__(
+        self,
+        c: Candidates,
+        spec: RobotSpec,
+        t: np.ndarray,
+        path_cost: Callable[[np.ndarray], np.ndarray],
+        max_joint_step: float,
+        first_index: int = 0,
+    ):
+        self.c, self.spec = c, spec
+        self.max_joint_step, self.first_index = max_joint_step, first_index
+        # The limits, cost and speed of the M tracked paths only (a third of a sweep's,
+        # measured): ``where`` (M, 2) their k, b; ``row`` (N, S) their index (-1: none).
+        tracked = c.failed_at < 0
+        self.where = np.argwhere(tracked)  # (M, 2): k, b
+        self.row = np.full(tracked.shape, -1)
+        self.row[tracked] = np.arange(len(self.where))
+        q = c.q[tracked]  # (M, T, 6)
+        self.shifted, fits = fit_joint_limits(q, spec.lower, spec.upper)
+        self.cost = path_cost(np.where(fits[:, None, None], self.shifted, q))  # (M,)
+        self.speed = np.abs(np.diff(self.shifted, axis=-2)) / np.diff(t)[:, None]
+        over = self.speed > spec.max_velocity  # (M, T-1, 6)
+        self.first_over = np.argmax(over.reshape(len(q), over.shape[1] * over.shape[2]), axis=-1)
+        self.fits, self.over = fits, over.any(axis=(-1, -2))
+        # Plain Python lists: ``verdict`` reads one element at a time.
+        self._failed, self._failure = c.failed_at.tolist(), c.failure.tolist()
+
+    def pending(self) -> list[tuple[int, int, float]]:
+        """(k, b, cost) of the candidates that passed every check (reason 'pending')."""
+        passed = np.flatnonzero(self.fits & ~self.over)
+        k, b = self.where[passed].T
+        return list(zip(k.tolist(), b.tolist(), self.cost[passed].tolist(), strict=True))
+
+    def path(self, k: int, b: int) -> np.ndarray:
+        """(T, 6) the tracked path [rad] of rotation k, start b, shifted into the limits."""
+        return self.shifted[self.row[k, b]]
+
+    def rotations(self) -> list[list[Verdict]]:
+        """Per rotation, the S verdicts."""
+        N, S = self.c.q.shape[:2]
+        return [[self.verdict(k, b) for b in range(S)] for k in range(N)]
+
+    def verdict(self, k: int, b: int) -> Verdict:
+        """The verdict of rotation k, start b: the first check it fails, else 'pending'."""
+        c, names, spec = self.c, self.spec.joint_names, self.spec
+        failed = partial(
+            Verdict.failed,
+            rotation_index=k + self.first_index,
+            rotation_rad=float(c.thetas[k]),
+            start_index=b,
+        )
+        i, failure = self._failed[k][b], self._failure[k][b]
+        if i >= 0 and failure == "jump":
+            why = (
+                f"waypoint {i} not reached continuously: a joint step above "
+                f"{self.max_joint_step} rad or a singularity on the way"
+            )
+            return failed("speed", i, why)
+        if i > 0 and failure == "limit":  # numeric tracking, within the limits
+            last = c.q[k, b, i - 1]
+            near = int(np.argmin(np.minimum(last - spec.lower, spec.upper - last)))
+            why = (
+                f"{names[near]} meets its limit on the way to waypoint {i} (the pose has "
+                "other IK solutions)"
+            )
+            return failed("joint_limit", i, why)
+        if i > 0 and c.reachable[k] and failure == "unreachable":
+            return failed(
+                "unreachable", i, f"waypoint {i} has no IK solution (none found numerically)"
+            )
+        if i >= 0 and c.reachable[k]:
+            return failed("unreachable", 0, f"branch {b} has no IK solution at the start")
+        if i >= 0:
+            return failed("unreachable", i, f"waypoint {i} has no IK solution")
+        m = int(self.row[k, b])
+        cost = float(self.cost[m])
+        if not self.fits[m]:
+            out_of = (c.q[k, b] < spec.lower) | (c.q[k, b] > spec.upper)
+            wp, j = np.unravel_index(np.argmax(out_of), out_of.shape)
+            why = f"{names[j]} cannot stay within its limits (no 2 pi shift fits)"
+            return failed("joint_limit", int(wp), why, cost, c.q[k, b])
+        if self.over[m]:
+            wp, j = np.unravel_index(self.first_over[m], self.speed.shape[1:])
+            why = (
+                f"{names[j]} at {self.speed[m, wp, j]:.3g} rad/s > "
+                f"{spec.max_velocity[j]:.3g} into waypoint {wp + 1}"
+            )
+            return failed("speed", int(wp) + 1, why, cost, self.shifted[m])
+        return failed("pending", None, "", cost, self.shifted[m])
 
 
 def fit_joint_limits(
