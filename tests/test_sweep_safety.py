@@ -283,6 +283,33 @@ def test_ctrl_c_while_the_figures_draw_prints_the_resume_line(small, tmp_path, m
     assert (out / "reasons.png").is_file()
 
 
+@pytest.mark.study
+def test_ctrl_c_while_the_rings_are_planned_stops_their_workers(tmp_path):
+    """A finished sweep resumed with ``--symmetry`` plans only the rings (on two workers,
+    the maps drawn beside them; at 64 rotations about 10 s of their work): Ctrl-C once the
+    workers have started stops them at once and writes no symmetry file."""
+    from test_pool import none_alive, wait_for_workers
+
+    grid = {**SMALL, "rotations": 64, "every_rotation": False}
+    out = run_sweep(SweepConfig(**grid), tmp_path / "f", workers=1, backend="inline").out_dir
+    cmd = [sys.executable, "-m", "rotclone_sim.cli", "sweep"]
+    cmd += [f"--{k}={v}" for k, v in grid.items() if k != "every_rotation"]
+    cmd += ["--symmetry", "--workers=2", "--no-progress", "--out", str(out)]
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MUJOCO_GL": "egl"}
+    proc = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    workers = wait_for_workers(proc, 2)  # and 3 s more: they import and plan
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=HANG_S) == 130  # a hang guard only
+    assert proc.stderr.read() == (
+        f"interrupted: finished work is kept in {out}; resume with: rotclone sweep --config "
+        f"{out / 'study.json'}\n"
+    )
+    assert none_alive(workers), "a worker outlived the sweep"
+    assert not (out / "symmetry.csv").exists()
+
+
 def test_a_sweep_over_the_cell_cap_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
     from rotclone_sim.sweep import SweepConfig
 

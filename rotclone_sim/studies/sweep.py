@@ -104,17 +104,43 @@ def draw_sweep(
 ):
     """The figures of a finished sweep, the baseline comparison and the symmetry test:
     (summary lines, files written). The symmetry test's points are planned on ``workers``
-    processes (as ``run_sweep``'s; in this process for the 'inline' backend)."""
+    processes (as ``run_sweep``'s; in this process for the 'inline' backend) while a
+    thread draws the maps (``make fig4``: its 2 s of drawing beside the rings' 2 s)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from rotclone_sim.show import plots
+
+    tips = sweep_planner(config.grid).waypoints.T_slice_tip
+    with ThreadPoolExecutor(max_workers=1) as drawing:
+        maps = drawing.submit(_draw_maps, config, out, cells, tips)
+        if config.symmetry:
+            from rotclone_sim.sweep.summary import symmetry_rings
+
+            rings = symmetry_rings(
+                config.grid, 1 if backend == "inline" else check_workers(workers)
+            )
+        lines, written = maps.result()
+    if config.symmetry:
+        cost = get_cost(config.grid.cost)
+        lines += ["rotational symmetry (best cost over the polar angle):"]
+        lines += ["  " + ring.line(cost.unit) for ring in rings]
+        written.append(write_text(out / "symmetry.csv", symmetry_csv(rings)))
+        written.append(save_figure(plots.plot_symmetry(rings, cost), out / "symmetry.png"))
+    return lines, written
+
+
+def _draw_maps(config: SweepStudyConfig, out: Path, cells: list[Cell], tips: np.ndarray):
+    """The maps of a finished sweep (``tips``: the demo's tip poses (T, 4, 4) in the slice
+    frame, drawn on the cost map) and the baseline comparison: (summary lines, files
+    written)."""
     from rotclone_sim.show import plots
 
     grid = config.grid
-    planner = sweep_planner(grid)
     cost = get_cost(grid.cost)
 
     def cost_map(sweep_cells, identity: dict, limits):
         title = f"min {cost.label}, {sweep_label(identity)}"
         vmin, vmax = limits
-        tips = planner.waypoints.T_slice_tip
         return plots.plot_cost_map(sweep_cells, title, tips, vmin, vmax, cost=cost)
 
     identity, label = grid.identity(), sweep_label(grid.identity())
@@ -135,14 +161,6 @@ def draw_sweep(
         lines, more = _compare_with_baseline(config, out, cells, base, cost_map, limits)
         figures += more
         written.append(out / "summary.json")
-    if config.symmetry:
-        from rotclone_sim.sweep.summary import symmetry_rings
-
-        rings = symmetry_rings(grid, 1 if backend == "inline" else check_workers(workers))
-        lines += ["rotational symmetry (best cost over the polar angle):"]
-        lines += ["  " + ring.line(cost.unit) for ring in rings]
-        figures.append((plots.plot_symmetry(rings, cost), out / "symmetry.png"))
-        written.append(write_text(out / "symmetry.csv", symmetry_csv(rings)))
     for fig, path in figures:
         written.append(save_figure(fig, path))
     return lines, written
