@@ -95,7 +95,7 @@ CELL_CASES = [*LOCATIONS, (-0.1, -0.1), (0.05, -0.1), (-1.0, -1.0)]
 def test_the_cells_best_is_the_best_of_every_rotations(planner16, monkeypatch):
     """``cheapest`` (one cost order over every rotation, a waypoint contact settling a
     candidate) against the best of the per-rotation summaries, with fewer contact checks
-    in the feasible cells."""
+    in the feasible cells and in the self-colliding one."""
     checks = {"calls": 0}
     contact_verdict = planner16.contact_verdict
 
@@ -115,6 +115,8 @@ def test_the_cells_best_is_the_best_of_every_rotations(planner16, monkeypatch):
     assert reasons == {"", "self_collision", "speed", "unreachable"}
     feasible = calls[: len(LOCATIONS)]
     assert all(c < e for c, e in feasible), calls
+    contact = calls[len(LOCATIONS)]  # its reason: the lowest rotation's cheapest contact
+    assert contact[0] < contact[1], calls
 
 
 @pytest.mark.slow

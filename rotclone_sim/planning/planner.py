@@ -251,8 +251,10 @@ class Planner:
         cheapest feasible candidate, else the furthest failure), with fewer contact checks:
         the candidates of every rotation in one cost order, a contact at a waypoint settling
         one at once (the waypoint of the last contact tried first), up to the first
-        feasible one; only if none is, every rotation checked as ``best_per_rotation``
-        does (the failures' reasons)."""
+        feasible one. If none is, the furthest failure is a contact (all rank alike) of the
+        lowest rotation that has one, the cheapest there: the candidates fully checked in
+        that order up to the first; only without one, every rotation as
+        ``best_per_rotation`` checks it."""
         xy = _finite_xy(target_xy)
         tables = list(self._pre_contact_tables(xy, self.thetas))
         pending = [(cost, t.first_index + k, b, t) for t in tables for k, b, cost in t.pending()]
@@ -267,6 +269,10 @@ class Planner:
                 return summarize_rotations([final])[0]
             if final.waypoint is not None and final.reason != "speed":
                 hint = final.waypoint
+        for _, k, b, table in sorted(pending, key=lambda p: (p[1], cost_key(p[0]), p[2])):
+            final = self.contact_verdict(xy, table.verdict(k - table.first_index, b))
+            if final.reason != "speed":  # a contact
+                return summarize_rotations([final])[0]
         verdicts = [
             v
             for table in tables
