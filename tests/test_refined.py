@@ -136,3 +136,29 @@ def test_same_inputs_give_the_same_outputs(pickup_trajectory, refined):
 def test_unreachable_cell_has_no_plan(refined):
     plan = refined.plan((2.0, 0.0))
     assert plan.best is None and plan.gain is None and plan.to_json()["gain"] is None
+
+
+def test_a_contact_at_the_branchs_hint_settles_a_search_candidate(refined, monkeypatch):
+    """The search's check tries the branch's last contact waypoint first: a candidate that
+    collides there is infeasible without the path's check; one that is free there gets the
+    path's check, feasibility as ``contact_verdict`` says (the only field the search reads
+    besides the cost)."""
+    from rotclone_sim.planning.refined import _Search
+
+    xy = CELLS[0]
+    grid = refined.plan(xy)
+    search = _Search(refined, xy, grid)
+    rows = refined.pre_contact(xy, np.radians(np.arange(0.0, 360.0, 5.0)))
+    pending = [v for row in rows for v in row if v.reason == "pending"]
+    full = {id(v): refined.contact_verdict(xy, v, fail_fast=True) for v in pending}
+    hit = next(v for v in pending if not full[id(v)].feasible and full[id(v)].reason != "speed")
+    free = next(v for v in pending if full[id(v)].feasible)
+    calls = []
+    monkeypatch.setattr(
+        refined, "contact_verdict", lambda *a, **k: calls.append(a) or full[id(a[1])]
+    )
+    search.hint[hit.start_index] = full[id(hit)].waypoint
+    settled = search._checked(hit)
+    assert not settled.feasible and settled.waypoint == full[id(hit)].waypoint and not calls
+    search.hint[free.start_index] = len(free.q) // 2  # a waypoint of a free path: no contact
+    assert search._checked(free) == full[id(free)] and len(calls) == 1

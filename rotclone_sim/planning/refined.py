@@ -35,6 +35,7 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
+from rotclone_sim.planning.collision import collision_kind
 from rotclone_sim.planning.plan import Plan, Verdict, cost_key
 from rotclone_sim.planning.planner import Planner
 
@@ -229,13 +230,17 @@ class _Search:
         self.best_cost = cost_key(None if grid.best is None else grid.best.cost)
         self.evaluations = 0
         self.gaps_searched = 0
+        self.hint: dict[int, int] = {}
+        """Per branch, the waypoint of its last contact: a likely one at the next angle."""
 
     def run(self) -> None:
         """Scan, bound every gap, search the gaps cheapest bound first while the bound is
         below the best cost found."""
         thetas = self.planner.scan_thetas()
-        pre = self.planner.pre_contact(self.xy, thetas)
-        cost = np.array([[v.cost if v.reason == "pending" else np.inf for v in row] for row in pre])
+        pre = self.planner.pre_contact_table(self.xy, thetas)
+        cost = np.full((len(thetas), N_BRANCHES), np.inf)
+        for k, b, pending_cost in pre.pending():
+            cost[k, b] = pending_cost
         bounds, h = gap_bounds(thetas, cost, self.settings.lipschitz_factor)
         for flat in np.argsort(bounds, axis=None, kind="stable"):
             k, b = divmod(int(flat), N_BRANCHES)
@@ -244,8 +249,8 @@ class _Search:
             self.gaps_searched += 1
             k1 = (k + 1) % len(thetas)
             ends = [
-                self._end(float(thetas[k]), pre[k][b]),
-                self._end(float(thetas[k]) + float(h[k]), pre[k1][b]),
+                self._end(float(thetas[k]), pre.verdict(k, b)),
+                self._end(float(thetas[k]) + float(h[k]), pre.verdict(k1, b)),
             ]
             self._search_gap(b, ends)
 
@@ -254,7 +259,7 @@ class _Search:
         the checks before them)."""
         key = (theta % TWO_PI, pre.start_index)
         if key not in self.seen and pre.reason == "pending":
-            self._remember(theta, self.planner.contact_verdict(self.xy, pre, fail_fast=True))
+            self._remember(theta, self._checked(pre))
         return theta, self.seen.get(key, pre)
 
     def _remember(self, theta: float, v: Verdict) -> Verdict:
@@ -281,10 +286,26 @@ class _Search:
         key = (theta % TWO_PI, branch)
         if key in self.seen:
             return self.seen[key]
-        v = self.planner.pre_contact(self.xy, np.array([theta]))[0][branch]
+        v = self.planner.pre_contact_table(self.xy, np.array([theta])).verdict(0, branch)
         if v.reason == "pending":
-            v = self.planner.contact_verdict(self.xy, v, fail_fast=True)
+            v = self._checked(v)
         return self._remember(theta, v)
+
+    def _checked(self, v: Verdict) -> Verdict:
+        """The contact check of a pending candidate, a contact at a waypoint settling it:
+        first at the branch's ``hint``, then along the path (``contact_verdict``). The
+        search reads only whether a verdict is feasible and its cost, so a contact found at
+        the hint stands for the path's first."""
+        assert v.q is not None  # pending candidates carry their path
+        checker, hint = self.planner.checker, self.hint.get(v.start_index)
+        if hint is not None and checker.collides(v.q[hint]):
+            pair = checker.contacts(v.q[hint])[0]
+            detail = f"{pair[0]} touches {pair[1]}"
+            return replace(v, reason=collision_kind(pair), waypoint=hint, detail=detail)
+        v = self.planner.contact_verdict(self.xy, v, fail_fast=True)
+        if v.waypoint is not None and v.reason != "speed":
+            self.hint[v.start_index] = v.waypoint
+        return v
 
     def _edge(self, inside: float, outside: float, branch: int) -> float:
         """The feasible end of the bracketed feasibility edge between ``inside``
