@@ -81,7 +81,7 @@ class PreContact:
         self.speed = np.abs(np.diff(self.shifted, axis=-2)) / np.diff(t)[:, None]
         over = self.speed > spec.max_velocity  # (M, T-1, 6)
         self.first_over = np.argmax(over.reshape(len(q), over.shape[1] * over.shape[2]), axis=-1)
-        self.fits, self.over = fits, over.any(axis=(-1, -2))
+        self.fits, self.over = fits, np.asarray(over.any(axis=(-1, -2)))
         # Plain Python lists: ``verdict`` reads one element at a time.
         self._failed, self._failure = c.failed_at.tolist(), c.failure.tolist()
 
