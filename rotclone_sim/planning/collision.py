@@ -140,10 +140,18 @@ class CollisionChecker:
         Stops at the first waypoint with a contact.
         """
         for k, q in enumerate(path):
-            if self._collide(q):
-                pair = self.contacts(q)[0]
-                return Collision(k, collision_kind(pair), pair)
+            if hit := self.collision_at(q, k):
+                return hit
         return None
+
+    def collision_at(self, q: np.ndarray, waypoint: int) -> Collision | None:
+        """The first contact at one configuration q (6,) [rad], reported at ``waypoint``;
+        None if it is free (one collision query either way)."""
+        if not self._collide(q):
+            return None
+        g1, g2 = self.data.contact.geom[0]
+        pair = (self._geom_names[g1], self._geom_names[g2])
+        return Collision(waypoint, collision_kind(pair), pair)
 
     def clearances(self, path: np.ndarray) -> np.ndarray:
         """(T, P) lower bound on the distance [m] of each pair of ``pairs`` at each
@@ -200,9 +208,8 @@ class CollisionChecker:
         unsafe = np.flatnonzero((d[:-1] + d[1:] <= bound).any(axis=1))
         for i in unsafe:
             for s in range(samples[i] + 1, samples[i + 1]):
-                if self._collide(dense[s]):
-                    pair = self.contacts(dense[s])[0]
-                    return Collision(int(i), collision_kind(pair), pair)
+                if hit := self.collision_at(dense[s], int(i)):
+                    return hit
         return None
 
     def _refined(self, waypoints: np.ndarray, d: np.ndarray, bound: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol, TypeVar
 
 import numpy as np
@@ -88,6 +88,13 @@ class Verdict:
             detail=detail,
             cost=cost,
             q=q,
+        )
+
+    def touching(self, waypoint: int, kind: str, geoms: tuple[str, str]) -> Verdict:
+        """This candidate failed at a contact of ``kind`` (a contact reason) between the
+        named ``geoms`` at ``waypoint``."""
+        return replace(
+            self, reason=kind, waypoint=waypoint, detail=f"{geoms[0]} touches {geoms[1]}"
         )
 
 

@@ -257,20 +257,21 @@ class Planner:
         ``best_per_rotation`` checks it."""
         xy = _finite_xy(target_xy)
         tables = list(self._pre_contact_tables(xy, self.thetas))
-        pending = [(cost, t.first_index + k, b, t) for t in tables for k, b, cost in t.pending()]
+        # (cost, rotation index, branch, table, the rotation's index in its table)
+        pending = [(c, t.first_index + k, b, t, k) for t in tables for k, b, c in t.pending()]
         pending.sort(key=lambda p: (cost_key(p[0]), p[1], p[2]))
         hint = 0  # the waypoint of the last contact found: a likely one for the next
-        for _, k, b, table in pending:
-            q = table.path(k - table.first_index, b)
+        for _, _, b, table, k in pending:
+            q = table.path(k, b)
             if self.checker.collides(q[min(hint, len(q) - 1)]):
                 continue  # infeasible; its reason is not needed unless none is feasible
-            final = self.contact_verdict(xy, table.verdict(k - table.first_index, b), True)
+            final = self.contact_verdict(xy, table.verdict(k, b), fail_fast=True)
             if final.feasible:
                 return summarize_rotations([final])[0]
             if final.waypoint is not None and final.reason != "speed":
                 hint = final.waypoint
-        for _, k, b, table in sorted(pending, key=lambda p: (p[1], cost_key(p[0]), p[2])):
-            final = self.contact_verdict(xy, table.verdict(k - table.first_index, b))
+        for _, _, b, table, k in sorted(pending, key=lambda p: (p[1], cost_key(p[0]), p[2])):
+            final = self.contact_verdict(xy, table.verdict(k, b))
             if final.reason != "speed":  # a contact
                 return summarize_rotations([final])[0]
         verdicts = [
@@ -384,12 +385,7 @@ class Planner:
             hit = between or hit
         if hit is None:
             return replace(v, feasible=True, reason="")
-        return replace(
-            v,
-            reason=hit.kind,
-            waypoint=hit.waypoint,
-            detail=f"{hit.geoms[0]} touches {hit.geoms[1]}",
-        )
+        return v.touching(hit.waypoint, hit.kind, hit.geoms)
 
 
 def _finite_xy(target_xy) -> tuple[float, float]:

@@ -35,7 +35,6 @@ import numpy as np
 
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.kinematics.ur5_ik import N_BRANCHES
-from rotclone_sim.planning.collision import collision_kind
 from rotclone_sim.planning.plan import Plan, Verdict, cost_key
 from rotclone_sim.planning.planner import Planner
 
@@ -297,11 +296,9 @@ class _Search:
         search reads only whether a verdict is feasible and its cost, so a contact found at
         the hint stands for the path's first."""
         assert v.q is not None  # pending candidates carry their path
-        checker, hint = self.planner.checker, self.hint.get(v.start_index)
-        if hint is not None and checker.collides(v.q[hint]):
-            pair = checker.contacts(v.q[hint])[0]
-            detail = f"{pair[0]} touches {pair[1]}"
-            return replace(v, reason=collision_kind(pair), waypoint=hint, detail=detail)
+        hint = self.hint.get(v.start_index)
+        if hint is not None and (hit := self.planner.checker.collision_at(v.q[hint], hint)):
+            return v.touching(hit.waypoint, hit.kind, hit.geoms)
         v = self.planner.contact_verdict(self.xy, v, fail_fast=True)
         if v.waypoint is not None and v.reason != "speed":
             self.hint[v.start_index] = v.waypoint
