@@ -1,0 +1,137 @@
+"""The separation proof against MuJoCo: its poses against ``mj_kinematics``, its gaps against
+``mj_geomDistance``, its verdicts against ``mj_collision``, and the between-waypoint check it
+speeds up against MuJoCo's contacts at every sample."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from rotclone_sim.planning.collision import CollisionChecker
+from rotclone_sim.planning.separation import SEPARATION_SLACK, SeparationProof
+
+BOARD_PLACES = [(0.45, 0.10), (-0.3, 0.5), (0.0, -0.6), (0.7, 0.0)]
+
+
+@pytest.fixture(scope="module", params=["ur5", "panda"])
+def checker(request):
+    return CollisionChecker(request.param)
+
+
+def _configurations(checker, n: int, seed: int) -> np.ndarray:
+    """(n, joints) random configurations within the joint ranges [rad]."""
+    model = checker.model
+    ranges = model.jnt_range[[model.jnt_qposadr.tolist().index(a) for a in checker._qadr]]
+    lo, hi = np.maximum(ranges[:, 0], -np.pi), np.minimum(ranges[:, 1], np.pi)
+    return np.random.default_rng(seed).uniform(lo, hi, (n, len(lo)))
+
+
+def _exact(checker, q) -> np.ndarray:
+    """(P,) ``mj_geomDistance`` of every collidable pair at q [m] (up to 0.2 m)."""
+    model, data = checker.model, checker.data
+    data.qpos[checker._qadr] = q
+    mujoco.mj_kinematics(model, data)
+    return np.array(
+        [mujoco.mj_geomDistance(model, data, a, b, 0.2, None) for a, b in checker.pairs]
+    )
+
+
+def test_poses_are_mujocos(checker):
+    proof, model, data = checker._separation, checker.model, checker.data
+    worst = 0.0
+    for xy in BOARD_PLACES:
+        checker.set_slice_xy(xy)
+        for q in _configurations(checker, 50, 1):
+            pos, mat = proof.geom_poses(q)
+            data.qpos[checker._qadr] = q
+            mujoco.mj_kinematics(model, data)
+            worst = max(
+                worst,
+                float(np.abs(pos - data.geom_xpos[proof.geoms]).max()),
+                float(np.abs(mat.reshape(-1, 9) - data.geom_xmat[proof.geoms]).max()),
+            )
+    assert worst < 1e-12
+
+
+def test_gaps_never_exceed_the_exact_distance(checker):
+    """Every gap is a lower bound on the distance, and a tight one for pairs of capsules
+    (the distance itself, to rounding)."""
+    proof, model = checker._separation, checker.model
+    capsule = int(mujoco.mjtGeom.mjGEOM_CAPSULE)
+    capsules = (model.geom_type[checker.pairs] == capsule).all(axis=1)
+    worst, capsule_worst = -np.inf, 0.0
+    for xy in BOARD_PLACES:
+        checker.set_slice_xy(xy)
+        for q in _configurations(checker, 60, 2):
+            gaps, exact = proof.gaps(q), _exact(checker, q)
+            near = exact < 0.2
+            worst = max(worst, float((gaps - exact)[near].max()))
+            apart = near & capsules & (exact > 0)
+            if apart.any():
+                capsule_worst = max(capsule_worst, float(np.abs(gaps - exact)[apart].max()))
+    assert worst < 1e-9
+    assert capsule_worst < 1e-9
+
+
+def test_every_contact_mujoco_reports_is_left_unproven(checker):
+    """A configuration with a contact is never proven free, and each contact's pair has no
+    gap above its threshold; most free ones are proven (else the proof does no work)."""
+    proof = checker._separation
+    checker.set_slice_xy((0.45, 0.10))
+    q = _configurations(checker, 600, 3)
+    colliding = np.array([checker.collides(c) for c in q])
+    unproven = np.zeros(len(q), dtype=bool)
+    unproven[proof.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    assert colliding.sum() > 50
+    assert unproven[colliding].all()
+    assert (~unproven[~colliding]).mean() > 0.5
+
+
+def test_a_wrong_pose_would_prove_a_contact_free():
+    """Negative control for the test above: the same proof with every joint's zero off by
+    0.3 rad proves some colliding configurations free."""
+    checker = CollisionChecker()
+    checker.set_slice_xy((0.45, 0.10))
+    wrong = SeparationProof(checker.model, checker._qadr, checker.pairs)
+    wrong._joint_ref = wrong._joint_ref + 0.3
+    q = _configurations(checker, 600, 3)
+    colliding = np.array([checker.collides(c) for c in q])
+    unproven = np.zeros(len(q), dtype=bool)
+    unproven[wrong.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    assert not unproven[colliding].all()
+
+
+def test_the_slack_is_above_mujocos_tolerance():
+    checker = CollisionChecker()
+    assert SEPARATION_SLACK >= 10 * checker.model.opt.ccd_tolerance
+
+
+def _first_contact_at_every_sample(checker, dense, samples):
+    """(waypoint before it, geoms) of the first sample strictly between waypoints with a
+    MuJoCo contact, or None."""
+    for s in range(samples[0] + 1, samples[-1]):
+        if s in set(samples.tolist()):
+            continue
+        if pairs := checker.contacts(dense[s]):
+            return int(np.searchsorted(samples, s) - 1), pairs[0]
+    return None
+
+
+@pytest.mark.parametrize("xy", [(-0.6, 0.35), (0.45, 0.10), (-0.175, -0.125), (0.3, -0.55)])
+def test_between_waypoints_equals_mujoco_at_every_sample(planner16, xy):
+    """Every tracked candidate of a cell whose path the dense tracker follows: the first
+    contact between waypoints is MuJoCo's first at every executed sample, geoms included
+    ((-0.6, 0.35) has one: wrist 1 in the table between waypoints 30 and 31)."""
+    checker, samples = planner16.checker, planner16.waypoint_samples
+    found = 0
+    for v in planner16.plan(xy).candidates:
+        if v.q is None or v.reason in ("unreachable", "speed"):
+            continue
+        _, dense = planner16.dense_path(xy, v)
+        hit = checker.first_collision_between(v.q, dense, samples)
+        expected = _first_contact_at_every_sample(checker, dense, samples)
+        assert (None if hit is None else (hit.waypoint, hit.geoms)) == expected
+        found += hit is not None
+    if xy == (-0.6, 0.35):
+        assert found > 0
