@@ -108,12 +108,11 @@ class CollisionChecker:
         return [(names[g1], names[g2]) for g1, g2 in d.contact.geom[: d.ncon]]
 
     def first_collision(self, path: np.ndarray) -> Collision | None:
-        """The first colliding waypoint of a path (T, 6) [rad], or None if it is free.
-
-        Stops at the first waypoint with a contact.
-        """
-        for k, q in enumerate(path):
-            if hit := self.collision_at(q, k):
+        """The first colliding waypoint of a path (T, 6) [rad], or None if it is free:
+        MuJoCo's contacts at each waypoint that ``SeparationProof`` cannot prove free, in
+        order, up to the first contact."""
+        for k in self._separation.unproven(path, np.zeros(len(path), dtype=bool)):
+            if hit := self.collision_at(path[k], int(k)):
                 return hit
         return None
 
