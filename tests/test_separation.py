@@ -135,3 +135,56 @@ def test_between_waypoints_equals_mujoco_at_every_sample(planner16, xy):
         found += hit is not None
     if xy == (-0.6, 0.35):
         assert found > 0
+
+
+TOY_ARM = """
+<mujoco>
+  <asset>
+    <mesh name="wedge" vertex="0 0 0  0.2 0 0  0 0.1 0  0 0 0.05  0.2 0.1 0.05  0.05 0.08 0.02"/>
+  </asset>
+  <worldbody>
+    <geom name="floor" type="box" size="0.5 0.5 0.02" pos="0 0 -0.3"/>
+    <geom name="post" type="cylinder" size="0.03 0.1" pos="0.25 0.1 0" euler="0.3 0.2 0"/>
+    <body name="link1">
+      <joint name="j1" type="hinge" axis="0 0 1" pos="0.01 0 0" ref="0.2"/>
+      <geom name="wedge" type="mesh" mesh="wedge" pos="0.05 -0.02 0.01" euler="0 0.4 0"/>
+      <body name="link2" pos="0.2 0 0" euler="0.1 0 0.3">
+        <joint name="j2" type="hinge" axis="0 1 0"/>
+        <geom name="egg" type="ellipsoid" size="0.06 0.03 0.02" pos="0.08 0 0"/>
+        <geom name="ball" type="sphere" size="0.03" pos="0.18 0.02 0"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_mesh_ellipsoid_and_sphere_gaps_are_lower_bounds():
+    """A toy arm with the shapes the UR arms lack (a mesh off its frame, an ellipsoid, a
+    sphere, joints with a reference angle): gaps below ``mj_geomDistance``, poses as
+    MuJoCo's, and no configuration with a contact proven free."""
+    model = mujoco.MjModel.from_xml_string(TOY_ARM)
+    data = mujoco.MjData(model)
+    pairs = np.array([(a, b) for a in range(model.ngeom) for b in range(a + 1, model.ngeom)])
+    pairs = pairs[model.geom_bodyid[pairs[:, 0]] != model.geom_bodyid[pairs[:, 1]]]
+    proof = SeparationProof(model, np.array([0, 1]), pairs)
+    q = np.random.default_rng(4).uniform(-np.pi, np.pi, (400, 2))
+    colliding, worst = [], -np.inf
+    for config in q:
+        data.qpos[:] = config
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)
+        colliding.append(data.ncon > 0)
+        pos, _ = proof.geom_poses(config)  # a mesh's: its bounding box's centre
+        xmat = data.geom_xmat[proof.geoms].reshape(-1, 3, 3)
+        centre = data.geom_xpos[proof.geoms] + np.einsum(
+            "gij,gj->gi", xmat, model.geom_aabb[proof.geoms, :3]
+        )
+        np.testing.assert_allclose(pos, centre, atol=1e-12)
+        exact = [mujoco.mj_geomDistance(model, data, a, b, 1.0, None) for a, b in pairs]
+        worst = max(worst, float((proof.gaps(config) - exact).max()))
+    unproven = np.zeros(len(q), dtype=bool)
+    unproven[proof.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    assert worst < 1e-6  # MuJoCo's convex solver: ccd_tolerance
+    assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
+    assert (~unproven).sum() > 100
