@@ -93,9 +93,11 @@ def map_tasks(
         _shared[workers] = pool
     try:
         queue = iter(tasks)
-        pending = collections.deque(
-            pool.submit(func, task) for task in itertools.islice(queue, WINDOW_PER_WORKER * workers)
-        )
+        with _sigint_held():  # the first submissions start the workers
+            pending = collections.deque(
+                pool.submit(func, task)
+                for task in itertools.islice(queue, WINDOW_PER_WORKER * workers)
+            )
         while pending:
             if ordered:
                 done = pending.popleft()
@@ -146,6 +148,19 @@ def _start(workers: int) -> ProcessPoolExecutor:
         initializer=init_worker,
         initargs=(os.getpid(),),
     )
+
+
+@contextlib.contextmanager
+def _sigint_held() -> Iterator[None]:
+    """SIGINT blocked in this thread while workers are spawned: a spawned process inherits
+    the signal mask, so a Ctrl-C while a worker imports cannot raise there (it printed a
+    ``KeyboardInterrupt`` traceback from ``spawn_main`` after the resume line); this process
+    receives the held signal on leaving."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:

@@ -128,3 +128,21 @@ def test_shared_workers_serve_every_map_in_the_block_and_only_there():
         assert none_alive(first)
     apart = set(map_tasks(worker_pid, range(8), 2))
     assert not apart & first and none_alive(apart)  # outside: a pool a call, shut down
+
+
+def blocked_signals(_task: object) -> tuple[int, set[int]]:
+    return os.getpid(), set(signal.pthread_sigmask(signal.SIG_BLOCK, []))
+
+
+def test_workers_start_with_ctrl_c_held_and_the_parent_mask_restored():
+    """A worker is spawned with SIGINT blocked (so a Ctrl-C while it imports cannot print a
+    traceback from it; before, 7 of 10 Ctrl-Cs 2-3 s into a sweep did), and the parent's
+    mask is as it was after the workers started (it receives a held Ctrl-C then:
+    ``test_a_signal_stops_every_worker_instead_of_awaiting_them``)."""
+    from rotclone_sim.pool import map_tasks
+
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, [])
+    masks = dict(map_tasks(blocked_signals, range(6), 2))
+    assert os.getpid() not in masks
+    assert all(signal.SIGINT in mask for mask in masks.values())
+    assert signal.pthread_sigmask(signal.SIG_BLOCK, []) == before
