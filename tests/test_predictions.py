@@ -226,7 +226,9 @@ REFINED_FLEX_MOVES_THE_FIRM_TILT = pytest.mark.xfail(
     strict=True,
     reason="known, issue 16: on the flex refined once the firm tilt threshold moves by one "
     "depth step (0.75 -> 1.0 mm; its channel length stays: 0.78 vs 0.76 mm) and the firm "
-    "vertical holds nothing to 7.5 mm (docs/physics.md, Convergence); strict, so a fix shows",
+    "vertical holds nothing to 7.5 mm: MuJoCo keeps 50 contacts of the slice with the one "
+    "board geom, so the slice sinks into the board by its mesh (docs/physics.md, "
+    "Convergence); strict, so a fix shows",
 )
 
 
