@@ -35,6 +35,7 @@ from rotclone_sim.constants import (
     TEXTURE_DIR,
 )
 from rotclone_sim.errors import SceneError
+from rotclone_sim.models.board import add_board_geoms
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.models.plate import PLATE_RADIUS, add_plate
 from rotclone_sim.models.robots import RobotSpec, get_robot
@@ -74,7 +75,10 @@ def _quat_to_mat(quat) -> np.ndarray:
     return R.reshape(3, 3)
 
 
-def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
+def _add_table_and_board(
+    root: mjcf.RootElement, slice_xy: tuple[float, float], tiled: bool
+) -> None:
+    """Table, legs, lights and the board centred at ``slice_xy`` (tiled: ``models.board``)."""
     root.asset.add(
         "texture",
         name="grid",
@@ -123,15 +127,7 @@ def _add_table_and_board(root: mjcf.RootElement, slice_xy: tuple[float, float]) 
             conaffinity=0,
         )
     board = world.add("body", name="board", pos=(slice_xy[0], slice_xy[1], BOARD_TOP_Z / 2))
-    board.add(
-        "geom",
-        name="board",
-        type="box",
-        size=np.array(BOARD_SIZE) / 2,
-        material="board",
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=ENVIRONMENT_CONAFFINITY,
-    )
+    add_board_geoms(board, BOARD_SIZE, tiled, material="board", conaffinity=ENVIRONMENT_CONAFFINITY)
 
 
 def _add_cameras(root: mjcf.RootElement, slice_xy: tuple[float, float]) -> None:
@@ -227,7 +223,7 @@ def build_scene(
     root.visual.headlight.set_attributes(ambient=(0.3,) * 3, diffuse=(0.4,) * 3)
     getattr(root.visual, "global").set_attributes(offwidth=1280, offheight=960)
     _attach_fork(root, spec)
-    _add_table_and_board(root, xy)
+    _add_table_and_board(root, xy, tiled=slice_kind == "flex")
     _add_cameras(root, xy)
     if plate_xy is not None:
         add_plate(root, plate_xy, radius=plate_radius)

@@ -21,9 +21,8 @@ import mujoco
 import numpy as np
 
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, TomatoPreset, add_slice, node_grid_shape
+from rotclone_sim.physics.rig import BOARD_TOP, board_root
 
-BOARD_TOP = 0.012
-"""Board top in this scene [m] (the pickup scene's figure)."""
 SETTLE_S = 0.5
 """Settling of the slice on the board before the load [s]."""
 LOADS_N = (1.0, 2.0)
@@ -54,13 +53,7 @@ class Compression:
 
 def compress(preset: TomatoPreset) -> Compression:
     """Press the flex slice of ``preset`` on the board with ``LOADS_N`` (module docstring)."""
-    from dm_control import mjcf
-
-    root = mjcf.RootElement()
-    root.option.set_attributes(**PHYSICS_OPTIONS)
-    root.worldbody.add(
-        "geom", type="box", size=(0.1, 0.1, BOARD_TOP / 2), pos=(0, 0, BOARD_TOP / 2)
-    )
+    root = board_root("calibration", float(PHYSICS_OPTIONS["timestep"]))  # type: ignore[arg-type]
     add_slice(root, (0, 0, BOARD_TOP + preset.thickness / 2), preset)
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
     data = mujoco.MjData(model)

@@ -28,7 +28,7 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 5
+PHYSICS_MODEL_VERSION = 6
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
@@ -40,7 +40,9 @@ so a slice given more mass keeps the links of flesh; slices up to 1000 kg/m^3 (t
 913) run as in model 3. 5: flesh slides off a tine when its link's place slides past the tip
 (with the flesh point past it), not as soon as the link's compliance stretches the flesh
 point past the tip: the channel no longer shortens when the links turn from the pierce's
-drag to the lift's load."""
+drag to the lift's load. 6: the board under the flex slice is tiled (``models.board``) so
+that MuJoCo keeps all its contacts with the slice (it keeps 50 a geom): the slice no longer
+sinks 0.2-0.7 mm into the board by its mesh, and a channel is as long on a refined flex."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 

@@ -65,23 +65,20 @@ SETTLE_S = 1.0
 """The run goes on this long after the place phase ends [s] (the last ``AVERAGE_S`` of it
 is the window of the outcome)."""
 SUPPORT_SENSORS = {"plate": "plate_on_slice", "board": "board_on_slice", "table": "table_on_slice"}
-"""The contact sensors of the surfaces the slice may rest on: the net force of the geom
-(``PLATE_GEOM``, ``board``, ``table``) on the slice's wrapper, world frame."""
+"""The contact sensors of the surfaces the slice may rest on: the net force of the surface
+(the geom ``PLATE_GEOM``, the body ``board`` with its tiles, the geom ``table``) on the
+slice's wrapper, world frame."""
 
 
-def add_support_sensors(root, geoms: dict[str, str] | None = None) -> None:
-    """Add the contact sensors ``SUPPORT_SENSORS`` to a dm_control ``mjcf.RootElement``.
-
-    Args:
-        root: the model, with the slice (``slice_wrapper``) and the geoms named in ``geoms``.
-        geoms: surface -> its geom's name (default: ``plate``, ``board``, ``table``).
-    """
-    geoms = geoms or {"plate": PLATE_GEOM, "board": "board", "table": "table"}
+def add_support_sensors(root) -> None:
+    """Add the contact sensors ``SUPPORT_SENSORS`` to a dm_control ``mjcf.RootElement``
+    holding the slice (``slice_wrapper``), the plate, the board body and the table."""
+    surfaces = {"plate": {"geom1": PLATE_GEOM}, "board": {"body1": "board"}}
     for surface, sensor in SUPPORT_SENSORS.items():
         root.sensor.add(
             "contact",
             name=sensor,
-            geom1=geoms[surface],
+            **surfaces.get(surface, {"geom1": surface}),
             subtree2="slice_wrapper",
             data="force",
             reduce="netforce",

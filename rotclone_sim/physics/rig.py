@@ -20,6 +20,7 @@ import numpy as np
 
 from rotclone_sim.constants import MESH_DIR, SHIPPED_DEMOS
 from rotclone_sim.errors import ConfigError
+from rotclone_sim.models.board import add_board_geoms
 from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
 from rotclone_sim.models.plate import add_plate
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
@@ -122,22 +123,16 @@ def take_time(take: str, phase: str) -> float:
 
 def board_root(name: str, timestep: float):
     """An mjcf root with the physics options at ``timestep`` [s] and a 0.20 x 0.20 m board
-    ``BOARD_TOP`` thick at the origin, accepting the tines' collision bit (as the composed
-    scenes' table does)."""
+    ``BOARD_TOP`` thick at the origin (the body ``board``, tiled as the physics scenes'
+    board: ``models.board``), accepting the tines' collision bit (as the composed scenes'
+    table does)."""
     from dm_control import mjcf
 
     root = mjcf.RootElement(model=name)
     root.compiler.angle = "radian"
     root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
-    root.worldbody.add(
-        "geom",
-        name="board",
-        type="box",
-        size=(0.1, 0.1, BOARD_TOP / 2),
-        pos=(0, 0, BOARD_TOP / 2),
-        friction=(0.5, 0.005, 0.0001),
-        conaffinity=3,
-    )
+    board = root.worldbody.add("body", name="board", pos=(0, 0, BOARD_TOP / 2))
+    add_board_geoms(board, (0.2, 0.2, BOARD_TOP), tiled=True, conaffinity=3)
     return root
 
 
