@@ -15,7 +15,7 @@ def test_the_flex_compresses_as_a_slab_of_its_young(name):
     preset = get_preset(name)
     c = compress(preset)
     # a slab free to bulge gives E A / t exactly; the grid's discretisation and the
-    # mass-shared load leave a few per cent (measured 0.97-0.98); confinement would raise it
+    # mass-shared load leave a few per cent (measured 0.99-1.00); confinement would raise it
     # towards the fully confined factor (2.14 at nu 0.4)
     assert c.modulus_pa == pytest.approx(preset.young, rel=0.05)
     assert c.modulus_pa < c.confined_factor * preset.young

@@ -59,7 +59,7 @@ class TomatoPreset:
             integrator reports an ill-conditioned flex (measured here), so both presets are
             scaled down by the same factor: the firm/ripe ratio 8/3 follows the
             instantaneous/equilibrium ratio 0.6/0.22. Pressed on the board, the flex
-            compresses as an elastic slab of 0.97-0.98 x ``young`` (``physics.calibration``):
+            compresses as an elastic slab of 0.99-1.00 x ``young`` (``physics.calibration``):
             it bends like flesh about 5-6x softer than the published figure.
         poisson: Poisson's ratio (tissue 0.3-0.45); 0.45 made the ripe slice's stiffness
             ill-conditioned (mjWARN_INERTIA) once captured, so both use 0.4.
