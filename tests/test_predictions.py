@@ -25,7 +25,13 @@ from rotclone_sim.physics import skewer
 from rotclone_sim.physics.rig import RigRun, take_lift_acceleration
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
-from rotclone_sim.studies.predictions import Case, failing_mass, predicted, variant_run
+from rotclone_sim.studies.predictions import (
+    CONVERGENCE_DEPTHS,
+    Case,
+    failing_mass,
+    predicted,
+    variant_run,
+)
 
 pytestmark = pytest.mark.physics
 
@@ -222,35 +228,52 @@ def test_half_the_failing_mass_holds_twice_does_not_ripe(rig):
     assert _load_run(rig, "ripe", 2.0).outcome != "held"
 
 
-REFINED_FLEX_MOVES_THE_FIRM_TILT = pytest.mark.xfail(
-    strict=True,
-    reason="known, issue 16: on the flex refined once the firm tilt threshold moves by one "
-    "depth step (0.75 -> 1.0 mm; its channel length stays: 0.78 vs 0.76 mm) and the firm "
-    "vertical holds nothing to 7.5 mm: MuJoCo keeps 50 contacts of the slice with the one "
-    "board geom, so the slice sinks into the board by its mesh (docs/physics.md, "
-    "Convergence); strict, so a fix shows",
-)
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "variant, preset",
     [
         ("step / 2", "firm"),
         ("step / 2", "ripe"),
-        pytest.param("cells x2", "firm", marks=REFINED_FLEX_MOVES_THE_FIRM_TILT),
-        ("cells x2", "ripe"),  # its move 1.25 -> 1.5 mm is not seen by these depths (no 1.25)
+        ("cells x2", "firm"),
+        ("cells x2", "ripe"),
     ],
 )
 def test_outcomes_converge(rig, variant, preset):
-    """Half the step, and a flex with twice the cells: the same outcomes at every depth
-    of the thresholds' neighbourhoods (so the same thresholds)."""
-    for take, depths in (("tilt", (0.5, 0.75, 1.0, 1.5)), ("vertical", (5.5, 7.5))):
-        coarse = _series(rig, "nominal", preset, take, depths)
+    """Half the step, and a flex with twice the cells: the same outcomes on both sides of
+    each nominal threshold (the study's convergence depths), so the same thresholds."""
+    for take in ("tilt", "vertical"):
+        coarse = _series(rig, "nominal", preset, take, CONVERGENCE_DEPTHS[take])
+        depths = _bracket(coarse)
         fine = _series(rig, variant, preset, take, depths)
-        assert {d: r.outcome == "held" for d, r in fine.items()} == {
-            d: r.outcome == "held" for d, r in coarse.items()
+        assert {d: fine[d].outcome == "held" for d in depths} == {
+            d: coarse[d].outcome == "held" for d in depths
         }, take
+
+
+@pytest.mark.slow
+def test_a_board_that_drops_contacts_fails_the_convergence_check(rig):
+    """Negative control: on one board box MuJoCo keeps 50 of the slice's contacts, so the
+    refined flex, whose candidates are twice as many, sinks deeper and its channels come
+    out shorter (model 5): its outcomes at the firm vertical threshold differ."""
+    coarse = _series(rig, "nominal", "firm", "vertical", CONVERGENCE_DEPTHS["vertical"])
+    depths = _bracket(coarse)
+    capped = {}
+    for d in depths:
+        run = dataclasses.replace(
+            variant_run(Case("cells x2", "firm", "vertical", d)), board_tiles=False
+        )
+        capped[d] = rig(run).outcome == "held"
+    assert capped != {d: coarse[d].outcome == "held" for d in depths}
+
+
+def _bracket(series: dict) -> tuple[float, ...]:
+    """The depths either side of a series' threshold: its deepest run not held below the
+    shallowest held, and that one (one depth where no run, or every run, holds)."""
+    held = sorted(d for d, r in series.items() if r.outcome == "held")
+    if not held:
+        return (max(series),)
+    below = [d for d in series if d < held[0]]
+    return (max(below), held[0]) if below else (held[0],)
 
 
 def test_failing_mass_is_the_hangs_capacity():

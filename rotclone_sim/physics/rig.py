@@ -62,6 +62,8 @@ class RigRun:
         skewer: the skewer class (a negative control may pass a wrong one).
         stiffness_step: the step of the links' stability limit [s] (``Skewer``): the
             model's 2 ms unless the flex is refined.
+        board_tiles: False makes the board one box, whose contacts with the slice MuJoCo
+            caps at 50 (model 5's board: a negative control of the convergence check).
     """
 
     preset: TomatoPreset
@@ -77,6 +79,7 @@ class RigRun:
     rise: bool = True
     skewer: type[Skewer] = Skewer
     stiffness_step: float = float(PHYSICS_OPTIONS["timestep"])  # type: ignore[arg-type]
+    board_tiles: bool = True
 
     def __post_init__(self) -> None:
         if self.take not in SHIPPED_DEMOS:
@@ -121,18 +124,18 @@ def take_time(take: str, phase: str) -> float:
     return float(trajectory.phases.until_s[index] - trajectory.t[0])
 
 
-def board_root(name: str, timestep: float):
+def board_root(name: str, timestep: float, tiled: bool = True):
     """An mjcf root with the physics options at ``timestep`` [s] and a 0.20 x 0.20 m board
     ``BOARD_TOP`` thick at the origin (the body ``board``, tiled as the physics scenes'
-    board: ``models.board``), accepting the tines' collision bit (as the composed scenes'
-    table does)."""
+    board: ``models.board``; ``tiled`` False: one box, model 5's), accepting the tines'
+    collision bit (as the composed scenes' table does)."""
     from dm_control import mjcf
 
     root = mjcf.RootElement(model=name)
     root.compiler.angle = "radian"
     root.option.set_attributes(**{**PHYSICS_OPTIONS, "timestep": timestep})
     board = root.worldbody.add("body", name="board", pos=(0, 0, BOARD_TOP / 2))
-    add_board_geoms(board, (0.2, 0.2, BOARD_TOP), tiled=True, conaffinity=3)
+    add_board_geoms(board, (0.2, 0.2, BOARD_TOP), tiled=tiled, conaffinity=3)
     return root
 
 
@@ -143,12 +146,14 @@ def build_rig_model(
     slice_yaw: float = 0.0,
     plate_xy: tuple[float, float] | None = None,
     slice_xy: tuple[float, float] = (0.0, 0.0),
+    board_tiles: bool = True,
 ):
     """Board, slice (its centre at ``slice_xy``, the board's centre at the origin) and the
     fork, a mocap body; the skewer's collision bits and the fork-slice contact sensor added.
     With ``plate_xy`` also a table under them (a plane at z = 0), the plate
-    (``models.plate``) centred there and the sensors of ``physics.place``."""
-    root = board_root("fork_rig", timestep)
+    (``models.plate``) centred there and the sensors of ``physics.place``. ``board_tiles``
+    False: the board is one box (model 5's, a negative control)."""
+    root = board_root("fork_rig", timestep, board_tiles)
     if plate_xy is not None:
         root.worldbody.add("geom", name="table", type="plane", size=(1, 1, 0.1), conaffinity=3)
         add_plate(root, plate_xy)
@@ -166,7 +171,9 @@ def build_rig_model(
 def run_rig(run: RigRun) -> PickupResult:
     """Drive the fork along the take and measure what happens to the slice."""
     t_path, poses, _ = _take_path(run.take)
-    model = build_rig_model(run.preset, run.timestep, run.cells, run.slice_yaw)
+    model = build_rig_model(
+        run.preset, run.timestep, run.cells, run.slice_yaw, board_tiles=run.board_tiles
+    )
     data = mujoco.MjData(model)
     centre = np.array([0.0, 0.0, BOARD_TOP + run.preset.thickness / 2])
     shift = (run.preset.thickness / 2 - TAKE_DEPTH) - run.depth_m  # move the path up
