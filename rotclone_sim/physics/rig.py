@@ -27,6 +27,7 @@ from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPrese
 from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
 from rotclone_sim.physics.outcome import Measurements, PickupResult, add_fork_physics
 from rotclone_sim.physics.skewer import Skewer
+from rotclone_sim.physics.slice_material import SliceMaterial
 from rotclone_sim.transforms import invert, make_transform, quat_wxyz
 
 BOARD_TOP = 0.012
@@ -49,7 +50,8 @@ class RigRun:
     Attributes:
         preset: the slice.
         take: 'tilt' or 'vertical' (``SHIPPED_DEMOS``).
-        depth_m: where the tips end below the slice's top [m] (the path moved up or down).
+        depth_m: where the tips end below the slice's top as it rests [m] (the path moved
+            up or down once the slice has settled: ``rest_top_offset``).
         timestep: the physics step [s].
         cells: the flex's trilinear cells.
         load: factor on the slice's mass, raised over ``LOAD_RAMP_S`` from ``load_at_s``.
@@ -190,6 +192,7 @@ def run_rig(run: RigRun) -> PickupResult:
     base_mass = model.body_mass[nodes].copy()
     wall0 = time.perf_counter()
     for _ in range(int(round(end / run.timestep))):
+        drive.after_settle(skewer.material, data, BOARD_TOP + run.preset.thickness)
         drive(data.time)
         if run.load_at_s is not None:
             ramp = np.clip((data.time - SETTLE_S - run.load_at_s) / LOAD_RAMP_S, 0.0, 1.0)
@@ -200,6 +203,14 @@ def run_rig(run: RigRun) -> PickupResult:
         if not np.isfinite(data.qpos).all():
             break
     return measure.result(data, (0.0, 0.0), time.perf_counter() - wall0)
+
+
+def rest_top_offset(material: SliceMaterial, data, nominal_top: float) -> float:
+    """How far the slice's top face stands above ``nominal_top`` at its centre now [m] (at
+    rest its flex vertices' collision radius lifts it 0.42-0.46 mm, measured; its top is
+    flat to a few hundredths of a millimetre)."""
+    top_centre = np.array([[0.5, 0.5, 1.0]])  # material coordinates
+    return float(material.positions(top_centre, material.node_positions(data))[0, 2] - nominal_top)
 
 
 def with_mass(preset: TomatoPreset, mass: float) -> TomatoPreset:
@@ -221,9 +232,20 @@ class TipDriver:
     def __init__(self, model, data, t_path, positions, rotations) -> None:
         quats = np.array([quat_wxyz(R) for R in rotations])
         quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
-        self.t, self.positions, self.quats = t_path, positions, quats
+        self.t, self.positions, self.quats = t_path, positions.copy(), quats
         self.data, self._T_tip_fork = data, invert(T_MOUNT_TIP)
         self._mocap = model.body_mocapid[model.body("fork/").id]
+        self.raised_m: float | None = None
+        """How far the path was raised onto the settled slice [m] (None: not yet)."""
+
+    def after_settle(self, material: SliceMaterial, data, nominal_top: float) -> None:
+        """Once the slice has settled (at ``SETTLE_S``), raise the path by how far the
+        slice's top stands above ``nominal_top`` [m], so that a path made for the nominal
+        top reaches as deep into the flesh as it rests."""
+        if self.raised_m is not None or data.time < SETTLE_S - 1e-9:
+            return
+        self.raised_m = rest_top_offset(material, data, nominal_top)
+        self.positions[:, 2] += self.raised_m
 
     def __call__(self, t: float) -> None:
         t_path, positions, quats, data = self.t, self.positions, self.quats, self.data

@@ -46,8 +46,8 @@ class PlaceRigRun:
         preset: the slice.
         plate_offset: the plate's centre from the board's (dx, dy) [m]; the target.
         motion: the place phase's figures.
-        depth_m: where the take's tips end below the slice's top [m] (negative: above it,
-            a hover that never pierces).
+        depth_m: where the take's tips end below the slice's top as it rests [m] (negative:
+            above it, a hover that never pierces; ``rig.TipDriver.after_settle``).
         slice_on_plate: the slice starts on the plate at the target instead of on the board
             (a control: it was never carried, so it must not count as placed).
         slice_offset_m: the slice's centre from where the take expects it (dx, dy) [m] (its
@@ -111,6 +111,7 @@ def run_rig_place(run: PlaceRigRun) -> PlaceResult:
     picked = None
     wall0 = time.perf_counter()
     for _ in range(int(round(end / run.timestep))):
+        drive.after_settle(skewer.material, data, BOARD_TOP + run.preset.thickness)
         drive(data.time)
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
