@@ -29,7 +29,8 @@ PATCH_TILES = 8
 """Tiles along each side of the patch: 120 mm, the largest slice of the population (75 mm)
 with a 15 mm position error on every side, its centre on a tile corner."""
 BOARD_FRICTION = (0.5, 0.005, 0.0001)
-"""Sliding, torsional and rolling friction of the board (MuJoCo's defaults but torsion)."""
+"""Sliding, torsional and rolling friction of the board: the one box's figures of earlier
+models, unchanged (sliding 0.5, MuJoCo's torsional and rolling defaults)."""
 
 
 def add_board_geoms(body, size, tiled: bool, **attributes) -> None:
