@@ -27,6 +27,7 @@ from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 from rotclone_sim.studies.predictions import (
     CONVERGENCE_DEPTHS,
+    DEPTHS_MM,
     Case,
     failing_mass,
     predicted,
@@ -203,7 +204,7 @@ def test_the_old_take_drives_the_palm_into_the_slice(rig):
 @pytest.mark.parametrize("variant", ["nominal", "toughness x2", "mass x1.5", "slice 12 mm"])
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
 def test_tilt_needs_depth_with_other_constants(rig, variant, preset):
-    depths = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)
+    depths = tuple(d for d in DEPTHS_MM if d <= 3.0)  # 0.25 mm apart to 2.5 mm
     d = predicted(variant, preset, "tilt")
     assert tilt_criterion(_series(rig, variant, preset, "tilt", depths), d)
 

@@ -42,11 +42,15 @@ from rotclone_sim.physics.rig import (
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.runfolder import row_from_json, run_jobs
 
-DEPTHS_MM: tuple[float, ...] = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 5.5, 6.0)
-DEPTHS_MM += (6.5, 7.0, 7.5, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0)
-"""Pierce depths of the depth series [mm] (the demo's is 5.5), those inside a slice with the
-tips at least 0.5 mm above the board."""
+DEPTHS_MM: tuple[float, ...] = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.25, 2.5, 3.0)
+DEPTHS_MM += (4.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0)
+"""Pierce depths of the depth series into the resting flesh [mm] (the load series' is 5.5),
+those that leave the tips at least 0.5 mm above the flesh's bottom: 0.25 mm apart up to
+2.5 mm, so that a tilt threshold up to 1 mm past every predicted range (at most 1.45 mm)
+is resolved."""
 DEMO_DEPTH_MM = 5.5
+"""The load series' pierce depth [mm]: the shipped take's depth below the slice's nominal top
+(in the arm's scene, which keeps the planner's slice frame, 5.95 mm into the resting flesh)."""
 LOADS = (0.5, 2.0)
 """The load series: the slice's mass over the predicted m*."""
 VARIANTS = ("nominal", "toughness x2", "mass x1.5", "slice 12 mm", "step / 2", "cells x2")
