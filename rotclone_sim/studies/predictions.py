@@ -185,7 +185,7 @@ def cases(quick: bool = False) -> list[Case]:
 
 
 def _inside(variant: str, preset: str) -> list[float]:
-    """The series depths inside a variant's slice, tips at least 0.5 mm above the board."""
+    """The series depths inside a variant's slice, tips at least 0.5 mm above its bottom."""
     thickness = 1e3 * variant_preset(variant, get_preset(preset)).thickness
     return [x for x in DEPTHS_MM if x <= thickness - 0.5]
 
