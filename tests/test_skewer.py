@@ -171,9 +171,10 @@ def test_a_pierce_beside_the_slice_makes_no_channel(rig):
 
 @pytest.mark.physics
 def test_cut_flesh_is_never_engaged_again(rig):
-    """The ripe slice pricked 0.5 mm: the tilt cuts the channels; no channel point added
-    after a cut lies within a tine's radius of flesh that tine cut."""
-    r = rig(RigRun(RIPE, "tilt", 0.0005, skewer=RecordingSkewer))
+    """The ripe slice pricked 1.5 mm (channels of 1.3 mm, below its tilt threshold): the
+    tilt cuts the channels (shallower pricks slide off the tips: 0.5 and 1 mm, measured);
+    no channel point added after a cut lies within a tine's radius of flesh that tine cut."""
+    r = rig(RigRun(RIPE, "tilt", 0.0015, skewer=RecordingSkewer))
     assert r.tears > 0 and not RecordingSkewer.last.recaptured_cut
 
 
