@@ -10,10 +10,9 @@ import pytest
 
 from rotclone_sim.constants import TINE_LENGTH
 from rotclone_sim.physics.skewer import TineMotion
-from rotclone_sim.physics.skewer_links import link_forces, trial_links
+from rotclone_sim.physics.skewer_links import link_damping, link_forces, trial_links
 
 N_NODES, N_LINKS = 72, 57
-DAMPING_RATIO = 0.3
 
 
 def _rotation(rng) -> np.ndarray:
@@ -38,7 +37,6 @@ def state(request):
     return {
         "nodes": nodes,
         "v_nodes": rng.normal(0, 0.05, (N_NODES, 3)),
-        "inverse_mass": np.where(rng.uniform(size=N_NODES) < 0.1, 0.0, 1 / 3.5e-4),
         "idx": idx,
         "w": w,
         "tips": tips,
@@ -46,6 +44,7 @@ def state(request):
         "anchor": (flesh - tips[tine]) @ R_tip + rng.normal(0, 3e-5, (N_LINKS, 3)),
         "R_tip": R_tip,
         "k": rng.uniform(50, 150, N_LINKS),
+        "rate": rng.uniform(0.0, 0.1, N_LINKS),  # N s/m
         "length": np.full(N_LINKS, 0.00025),
         "motion": TineMotion(rng.normal(0, 0.02, 3), _rotation(rng), rng.normal(0, 0.02, 3), 2e-3),
         "grip": rng.uniform(5, 15),  # N/m
@@ -75,9 +74,7 @@ def _numpy_laws(s):
     force = k[:, None] * (r_along[:, None] * axis + r_across)
     places = tips + anchor @ s["R_tip"].T
     v_flesh = np.einsum("nk,nkj->nj", s["w"], s["v_nodes"][s["idx"]])
-    mass = 1.0 / np.einsum("nk,nk->n", s["w"] ** 2, s["inverse_mass"][s["idx"]])
-    c = 2.0 * DAMPING_RATIO * np.sqrt(k * mass)
-    force += c[:, None] * (s["motion"].velocity(places) - v_flesh)
+    force += s["rate"][:, None] * (s["motion"].velocity(places) - v_flesh)
     along = np.clip(force @ axis, -cap_along, cap_along)
     across = force - (force @ axis)[:, None] * axis
     scale = np.minimum(1.0, cap_across / np.maximum(np.linalg.norm(across, axis=1), 1e-300))
@@ -99,9 +96,8 @@ def _kernels(s):
         s["length"], TINE_LENGTH,
     )  # fmt: skip
     force, node_force, wrench = link_forces(
-        r_along, r_across, s["k"], s["k"], DAMPING_RATIO, *common, s["inverse_mass"],
-        s["v_nodes"], s["tips"], s["tine"], anchor, s["R_tip"], *s["motion"], cap_along,
-        cap_across, s["fork_com"],
+        r_along, r_across, s["k"], s["rate"], *common, s["v_nodes"], s["tips"], s["tine"],
+        anchor, s["R_tip"], *s["motion"], cap_along, cap_across, s["fork_com"],
     )  # fmt: skip
     return anchor, r_along, r_across, across_per_m, slipped, force, node_force, wrench
 
@@ -174,3 +170,46 @@ def test_contact_forces_match_mujoco_per_contact():
     assert down > 0.01 and worst > 0.0  # the palm presses on the slice
     for got, want in readings:
         assert got == pytest.approx(want, rel=1e-12, abs=1e-15)
+
+
+def _node_with_links(count: int, total_k: float):
+    """``count`` links of equal stiffness, ``total_k`` [N/m] together, all at node 0."""
+    w = np.zeros((count, 8))
+    w[:, 0] = 1.0
+    return np.full(count, total_k / count), np.zeros((count, 8), int), w
+
+
+@pytest.mark.parametrize("count", [1, 4, 24])
+def test_the_links_on_a_node_damp_it_at_the_ratio_however_many(count):
+    mass, h, ratio = 3.5e-4, 2e-3, 0.3
+    total_k = mass / h**2  # the links' stability limit on the node
+    k, idx, w = _node_with_links(count, total_k)
+    rate = link_damping(k, idx, w, np.array([mass, np.inf]), ratio)
+    assert rate.sum() == pytest.approx(2 * ratio * np.sqrt(total_k * mass), rel=1e-12)
+    # per stiffness alike; one link at a node is damped as a link alone at its critical rate
+    np.testing.assert_allclose(rate / k, rate[0] / k[0], rtol=1e-12)
+
+
+def _ringing(rate_sum: float, total_k: float, mass: float, h: float) -> float:
+    """Growth of a node's displacement over 200 steps: springs and dampers on it applied
+    explicitly, a step late (as the skewer's forces: written after a step, applied in the
+    next), the node moved by semi-implicit Euler."""
+    x, v = 1e-5, 0.0
+    for _ in range(200):
+        a = (-total_k * x - rate_sum * v) / mass
+        v += h * a
+        x += h * v
+    return abs(x) / 1e-5
+
+
+def test_damping_sized_per_node_is_stable_where_per_link_damping_rings():
+    """Negative control: each of 24 links damped at 0.3 of its own critical rate (the rule
+    before) sums to sqrt(24) times that of their total, and the node rings."""
+    mass, h, ratio, count = 3.5e-4, 2e-3, 0.3, 24
+    total_k = mass / h**2
+    k, idx, w = _node_with_links(count, total_k)
+    per_node = link_damping(k, idx, w, np.array([mass, np.inf]), ratio).sum()
+    per_link = (2 * ratio * np.sqrt(k * mass)).sum()
+    assert per_link == pytest.approx(np.sqrt(count) * per_node)
+    assert _ringing(per_node, total_k, mass, h) < 1e-3
+    assert _ringing(per_link, total_k, mass, h) > 1e3

@@ -42,7 +42,9 @@ so a slice given more mass keeps the links of flesh; slices up to 1000 kg/m^3 (t
 point past the tip: the channel no longer shortens when the links turn from the pierce's
 drag to the lift's load. 6: the board under the flex slice is tiled (``models.board``) so
 that MuJoCo keeps all its contacts with the slice (it keeps 50 a geom): the slice no longer
-sinks 0.2-0.7 mm into the board by its mesh, and a channel is as long on a refined flex."""
+sinks 0.2-0.7 mm into the board by its mesh, and a channel is as long on a refined flex;
+the links on a node are damped at 0.3 of its critical rate together (each link at 0.3 of
+its own summed to sqrt(N) times critical and rang)."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 

@@ -38,7 +38,7 @@ import numpy as np
 from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
-from rotclone_sim.physics.skewer_links import link_forces, trial_links
+from rotclone_sim.physics.skewer_links import link_damping, link_forces, trial_links
 from rotclone_sim.physics.slice_material import SliceMaterial
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -65,7 +65,7 @@ for tomato): the arm pierces that hard, the slice's own relaxation onto a tine a
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
 LINK_DAMPING_RATIO = 0.3
-"""Damping of each link as a fraction of critical on the node mass it acts on."""
+"""Damping of the links on a node as a fraction of its critical rate (``link_damping``)."""
 EventKind = Literal["capture", "slip", "tear"]
 
 
@@ -161,7 +161,6 @@ class Skewer:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
         self._node_mass = self.material.node_masses(model)
-        self._inverse_mass = 1.0 / self._node_mass  # 0 for a pinned node
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
@@ -187,6 +186,7 @@ class Skewer:
         self._idx = np.zeros((0, 8), int)
         self._w = np.zeros((0, 8))
         self._k = np.zeros(0)
+        self._rate = np.zeros(0)
         self._cut = [np.zeros((0, 3)) for _ in range(n)]
         self._entry: list[np.ndarray | None] = [None] * n
         """Per tine: where its channel would start (the tip's last material point outside
@@ -263,10 +263,10 @@ class Skewer:
         if not keep.all():
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
             cap_along, cap_across = cap_along[keep], cap_across[keep]
-        # the damping's critical rate takes the kept links' stiffness after a removal
+        # the damping takes the kept links' stiffness after a removal
         self.force, self.node_force, wrench = link_forces(
-            r_along, r_across, k, self._k, LINK_DAMPING_RATIO, self._idx, self._w,
-            self._inverse_mass, self.material.node_velocities(data), tips, self.tine,
+            r_along, r_across, k, self._rate, self._idx, self._w,
+            self.material.node_velocities(data), tips, self.tine,
             self.anchor, R_tip, *motion, cap_along, cap_across, data.xipos[self._fork],
         )  # fmt: skip
         data.xfrc_applied[self.material.nodes, :3] = self.node_force
@@ -308,13 +308,15 @@ class Skewer:
 
     def _stiffen(self) -> None:
         """Each link's stiffness [N/m]: the flesh's per metre times its length, scaled down
-        where the links on one node together would pass ``STABLE_STIFFNESS``."""
+        where the links on one node together would pass ``STABLE_STIFFNESS``; and its
+        damping (``skewer_links.link_damping``)."""
         k = self.link_stiffness * self.length
         load = np.zeros(len(self._stable))
         np.add.at(load, self._idx, self._w * k[:, None])
         scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
         touched = np.where(self._w > 0.0, scale[self._idx], 1.0)
         self._k = k * touched.min(axis=1) if len(k) else k
+        self._rate = link_damping(self._k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO)
 
     def _write_none(self, data) -> None:
         """No links: no skewer forces on the flesh or the fork."""

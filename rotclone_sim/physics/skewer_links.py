@@ -64,16 +64,33 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     return r_along, r_across, across_per_m, slipped
 
 
+def link_damping(k, idx, w, node_mass, ratio: float) -> np.ndarray:
+    """(n,) the links' damping [N s/m]: proportional to their stiffness ``k`` (n,) [N/m],
+    sized so that on every node the links it carries damp it at ``ratio`` of its critical
+    rate, ``2 ratio sqrt(K m)`` with ``K`` the stiffness they put on it (``sum w k``) and
+    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node); a link takes the least
+    of its nodes' rates per stiffness. (Each link damped at ``ratio`` of its own critical
+    rate instead sums, on N links sharing a node, to about sqrt(N) times the critical
+    damping of their total: with a tine's ~24 links the explicit damping rang.)"""
+    if not len(k):
+        return np.zeros(0)
+    load = np.zeros(len(node_mass))
+    np.add.at(load, idx, w * k[:, None])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        per_stiffness = 2.0 * ratio * np.sqrt(node_mass / load)  # [s]; inf where unloaded
+    share = np.where(w > 0.0, per_stiffness[idx], np.inf)
+    beta = share.min(axis=1)
+    return np.where(np.isfinite(beta), beta, 0.0) * k
+
+
 @numba.njit(cache=True, error_model="numpy")
 def link_forces(
     r_along,
     r_across,
     k_spring,
-    k_damping,
-    damping_ratio,
+    rate,
     idx,
     w,
-    inverse_mass,
     v_nodes,
     tips,
     tine,
@@ -91,10 +108,9 @@ def link_forces(
     nodes by the trilinear weights; the opposite force and its moment on the fork.
 
     Args:
-        r_along, r_across: the stretches of ``trial_links`` (of the links kept); k_spring,
-            k_damping: (n,) stiffness of the spring and of the damping's critical rate
-            [N/m]; damping_ratio: fraction of critical; inverse_mass: (N,) 1 / node mass
-            [1/kg] (0 pinned); v_nodes: (N, 3) node velocities [m/s]; tip_now (3,), R_step
+        r_along, r_across: the stretches of ``trial_links`` (of the links kept); k_spring:
+            (n,) the springs' stiffness [N/m]; rate: (n,) the links' damping [N s/m]
+            (``link_damping``); v_nodes: (N, 3) node velocities [m/s]; tip_now (3,), R_step
             (3, 3), tip_before (3,), dt [s]: the tines' rigid motion over the last step (a
             point fixed to the fork was at ``R_step^T (x - tip_now) + tip_before``; dt 0:
             at rest); cap_along, cap_across: (n,) caps [N]; fork_com: (3,) the fork body's
@@ -106,14 +122,10 @@ def link_forces(
     """
     n = len(tine)
     force = np.empty((n, 3))
-    node_force = np.zeros((len(inverse_mass), 3))
+    node_force = np.zeros((len(v_nodes), 3))
     fork_wrench = np.zeros(6)
     for link in range(n):
-        inv = 0.0
-        for c in range(8):
-            inv += w[link, c] ** 2 * inverse_mass[idx[link, c]]
         v_flesh = _interpolate(idx[link], w[link], v_nodes)
-        rate = 2.0 * damping_ratio * math.sqrt(k_damping[link] / inv)
         place = _place(tips[tine[link]], anchor[link], R_tip)
         f = np.empty(3)
         for a in range(3):
@@ -124,7 +136,7 @@ def link_forces(
                     before += (place[b] - tip_now[b]) * R_step[b, a]
                 v_tine = (place[a] - before) / dt
             f[a] = k_spring[link] * (r_along[link] * R_tip[a, 2] + r_across[link, a])
-            f[a] += rate * (v_tine - v_flesh[a])
+            f[a] += rate[link] * (v_tine - v_flesh[a])
         force[link] = _capped(f, R_tip, cap_along[link], cap_across[link])
         for a in range(3):
             for c in range(8):
