@@ -9,8 +9,14 @@ import numpy as np
 import pytest
 
 from rotclone_sim.constants import TINE_LENGTH
+from rotclone_sim.physics import skewer
 from rotclone_sim.physics.skewer import TineMotion
-from rotclone_sim.physics.skewer_links import link_damping, link_forces, trial_links
+from rotclone_sim.physics.skewer_links import (
+    link_damping,
+    link_forces,
+    step_growth,
+    trial_links,
+)
 
 N_NODES, N_LINKS = 72, 57
 
@@ -213,3 +219,27 @@ def test_damping_sized_per_node_is_stable_where_per_link_damping_rings():
     assert per_link == pytest.approx(np.sqrt(count) * per_node)
     assert _ringing(per_node, total_k, mass, h) < 1e-3
     assert _ringing(per_link, total_k, mass, h) > 1e3
+
+
+@pytest.mark.parametrize(
+    "stiffness, largest",
+    [(0.0625, 3.93), (0.25, 1.87), (0.49, 1.25), (0.5, 1.24), (1.0, 0.75), (1.96, 0.36)],
+)
+def test_the_stability_table_beside_the_constants(stiffness, largest):
+    """skewer.STABLE_STIFFNESS's table: stable just below the largest ratio, ringing just
+    above it; and the step map agrees with the stepped node of ``_ringing``."""
+    assert step_growth(stiffness, largest - 0.01) < 1.0 < step_growth(stiffness, largest + 0.01)
+    mass, h = 3.5e-4, 2e-3
+    total_k = stiffness * mass / h**2
+    for ratio in (largest - 0.05, largest + 0.05):
+        rate = 2 * ratio * np.sqrt(total_k * mass)
+        assert (_ringing(rate, total_k, mass, h) > 1.0) == (step_growth(stiffness, ratio) > 1.0)
+
+
+def test_the_models_links_are_deadbeat_at_the_limit_and_stable_below_it():
+    """LINK_DAMPING_RATIO is the explicit step's critical damping at STABLE_STIFFNESS."""
+    assert step_growth(skewer.STABLE_STIFFNESS, skewer.LINK_DAMPING_RATIO) < 1e-6
+    for stiffness in (0.1, 0.25, 0.5, 0.75):
+        assert step_growth(stiffness, skewer.LINK_DAMPING_RATIO) <= 0.83
+    # negative control: the continuous critical damping (1.0) at the limit rings
+    assert step_growth(skewer.STABLE_STIFFNESS, 1.0) > 1.0

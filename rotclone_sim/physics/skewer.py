@@ -1,5 +1,5 @@
 """The skewer: the channels fork tines open in the flesh, the links that join flesh to tine,
-and the laws that let the flesh follow, slide or be cut (physics model 5).
+and the laws that let the flesh follow, slide or be cut (physics model 6).
 
 MuJoCo cannot pierce a flex (a thin tine only sinks into it), so the tines pass through the
 slice (``TINE_CONTYPE``: no tine-slice contact) and their hold on the flesh is modelled, in
@@ -38,7 +38,12 @@ import numpy as np
 from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
-from rotclone_sim.physics.skewer_links import link_damping, link_forces, trial_links
+from rotclone_sim.physics.skewer_links import (
+    link_damping,
+    link_forces,
+    step_growth,
+    trial_links,
+)
 from rotclone_sim.physics.slice_material import SliceMaterial
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -52,8 +57,17 @@ STABLE_STIFFNESS = 1.0
 """The links are as stiff as the flesh around a tine (``Skewer.link_stiffness``) but, together
 on a node, no stiffer than this times ``m_node / h^2``: ``h`` the stiffness step (the model's
 2 ms unless a run says otherwise), ``m_node`` the node's mass, at most at ``FLESH_DENSITY``.
-The explicit forces then stay stable (at 3x a node rang at 5 mm/s at rest, measured). The
-limit is the model flesh's, not that of a run's step or of a mass a run gives the slice."""
+The limit is the model flesh's, not that of a run's step or of a mass a run gives the slice.
+At 3x, undamped, a node rang at 5 mm/s at rest (measured in model 3). The forces are explicit
+(written after a step, applied in the next), so a node's spring K and damper C must keep the
+semi-implicit Euler step stable; the largest stable damping ratio by h^2 K / m
+(``skewer_links.step_growth``, the step map's spectral radius):
+
+    h^2 K / m       0.0625  0.25  0.49  1.0   1.96
+    largest ratio   3.93    1.87  1.25  0.75  0.36
+
+So the old per-link damping, about 1.5 of critical on a node of 24 links, rang where a
+node's links reached the limit (model 6's regression location 35, ripe)."""
 FLESH_DENSITY = 1000.0
 """Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050; 0.95-1.0 g/cm^3). A slice
 denser than this (mass x2: 1830) keeps the links of flesh of this density: in model 3 the
@@ -64,8 +78,14 @@ DRIVE_SPEED = 2.0e-3
 for tomato): the arm pierces that hard, the slice's own relaxation onto a tine at rest does
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
-LINK_DAMPING_RATIO = 0.3
-"""Damping of the links on a node as a fraction of its critical rate (``link_damping``)."""
+LINK_DAMPING_RATIO = 0.5
+"""Damping of the links on a node as a fraction of its critical rate (``link_damping``).
+Not a measured figure (facts.md gives no viscosity of the flesh around a tine): the
+explicit step's own critical damping at ``STABLE_STIFFNESS``, where the step map's both
+eigenvalues are 0 (a displaced node is back in one step); below the limit it is stable and
+a node's motion decays by at least 0.83 a step (h^2 K / m >= 0.1). At 0.3 (model 6's first
+figure) the firm slice swung on the deposit's turning tines and slid off 9 deg before its
+static turn, 33 mm from the target (measured)."""
 EventKind = Literal["capture", "slip", "tear"]
 
 
@@ -163,6 +183,12 @@ class Skewer:
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
+        if step_growth(STABLE_STIFFNESS, LINK_DAMPING_RATIO) >= 1.0:
+            raise SceneError(
+                f"Skewer: links at STABLE_STIFFNESS {STABLE_STIFFNESS} damped at "
+                f"LINK_DAMPING_RATIO {LINK_DAMPING_RATIO} ring (explicit step unstable); "
+                "lower either (table at STABLE_STIFFNESS)"
+            )
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (

@@ -64,6 +64,16 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     return r_along, r_across, across_per_m, slipped
 
 
+def step_growth(stiffness: float, ratio: float) -> float:
+    """Spectral radius of one semi-implicit Euler step of a node held by a spring ``K`` and a
+    damper at ``ratio`` of its critical rate, both applied explicitly (the skewer's links):
+    ``stiffness`` is h^2 K / m. Below 1 the node's motion decays; above, it rings."""
+    w = math.sqrt(stiffness)  # h omega
+    keep = 1.0 - 2.0 * ratio * w  # what a step keeps of h v
+    step = np.array([[1.0 - stiffness, keep], [-stiffness, keep]])  # (x, h v) -> next
+    return float(np.abs(np.linalg.eigvals(step)).max())
+
+
 def link_damping(k, idx, w, node_mass, ratio: float) -> np.ndarray:
     """(n,) the links' damping [N s/m]: proportional to their stiffness ``k`` (n,) [N/m],
     sized so that on every node the links it carries damp it at ``ratio`` of its critical
