@@ -224,6 +224,12 @@ def test_vertical_law_with_other_constants(rig, variant, preset):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="model 6: the ripe 0.5 m* slice slips 2 mm as the load ramp ends with the peel, "
+    "then tears (holds with the ramp 0.2 s earlier or later; the 0.5 s ramp is about one "
+    "period of the hanging slice's swing, not a static load): docs/physics.md, Predictions",
+)
 def test_half_the_failing_mass_holds_twice_does_not_ripe(rig):
     assert _load_run(rig, "ripe", 0.5).outcome == "held"
     assert _load_run(rig, "ripe", 2.0).outcome != "held"
