@@ -22,7 +22,7 @@ import pytest
 
 from rotclone_sim.models import tomato
 from rotclone_sim.physics import skewer
-from rotclone_sim.physics.rig import RigRun, take_lift_acceleration
+from rotclone_sim.physics.rig import SETTLE_S, RigRun, take_lift_acceleration
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 from rotclone_sim.studies.predictions import (
@@ -146,9 +146,17 @@ def _load_run(rig, preset, load, cls=skewer.Skewer):
     return rig(dataclasses.replace(run, skewer=cls))
 
 
+def _half_holds_twice_does_not(rig, preset):
+    """Prediction 3: the load is raised while the fork stands still at the peel's end, the
+    slice hanging clear of the board (a static load), then the lift adds its acceleration."""
+    half, twice = _load_run(rig, preset, 0.5), _load_run(rig, preset, 2.0)
+    load_at = variant_run(Case("nominal", preset, "tilt", 5.5, 0.5)).load_at_s
+    assert half.left_board_s is not None and half.left_board_s - SETTLE_S < load_at
+    assert half.outcome == "held" and twice.outcome != "held"
+
+
 def test_half_the_failing_mass_holds_twice_does_not_firm(rig):
-    assert _load_run(rig, "firm", 0.5).outcome == "held"
-    assert _load_run(rig, "firm", 2.0).outcome != "held"
+    _half_holds_twice_does_not(rig, "firm")
 
 
 def _heavier(rig, preset, factor, cls=skewer.Skewer):
@@ -224,15 +232,8 @@ def test_vertical_law_with_other_constants(rig, variant, preset):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="model 6: the ripe 0.5 m* slice slips 2 mm as the load ramp ends with the peel, "
-    "then tears (holds with the ramp 0.2 s earlier or later; the 0.5 s ramp is about one "
-    "period of the hanging slice's swing, not a static load): docs/physics.md, Predictions",
-)
 def test_half_the_failing_mass_holds_twice_does_not_ripe(rig):
-    assert _load_run(rig, "ripe", 0.5).outcome == "held"
-    assert _load_run(rig, "ripe", 2.0).outcome != "held"
+    _half_holds_twice_does_not(rig, "ripe")
 
 
 @pytest.mark.slow

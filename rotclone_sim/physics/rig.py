@@ -36,8 +36,15 @@ SETTLE_S = 0.3
 """The slice settles on the board before the take starts [s]."""
 HOLD_S = 1.0
 """The fork holds the take's last pose this long [s]."""
-LOAD_RAMP_S = 0.5
-"""A load test raises the slice's mass over this long [s] (slowly: a static load)."""
+LOAD_RAMP_S = 2.0
+"""A load test raises the slice's mass over this long [s], the fork holding still: about four
+periods of the hanging slice's swing (2 pi sqrt(L / g) = 0.46 s, L = 53 mm from the tines to
+its far rim, measured: ``motion.place.PLACE_HEIGHT``), so a static load. (Model 6's first
+0.5 s ramp, in the peel's last 0.5 s, slipped the ripe slice 2 mm where a ramp 0.2 s
+earlier or later did not.)"""
+LOAD_HOLD_S = 3.0
+"""The fork holds still this long at ``RigRun.load_at_s`` for a load test [s]: the ramp, then
+a second for the loaded slice to settle before the take goes on."""
 TAKE_DEPTH = PIERCE_HEIGHT
 """The shipped takes' lowest tip height in the slice frame [m]: 1.5 mm below the centre
 of the 8 mm slice, 5.5 mm below its top."""
@@ -55,7 +62,8 @@ class RigRun:
         timestep: the physics step [s].
         cells: the flex's trilinear cells.
         load: factor on the slice's mass, raised over ``LOAD_RAMP_S`` from ``load_at_s``.
-        load_at_s: when the load starts, in the take's time [s] (None: no load).
+        load_at_s: when the take stops for ``LOAD_HOLD_S`` while the load is raised, in its
+            own time [s] (None: no load, no stop).
         link_stiffness: the flesh around a tine per metre [N/m / m] (None: its modulus).
         offset_m: the path moved in the slice's plane (x, y) [m] (a pierce beside it).
         slice_yaw: the slice's node grid turned about the vertical [rad].
@@ -186,17 +194,21 @@ def run_rig(run: RigRun) -> PickupResult:
     drive(0.0)
     mujoco.mj_forward(model, data)
     skewer = run.skewer(model, data, run.preset, run.link_stiffness, run.stiffness_step)
-    end = SETTLE_S + t_path[-1] + HOLD_S
-    measure = Measurements(model, data, skewer, end, SETTLE_S + t_path[-1])
+    stop = 0.0 if run.load_at_s is None else LOAD_HOLD_S
+    end = SETTLE_S + t_path[-1] + stop + HOLD_S
+    measure = Measurements(model, data, skewer, end, SETTLE_S + t_path[-1] + stop)
     nodes = skewer.material.nodes
     base_mass = model.body_mass[nodes].copy()
     wall0 = time.perf_counter()
     for _ in range(int(round(end / run.timestep))):
         drive.after_settle(skewer.material, data, BOARD_TOP + run.preset.thickness)
-        drive(data.time)
+        t_take = data.time - SETTLE_S
         if run.load_at_s is not None:
-            ramp = np.clip((data.time - SETTLE_S - run.load_at_s) / LOAD_RAMP_S, 0.0, 1.0)
+            since = t_take - run.load_at_s  # the take stops at load_at_s for LOAD_HOLD_S
+            t_take -= np.clip(since, 0.0, LOAD_HOLD_S)
+            ramp = np.clip(since / LOAD_RAMP_S, 0.0, 1.0)
             model.body_mass[nodes] = base_mass * (1.0 + (run.load - 1.0) * ramp)
+        drive(SETTLE_S + t_take)
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
         measure.after_step(model, data)

@@ -32,7 +32,6 @@ from rotclone_sim.models.tomato import SLICE_CELLS, TomatoPreset, get_preset
 from rotclone_sim.motion.takes import PEEL_S, START_X
 from rotclone_sim.physics.pickup import PHYSICS_MODEL_VERSION
 from rotclone_sim.physics.rig import (
-    LOAD_RAMP_S,
     RigRun,
     run_rig,
     take_lift_acceleration,
@@ -119,7 +118,8 @@ def variant_preset(variant: str, preset: TomatoPreset) -> TomatoPreset:
 
 
 def variant_run(case: Case) -> RigRun:
-    """The rig run of a case (the load test ramps the mass up at the end of the peel)."""
+    """The rig run of a case (the load test stops the take at the end of the peel, the slice
+    hanging off the board, raises the mass, then lifts)."""
     preset = variant_preset(case.variant, get_preset(case.preset))
     refined = case.variant == "cells x2"
     timestep = 0.001 if case.variant in ("step / 2", "cells x2") else 0.002
@@ -127,7 +127,7 @@ def variant_run(case: Case) -> RigRun:
     factor, load_at = 1.0, None
     if case.load != 1.0:  # to case.load times m*, at the end of the peel
         factor = case.load * failing_mass(case.preset) / preset.mass
-        load_at = take_time("tilt", "tilt") + PEEL_S - LOAD_RAMP_S
+        load_at = take_time("tilt", "tilt") + PEEL_S
     return RigRun(
         preset,
         case.take,
