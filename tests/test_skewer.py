@@ -87,19 +87,6 @@ def test_skewer_needs_the_fork_and_a_trilinear_slice():
     assert model.geom_contype[tine] == skewer.TINE_CONTYPE  # the slice passes through
 
 
-def test_a_skewer_with_ringing_constants_is_refused(monkeypatch):
-    """Continuous critical damping (1.0) at the stiffness limit would ring: refused."""
-    root = mjcf.RootElement()
-    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
-    tomato.add_slice(root, (0, 0, 0.02), FIRM)
-    root.worldbody.attach(build_fork_mjcf(str(MESH_DIR)))
-    skewer.add_skewer(root)
-    model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
-    monkeypatch.setattr(skewer, "LINK_DAMPING_RATIO", 1.0)
-    with pytest.raises(SceneError, match="LINK_DAMPING_RATIO"):
-        skewer.Skewer(model, mujoco.MjData(model), FIRM)
-
-
 @pytest.fixture(scope="module")
 def nominal(rig):
     """The shipped tilt take on the firm slice, recorded."""

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from rotclone_sim.constants import TINE_LENGTH
-from rotclone_sim.physics import skewer
-from rotclone_sim.physics.skewer import TineMotion
+from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
+from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
-    link_damping,
     link_forces,
-    step_growth,
+    node_damping,
+    tine_velocity_at_nodes,
     trial_links,
 )
 
@@ -42,7 +42,6 @@ def state(request):
     flesh = np.einsum("nk,nkj->nj", w, nodes[idx])
     return {
         "nodes": nodes,
-        "v_nodes": rng.normal(0, 0.05, (N_NODES, 3)),
         "idx": idx,
         "w": w,
         "tips": tips,
@@ -50,9 +49,7 @@ def state(request):
         "anchor": (flesh - tips[tine]) @ R_tip + rng.normal(0, 3e-5, (N_LINKS, 3)),
         "R_tip": R_tip,
         "k": rng.uniform(50, 150, N_LINKS),
-        "rate": rng.uniform(0.0, 0.1, N_LINKS),  # N s/m
         "length": np.full(N_LINKS, 0.00025),
-        "motion": TineMotion(rng.normal(0, 0.02, 3), _rotation(rng), rng.normal(0, 0.02, 3), 2e-3),
         "grip": rng.uniform(5, 15),  # N/m
         "cut": rng.uniform(5, 20),  # N/m
         "fork_com": rng.normal(0, 0.05, 3),
@@ -61,7 +58,7 @@ def state(request):
 
 def _numpy_laws(s):
     """The laws as numpy array expressions: trial springs, slide, slip and cut measures,
-    then spring + damping forces clipped to the caps, node forces and the fork's wrench."""
+    then spring forces clipped to the caps, node forces and the fork's wrench."""
     axis = s["R_tip"][:, 2]
     anchor = s["anchor"].copy()
     p = np.einsum("nk,nkj->nj", s["w"], s["nodes"][s["idx"]])
@@ -79,8 +76,6 @@ def _numpy_laws(s):
     slipped = (slid > 0.0) & ((tips - p) @ axis < 0.0)
     force = k[:, None] * (r_along[:, None] * axis + r_across)
     places = tips + anchor @ s["R_tip"].T
-    v_flesh = np.einsum("nk,nkj->nj", s["w"], s["v_nodes"][s["idx"]])
-    force += s["rate"][:, None] * (s["motion"].velocity(places) - v_flesh)
     along = np.clip(force @ axis, -cap_along, cap_along)
     across = force - (force @ axis)[:, None] * axis
     scale = np.minimum(1.0, cap_across / np.maximum(np.linalg.norm(across, axis=1), 1e-300))
@@ -102,8 +97,8 @@ def _kernels(s):
         s["length"], TINE_LENGTH,
     )  # fmt: skip
     force, node_force, wrench = link_forces(
-        r_along, r_across, s["k"], s["rate"], *common, s["v_nodes"], s["tips"], s["tine"],
-        anchor, s["R_tip"], *s["motion"], cap_along, cap_across, s["fork_com"],
+        r_along, r_across, s["k"], *common, s["tips"], s["tine"], anchor, s["R_tip"],
+        cap_along, cap_across, s["fork_com"], N_NODES,
     )  # fmt: skip
     return anchor, r_along, r_across, across_per_m, slipped, force, node_force, wrench
 
@@ -125,12 +120,6 @@ def test_the_random_states_reach_every_law(state):
     assert slipped.any() and not slipped.all()
     along = np.abs(force @ state["R_tip"][:, 2])
     assert np.isclose(along, state["grip"] * state["length"]).any()
-
-
-def test_a_fork_at_rest_gives_no_tine_velocity(state):
-    """dt 0 (no step yet): the damping sees the flesh moving against still tines."""
-    state["motion"] = TineMotion(np.zeros(3), np.eye(3), np.ones(3), 0.0)
-    np.testing.assert_allclose(_kernels(state)[5], _numpy_laws(state)[5], rtol=1e-10, atol=1e-13)
 
 
 def _contact_loop(probe, model, data) -> tuple[float, float]:
@@ -186,60 +175,60 @@ def _node_with_links(count: int, total_k: float):
 
 
 @pytest.mark.parametrize("count", [1, 4, 24])
-def test_the_links_on_a_node_damp_it_at_the_ratio_however_many(count):
-    mass, h, ratio = 3.5e-4, 2e-3, 0.3
-    total_k = mass / h**2  # the links' stability limit on the node
-    k, idx, w = _node_with_links(count, total_k)
-    rate = link_damping(k, idx, w, np.array([mass, np.inf]), ratio)
-    assert rate.sum() == pytest.approx(2 * ratio * np.sqrt(total_k * mass), rel=1e-12)
-    # per stiffness alike; one link at a node is damped as a link alone at its critical rate
-    np.testing.assert_allclose(rate / k, rate[0] / k[0], rtol=1e-12)
+def test_a_node_is_damped_at_the_ratio_however_many_links_it_carries(count):
+    mass, ratio = 3.5e-4, 1.0
+    k, idx, w = _node_with_links(count, 100.0)
+    rate = node_damping(k, idx, w, np.array([mass, np.inf]), ratio, np.zeros(count, bool))
+    assert rate[0] == pytest.approx(2 * ratio * np.sqrt(100.0 * mass), rel=1e-12)
+    assert rate[1] == 0.0  # pinned
 
 
-def _ringing(rate_sum: float, total_k: float, mass: float, h: float) -> float:
-    """Growth of a node's displacement over 200 steps: springs and dampers on it applied
-    explicitly, a step late (as the skewer's forces: written after a step, applied in the
-    next), the node moved by semi-implicit Euler."""
-    x, v = 1e-5, 0.0
-    for _ in range(200):
-        a = (-total_k * x - rate_sum * v) / mass
-        v += h * a
-        x += h * v
-    return abs(x) / 1e-5
+def test_a_node_whose_links_slide_is_held_by_the_grip_alone():
+    k, idx, w = _node_with_links(3, 100.0)
+    w = np.tile(np.array([0.5, 0.5, 0, 0, 0, 0, 0, 0]), (3, 1))
+    idx = np.tile(np.array([0, 1, 2, 2, 2, 2, 2, 2]), (3, 1))
+    idx[2, :2] = (2, 3)  # the third link sits on nodes 2 and 3
+    mass = np.full(4, 3.5e-4)
+    rate = node_damping(k, idx, w, mass, 1.0, np.array([True, False, False]))
+    assert rate[0] == rate[1] == 0.0 and rate[2] > 0.0 and rate[3] > 0.0
 
 
-def test_damping_sized_per_node_is_stable_where_per_link_damping_rings():
-    """Negative control: each of 24 links damped at 0.3 of its own critical rate (the rule
-    before) sums to sqrt(24) times that of their total, and the node rings."""
-    mass, h, ratio, count = 3.5e-4, 2e-3, 0.3, 24
-    total_k = mass / h**2
-    k, idx, w = _node_with_links(count, total_k)
-    per_node = link_damping(k, idx, w, np.array([mass, np.inf]), ratio).sum()
-    per_link = (2 * ratio * np.sqrt(k * mass)).sum()
-    assert per_link == pytest.approx(np.sqrt(count) * per_node)
-    assert _ringing(per_node, total_k, mass, h) < 1e-3
-    assert _ringing(per_link, total_k, mass, h) > 1e3
+def test_the_tines_velocity_at_a_node_is_its_links_mean_by_stiffness():
+    k = np.array([1.0, 3.0])
+    idx = np.zeros((2, 8), int)
+    w = np.zeros((2, 8))
+    w[:, 0] = 1.0
+    v = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    got = tine_velocity_at_nodes(k, idx, w, v, 2)
+    np.testing.assert_allclose(got, [[0.25, 1.5, 0.0], [0.0, 0.0, 0.0]])
 
 
-@pytest.mark.parametrize(
-    "stiffness, largest",
-    [(0.0625, 3.93), (0.25, 1.87), (0.49, 1.25), (0.5, 1.24), (1.0, 0.75), (1.96, 0.36)],
-)
-def test_the_stability_table_beside_the_constants(stiffness, largest):
-    """skewer.STABLE_STIFFNESS's table: stable just below the largest ratio, ringing just
-    above it; and the step map agrees with the stepped node of ``_ringing``."""
-    assert step_growth(stiffness, largest - 0.01) < 1.0 < step_growth(stiffness, largest + 0.01)
-    mass, h = 3.5e-4, 2e-3
-    total_k = stiffness * mass / h**2
-    for ratio in (largest - 0.05, largest + 0.05):
-        rate = 2 * ratio * np.sqrt(total_k * mass)
-        assert (_ringing(rate, total_k, mass, h) > 1.0) == (step_growth(stiffness, ratio) > 1.0)
+def _kicked_node(explicit: bool, rate_per_mass_step: float) -> float:
+    """A slice node on the fork rig kicked at 10 mm/s with damping ``rate_per_mass_step``
+    times m / h: as MuJoCo's dof damping (implicit under the discrete integrator) or as an
+    explicit force written each step. Its speed after 5 steps [m/s]."""
+    model = rig.build_rig_model(get_preset("firm"), 0.002, SLICE_CELLS)
+    data = mujoco.MjData(model)
+    data.mocap_pos[:] = (0.0, 0.0, 0.3)  # the fork away
+    body = model.body("slice_0_2_1").id
+    dof = model.body_dofadr[body] + 2
+    c = rate_per_mass_step * model.body_mass[body] / model.opt.timestep
+    for _ in range(300):
+        mujoco.mj_step(model, data)
+    if not explicit:
+        model.dof_damping[dof] = c
+    data.qvel[dof] = 0.01
+    for _ in range(5):
+        if explicit:
+            data.qfrc_applied[dof] = -c * data.qvel[dof]
+        mujoco.mj_step(model, data)
+    return abs(float(data.qvel[dof]))
 
 
-def test_the_models_links_are_deadbeat_at_the_limit_and_stable_below_it():
-    """LINK_DAMPING_RATIO is the explicit step's critical damping at STABLE_STIFFNESS."""
-    assert step_growth(skewer.STABLE_STIFFNESS, skewer.LINK_DAMPING_RATIO) < 1e-6
-    for stiffness in (0.1, 0.25, 0.5, 0.75):
-        assert step_growth(stiffness, skewer.LINK_DAMPING_RATIO) <= 0.83
-    # negative control: the continuous critical damping (1.0) at the limit rings
-    assert step_growth(skewer.STABLE_STIFFNESS, 1.0) > 1.0
+def test_dof_damping_is_implicit_where_an_explicit_damper_diverges():
+    """The skewer's damping is safe at any rate: h c / m = 100 stops the kicked node in a
+    step as dof damping; the same damper applied explicitly (negative control) blows up."""
+    model = rig.build_rig_model(get_preset("firm"), 0.002, SLICE_CELLS)
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_DISCRETE
+    assert _kicked_node(False, 100.0) < 1e-4
+    assert _kicked_node(True, 100.0) > 1.0

@@ -45,12 +45,11 @@ below the flat tines as far as its far rim, 53 mm from a tine row 13 mm from its
 (measured on the fork rig while carried: the lowest vertex 53-54 mm below the tips, firm and
 ripe), so its lowest rim passes about 10 mm above the target's centre height, 14 mm above
 the plate's top for an 8 mm slice."""
-PLACE_LEAD = 0.040
+PLACE_LEAD = 0.031
 """How far short of the target the tips stop, along the flat tines' direction [m]: a slice
-released by the turn slides off the tips and falls over them, its centre landing 40-41 mm
-beyond them (measured on the fork rig, firm and ripe, physics model 6: 41.0 and 39.9 mm
-with a 30 mm lead and with a 20 mm one; ``tests/test_place.py``). Model 5's slice flew
-29-30 mm."""
+released by the turn slides off the tips and falls over them, its centre landing 30.6 mm
+(firm) and 31.3 mm (ripe) beyond them (measured on the fork rig, physics model 6, with a
+40 mm lead; ``tests/test_place.py``; model 5's: 29-30 mm)."""
 
 
 @dataclass(frozen=True)

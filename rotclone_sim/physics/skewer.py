@@ -9,20 +9,23 @@ the slice's own material coordinates (``physics.slice_material``), resolved insi
   material point is located; where the tip has advanced along the tine into flesh this
   tine has not cut, material points are added to its channel every ``LINK_SPACING`` between
   the channel's front and the tip. Moving or turning a tine sideways never lengthens it.
-- **A link** joins each channel point to the point of the tine it sits on: a spring-damper
-  (the flesh's stiffness per metre of channel, compliant) whose force is capped by the laws
+- **A link** joins each channel point to the point of the tine it sits on: a spring (the
+  flesh's stiffness per metre of channel, compliant) whose force is capped by the laws
   (``physics.tissue``): along the tine by the grip ``f_l`` per metre (beyond it the flesh
   slides: the link's place on the tine moves), across it by the fracture toughness
   ``G_c`` per metre (beyond it the tine cuts through that flesh: the link is gone and the
-  tine never engages that flesh again). A channel point slid off the tine is released:
+  tine never engages that flesh again). The spring is explicit; its damping is the node's
+  dof damping against the tines, which MuJoCo applies implicitly (``LINK_DAMPING_RATIO``).
+  A channel point slid off the tine is released:
   its flesh lies past the tip and its place on the tine slides past the tip too. (The
   links are softer than the flesh where the stability limit binds, ``STABLE_STIFFNESS``:
   their stretch alone, as when they turn from the pierce's drag to the lift's load, carries
   flesh points past the tip that still hold.)
-- **Forces** are applied explicitly (``data.xfrc_applied``): each link's force on the flesh
-  goes to the nodes of its cell by its trilinear weights, the opposite force (and its
-  moment) on the fork body. So the skewer's forces on the slice are known exactly; whatever
-  else carries the slice is a MuJoCo contact of the fork body (palm, neck, handle).
+- **Forces**: the springs are applied explicitly (``data.xfrc_applied``): each link's force
+  on the flesh goes to the nodes of its cell by its trilinear weights, the opposite force
+  (and its moment) on the fork body, so they are known exactly. The damping acts only while
+  flesh moves against the tines (``Skewer.damping_force``: its estimate at the step's
+  velocities); whatever else carries the slice is a MuJoCo contact of the fork body.
 
 Nothing is welded or moved by hand; call ``Skewer.step_update`` after every ``mj_step``.
 """
@@ -39,9 +42,9 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.skewer_links import (
-    link_damping,
     link_forces,
-    step_growth,
+    node_damping,
+    tine_velocity_at_nodes,
     trial_links,
 )
 from rotclone_sim.physics.slice_material import SliceMaterial
@@ -58,16 +61,9 @@ STABLE_STIFFNESS = 1.0
 on a node, no stiffer than this times ``m_node / h^2``: ``h`` the stiffness step (the model's
 2 ms unless a run says otherwise), ``m_node`` the node's mass, at most at ``FLESH_DENSITY``.
 The limit is the model flesh's, not that of a run's step or of a mass a run gives the slice.
-At 3x, undamped, a node rang at 5 mm/s at rest (measured in model 3). The forces are explicit
-(written after a step, applied in the next), so a node's spring K and damper C must keep the
-semi-implicit Euler step stable; the largest stable damping ratio by h^2 K / m
-(``skewer_links.step_growth``, the step map's spectral radius):
-
-    h^2 K / m       0.0625  0.25  0.49  1.0   1.96
-    largest ratio   3.93    1.87  1.25  0.75  0.36
-
-So the old per-link damping, about 1.5 of critical on a node of 24 links, rang where a
-node's links reached the limit (model 6's regression location 35, ripe)."""
+The springs are explicit (written after a step, applied in the next), stable to h^2 K / m = 4
+without damping (semi-implicit Euler); at 3x, undamped, a node rang at 5 mm/s at rest
+(measured in model 3). Their damping is implicit (``LINK_DAMPING_RATIO``)."""
 FLESH_DENSITY = 1000.0
 """Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050; 0.95-1.0 g/cm^3). A slice
 denser than this (mass x2: 1830) keeps the links of flesh of this density: in model 3 the
@@ -78,14 +74,17 @@ DRIVE_SPEED = 2.0e-3
 for tomato): the arm pierces that hard, the slice's own relaxation onto a tine at rest does
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
-LINK_DAMPING_RATIO = 0.5
-"""Damping of the links on a node as a fraction of its critical rate (``link_damping``).
-Not a measured figure (facts.md gives no viscosity of the flesh around a tine): the
-explicit step's own critical damping at ``STABLE_STIFFNESS``, where the step map's both
-eigenvalues are 0 (a displaced node is back in one step); below the limit it is stable and
-a node's motion decays by at least 0.83 a step (h^2 K / m >= 0.1). At 0.3 (model 6's first
-figure) the firm slice swung on the deposit's turning tines and slid off 9 deg before its
-static turn, 33 mm from the target (measured)."""
+LINK_DAMPING_RATIO = 1.0
+"""Damping of the links on a node as a fraction of its critical rate, ``2 sqrt(K m)`` for the
+stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines; none
+on a node whose links slide at their grip (the grip alone holds that flesh). Critical: the
+least at which a held node does not overshoot; not a measured figure (facts.md gives no
+viscosity of the flesh around a tine). It is MuJoCo's dof damping of the node, which the
+discrete integrator applies implicitly, so any rate is stable: damped explicitly, a node at
+the stiffness limit rings past 0.75 of critical, and at that bound the slice's own motion
+along the tines (its mass on all the links) stayed underdamped, +-0.2-0.3 W in the summed
+link force, enough to slide the firm slice off a 45 deg turn that the static grip holds
+(measured, model 6's explicit damping)."""
 EventKind = Literal["capture", "slip", "tear"]
 
 
@@ -183,12 +182,12 @@ class Skewer:
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
-        if step_growth(STABLE_STIFFNESS, LINK_DAMPING_RATIO) >= 1.0:
-            raise SceneError(
-                f"Skewer: links at STABLE_STIFFNESS {STABLE_STIFFNESS} damped at "
-                f"LINK_DAMPING_RATIO {LINK_DAMPING_RATIO} ring (explicit step unstable); "
-                "lower either (table at STABLE_STIFFNESS)"
-            )
+        self._model = model
+        moving = np.isfinite(self._node_mass)
+        self._moving = moving
+        self._dofs = model.body_dofadr[self.material.nodes[moving]][:, None] + np.arange(3)
+        self._dof_damping = model.dof_damping[self._dofs].copy()
+        """(moving nodes, 3) the nodes' own dof damping; the links' is added each step."""
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
@@ -212,7 +211,6 @@ class Skewer:
         self._idx = np.zeros((0, 8), int)
         self._w = np.zeros((0, 8))
         self._k = np.zeros(0)
-        self._rate = np.zeros(0)
         self._cut = [np.zeros((0, 3)) for _ in range(n)]
         self._entry: list[np.ndarray | None] = [None] * n
         """Per tine: where its channel would start (the tip's last material point outside
@@ -221,6 +219,10 @@ class Skewer:
         """(n_links, 3) force of each link on the flesh, world frame [N]."""
         self.node_force = np.zeros((len(self.material.nodes), 3))
         """(n_nodes, 3) skewer force on each node of the slice, world frame [N]."""
+        self.damping_force = np.zeros((len(self.material.nodes), 3))
+        """(n_nodes, 3) the links' damping on each node at the last step's velocities [N]
+        (MuJoCo applies it implicitly; this is its explicit estimate, for the accounts)."""
+        self._set_damping(np.zeros(len(self.material.nodes)))
         data.xfrc_applied[self.material.nodes] = 0.0
         data.xfrc_applied[self._fork] = 0.0
         self._frame_before: tuple[np.ndarray, np.ndarray, float] | None = None
@@ -241,8 +243,8 @@ class Skewer:
         return data.site_xpos[self._tip_site].copy(), data.site_xmat[self._tip_site].reshape(3, 3)
 
     def lift_n(self) -> float:
-        """Upward force of the links on the slice now [N]."""
-        return float(self.force[:, 2].sum())
+        """Upward force of the links on the slice now [N]: springs and damping."""
+        return float(self.force[:, 2].sum() + self.damping_force[:, 2].sum())
 
     def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
         """Apply the laws to every link, grow the channels, and write the forces for the
@@ -289,15 +291,42 @@ class Skewer:
         if not keep.all():
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
             cap_along, cap_across = cap_along[keep], cap_across[keep]
-        # the damping takes the kept links' stiffness after a removal
+        if not len(self.tine):
+            self._write_none(data)
+            return events
         self.force, self.node_force, wrench = link_forces(
-            r_along, r_across, k, self._rate, self._idx, self._w,
-            self.material.node_velocities(data), tips, self.tine,
-            self.anchor, R_tip, *motion, cap_along, cap_across, data.xipos[self._fork],
+            r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
+            cap_along, cap_across, data.xipos[self._fork], len(self.material.nodes),
         )  # fmt: skip
+        sliding = np.abs(k * r_along) >= cap_along * (1.0 - 1e-9)  # clipped to the grip
+        wrench += self._damp(data, k, sliding, tips, R_tip, motion)
         data.xfrc_applied[self.material.nodes, :3] = self.node_force
         data.xfrc_applied[self._fork] = wrench
         return events
+
+    def _damp(self, data, k, sliding, tips, R_tip, motion: TineMotion) -> np.ndarray:
+        """The links' damping, per node against the tines (``skewer_links.node_damping``):
+        MuJoCo's dof damping of the node, which its discrete integrator applies implicitly
+        (stable at any rate), plus the force ``c v_tine`` that makes it act on the node's
+        velocity relative to the tines. Adds that force to ``node_force``; returns the
+        damping's reaction on the fork (6,), from the velocities now."""
+        rate = node_damping(k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO, sliding)
+        places = tips[self.tine] + self.anchor @ R_tip.T
+        v_tine = tine_velocity_at_nodes(
+            k, self._idx, self._w, motion.velocity(places), len(self.material.nodes)
+        )
+        self._set_damping(rate)
+        self.node_force += rate[:, None] * v_tine
+        nodes = self.material.node_positions(data)
+        self.damping_force = rate[:, None] * (v_tine - self.material.node_velocities(data))
+        arm = nodes - data.xipos[self._fork]
+        return -np.concatenate(
+            [self.damping_force.sum(axis=0), np.cross(arm, self.damping_force).sum(axis=0)]
+        )
+
+    def _set_damping(self, rate: np.ndarray) -> None:
+        """The moving nodes' dof damping: their own plus ``rate`` (n_nodes,) [N s/m]."""
+        self._model.dof_damping[self._dofs] = self._dof_damping + rate[self._moving, None]
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
         """Drop torn and slipped links; torn flesh is remembered as cut for its tine."""
@@ -334,20 +363,20 @@ class Skewer:
 
     def _stiffen(self) -> None:
         """Each link's stiffness [N/m]: the flesh's per metre times its length, scaled down
-        where the links on one node together would pass ``STABLE_STIFFNESS``; and its
-        damping (``skewer_links.link_damping``)."""
+        where the links on one node together would pass ``STABLE_STIFFNESS``."""
         k = self.link_stiffness * self.length
         load = np.zeros(len(self._stable))
         np.add.at(load, self._idx, self._w * k[:, None])
         scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
         touched = np.where(self._w > 0.0, scale[self._idx], 1.0)
         self._k = k * touched.min(axis=1) if len(k) else k
-        self._rate = link_damping(self._k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO)
 
     def _write_none(self, data) -> None:
         """No links: no skewer forces on the flesh or the fork."""
         self.force = np.zeros((0, 3))
         self.node_force = np.zeros((len(self._stable), 3))
+        self.damping_force = np.zeros((len(self._stable), 3))
+        self._set_damping(np.zeros(len(self._stable)))
         data.xfrc_applied[self.material.nodes, :3] = 0.0
         data.xfrc_applied[self._fork] = 0.0
 

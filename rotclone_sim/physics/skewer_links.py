@@ -64,33 +64,35 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     return r_along, r_across, across_per_m, slipped
 
 
-def step_growth(stiffness: float, ratio: float) -> float:
-    """Spectral radius of one semi-implicit Euler step of a node held by a spring ``K`` and a
-    damper at ``ratio`` of its critical rate, both applied explicitly (the skewer's links):
-    ``stiffness`` is h^2 K / m. Below 1 the node's motion decays; above, it rings."""
-    w = math.sqrt(stiffness)  # h omega
-    keep = 1.0 - 2.0 * ratio * w  # what a step keeps of h v
-    step = np.array([[1.0 - stiffness, keep], [-stiffness, keep]])  # (x, h v) -> next
-    return float(np.abs(np.linalg.eigvals(step)).max())
+def node_damping(k, idx, w, node_mass, ratio: float, sliding) -> np.ndarray:
+    """(N,) each node's damping against the tines [N s/m]: ``ratio`` of its critical rate
+    ``2 sqrt(K m)``, ``K`` the stiffness its links put on it (``sum w k``, ``k`` (n,) [N/m]),
+    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node: 0); none on a node that
+    a sliding link (``sliding`` (n,) bool: at its grip) touches, whose flesh the grip alone
+    holds. MuJoCo applies it as the node's dof damping, implicitly (``Skewer``)."""
+    stiffness = np.zeros(len(node_mass))
+    np.add.at(stiffness, idx, w * k[:, None])
+    moving = np.isfinite(node_mass)
+    rate = np.zeros(len(node_mass))
+    rate[moving] = 2.0 * ratio * np.sqrt(node_mass[moving] * stiffness[moving])
+    free = np.zeros(len(node_mass), bool)
+    free[idx[sliding][w[sliding] > 0.0]] = True
+    rate[free] = 0.0
+    return rate
 
 
-def link_damping(k, idx, w, node_mass, ratio: float) -> np.ndarray:
-    """(n,) the links' damping [N s/m]: proportional to their stiffness ``k`` (n,) [N/m],
-    sized so that on every node the links it carries damp it at ``ratio`` of its critical
-    rate, ``2 ratio sqrt(K m)`` with ``K`` the stiffness they put on it (``sum w k``) and
-    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node); a link takes the least
-    of its nodes' rates per stiffness. (Each link damped at ``ratio`` of its own critical
-    rate instead sums, on N links sharing a node, to about sqrt(N) times the critical
-    damping of their total: with a tine's ~24 links the explicit damping rang.)"""
-    if not len(k):
-        return np.zeros(0)
-    load = np.zeros(len(node_mass))
-    np.add.at(load, idx, w * k[:, None])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        per_stiffness = 2.0 * ratio * np.sqrt(node_mass / load)  # [s]; inf where unloaded
-    share = np.where(w > 0.0, per_stiffness[idx], np.inf)
-    beta = share.min(axis=1)
-    return np.where(np.isfinite(beta), beta, 0.0) * k
+def tine_velocity_at_nodes(k, idx, w, v_place, n_nodes: int) -> np.ndarray:
+    """(N, 3) the tines' velocity at each node [m/s]: its links' places' velocities
+    ``v_place`` (n, 3), weighted by the stiffness each puts on it; 0 on a node without links."""
+    share = w * k[:, None]  # (n, 8)
+    total = np.zeros(n_nodes)
+    np.add.at(total, idx, share)
+    moved = np.zeros((n_nodes, 3))
+    np.add.at(moved, idx, share[:, :, None] * v_place[:, None, :])
+    out = np.zeros((n_nodes, 3))
+    linked = total > 0.0
+    out[linked] = moved[linked] / total[linked, None]
+    return out
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -98,33 +100,26 @@ def link_forces(
     r_along,
     r_across,
     k_spring,
-    rate,
     idx,
     w,
-    v_nodes,
     tips,
     tine,
     anchor,
     R_tip,
-    tip_now,
-    R_step,
-    tip_before,
-    dt,
     cap_along,
     cap_across,
     fork_com,
+    n_nodes,
 ):
-    """The links' forces: spring plus damping, each within its caps, scattered onto the
-    nodes by the trilinear weights; the opposite force and its moment on the fork.
+    """The links' spring forces, each within its caps, scattered onto the nodes by the
+    trilinear weights; the opposite force and its moment on the fork. (Their damping is
+    the nodes' dof damping: ``node_damping``.)
 
     Args:
         r_along, r_across: the stretches of ``trial_links`` (of the links kept); k_spring:
-            (n,) the springs' stiffness [N/m]; rate: (n,) the links' damping [N s/m]
-            (``link_damping``); v_nodes: (N, 3) node velocities [m/s]; tip_now (3,), R_step
-            (3, 3), tip_before (3,), dt [s]: the tines' rigid motion over the last step (a
-            point fixed to the fork was at ``R_step^T (x - tip_now) + tip_before``; dt 0:
-            at rest); cap_along, cap_across: (n,) caps [N]; fork_com: (3,) the fork body's
-            centre of mass. The rest as ``trial_links``.
+            (n,) the springs' stiffness [N/m]; cap_along, cap_across: (n,) caps [N];
+            fork_com: (3,) the fork body's centre of mass; n_nodes: N. The rest as
+            ``trial_links``.
 
     Returns:
         force (n, 3) on the flesh, node_force (N, 3), fork_wrench (6,) force and moment on
@@ -132,21 +127,13 @@ def link_forces(
     """
     n = len(tine)
     force = np.empty((n, 3))
-    node_force = np.zeros((len(v_nodes), 3))
+    node_force = np.zeros((n_nodes, 3))
     fork_wrench = np.zeros(6)
     for link in range(n):
-        v_flesh = _interpolate(idx[link], w[link], v_nodes)
         place = _place(tips[tine[link]], anchor[link], R_tip)
         f = np.empty(3)
         for a in range(3):
-            v_tine = 0.0
-            if dt > 0.0:  # where the place was a step ago
-                before = tip_before[a]
-                for b in range(3):
-                    before += (place[b] - tip_now[b]) * R_step[b, a]
-                v_tine = (place[a] - before) / dt
             f[a] = k_spring[link] * (r_along[link] * R_tip[a, 2] + r_across[link, a])
-            f[a] += rate[link] * (v_tine - v_flesh[a])
         force[link] = _capped(f, R_tip, cap_along[link], cap_across[link])
         for a in range(3):
             for c in range(8):
