@@ -186,8 +186,8 @@ class Skewer:
         moving = np.isfinite(self._node_mass)
         self._moving = moving
         self._dofs = model.body_dofadr[self.material.nodes[moving]][:, None] + np.arange(3)
-        self._dof_damping = model.dof_damping[self._dofs].copy()
-        """(moving nodes, 3) the nodes' own dof damping; the links' is added each step."""
+        """(moving nodes, 3) the slice nodes' dofs: the skewer owns their dof damping (the
+        flexcomp gives them none), so a model reused for another run starts from none."""
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
@@ -325,8 +325,8 @@ class Skewer:
         )
 
     def _set_damping(self, rate: np.ndarray) -> None:
-        """The moving nodes' dof damping: their own plus ``rate`` (n_nodes,) [N s/m]."""
-        self._model.dof_damping[self._dofs] = self._dof_damping + rate[self._moving, None]
+        """The moving nodes' dof damping: ``rate`` (n_nodes,) [N s/m] on each axis."""
+        self._model.dof_damping[self._dofs] = rate[self._moving, None]
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
         """Drop torn and slipped links; torn flesh is remembered as cut for its tine."""
