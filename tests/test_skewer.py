@@ -87,6 +87,20 @@ def test_skewer_needs_the_fork_and_a_trilinear_slice():
     assert model.geom_contype[tine] == skewer.TINE_CONTYPE  # the slice passes through
 
 
+def test_a_reused_model_starts_without_the_last_runs_damping():
+    """The skewer owns the slice nodes' dof damping: a model left damped by a run (reused,
+    as bench_physics does) is undamped again when the next run's skewer starts."""
+    root = mjcf.RootElement()
+    root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
+    tomato.add_slice(root, (0, 0, 0.02), FIRM)
+    root.worldbody.attach(build_fork_mjcf(str(MESH_DIR)))
+    skewer.add_skewer(root)
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+    model.dof_damping[:] = 5.0
+    sk = skewer.Skewer(model, mujoco.MjData(model), FIRM)
+    assert np.all(model.dof_damping[sk._dofs] == 0.0)
+
+
 @pytest.fixture(scope="module")
 def nominal(rig):
     """The shipped tilt take on the firm slice, recorded."""
