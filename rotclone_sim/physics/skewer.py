@@ -218,7 +218,8 @@ class Skewer:
         self.force = np.zeros((0, 3))
         """(n_links, 3) force of each link on the flesh, world frame [N]."""
         self.node_force = np.zeros((len(self.material.nodes), 3))
-        """(n_nodes, 3) skewer force on each node of the slice, world frame [N]."""
+        """(n_nodes, 3) skewer force on each node of the slice, world frame [N]: the springs
+        and ``damping_force``; the fork takes the opposite."""
         self.damping_force = np.zeros((len(self.material.nodes), 3))
         """(n_nodes, 3) the links' damping on each node at the last step's velocities [N]
         (MuJoCo applies it implicitly; this is its explicit estimate, for the accounts)."""
@@ -287,49 +288,52 @@ class Skewer:
         )  # fmt: skip
         torn = across_per_m > self.cut_per_length
         events = self._remove(data, torn, slipped, across_per_m)  # may restiffen the rest
-        keep = ~(torn | slipped)
+        keep = self._kept
         if not keep.all():
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
             cap_along, cap_across = cap_along[keep], cap_across[keep]
         if not len(self.tine):
             self._write_none(data)
             return events
-        self.force, self.node_force, wrench = link_forces(
+        self.force, springs, wrench = link_forces(
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
             cap_along, cap_across, data.xipos[self._fork], len(self.material.nodes),
         )  # fmt: skip
         sliding = np.abs(k * r_along) >= cap_along * (1.0 - 1e-9)  # clipped to the grip
-        wrench += self._damp(data, k, sliding, tips, R_tip, motion)
-        data.xfrc_applied[self.material.nodes, :3] = self.node_force
-        data.xfrc_applied[self._fork] = wrench
+        drive, reaction = self._damp(data, k, sliding, tips, R_tip, motion)
+        self.node_force = springs + self.damping_force
+        data.xfrc_applied[self.material.nodes, :3] = springs + drive
+        data.xfrc_applied[self._fork] = wrench + reaction
         return events
 
-    def _damp(self, data, k, sliding, tips, R_tip, motion: TineMotion) -> np.ndarray:
+    def _damp(self, data, k, sliding, tips, R_tip, motion: TineMotion):
         """The links' damping, per node against the tines (``skewer_links.node_damping``):
         MuJoCo's dof damping of the node, which its discrete integrator applies implicitly
         (stable at any rate), plus the force ``c v_tine`` that makes it act on the node's
-        velocity relative to the tines. Adds that force to ``node_force``; returns the
-        damping's reaction on the fork (6,), from the velocities now."""
+        velocity relative to the tines. Sets ``damping_force`` (its estimate at the
+        velocities now); returns ``c v_tine`` (n_nodes, 3) [N] and the estimate's reaction
+        on the fork (6,) about its centre of mass."""
         rate = node_damping(k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO, sliding)
         places = tips[self.tine] + self.anchor @ R_tip.T
         v_tine = tine_velocity_at_nodes(
             k, self._idx, self._w, motion.velocity(places), len(self.material.nodes)
         )
         self._set_damping(rate)
-        self.node_force += rate[:, None] * v_tine
-        nodes = self.material.node_positions(data)
         self.damping_force = rate[:, None] * (v_tine - self.material.node_velocities(data))
-        arm = nodes - data.xipos[self._fork]
-        return -np.concatenate(
+        arm = self.material.node_positions(data) - data.xipos[self._fork]
+        reaction = -np.concatenate(
             [self.damping_force.sum(axis=0), np.cross(arm, self.damping_force).sum(axis=0)]
         )
+        return rate[:, None] * v_tine, reaction
 
     def _set_damping(self, rate: np.ndarray) -> None:
         """The moving nodes' dof damping: ``rate`` (n_nodes,) [N s/m] on each axis."""
         self._model.dof_damping[self._dofs] = rate[self._moving, None]
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
-        """Drop torn and slipped links; torn flesh is remembered as cut for its tine."""
+        """Drop torn and slipped links; torn flesh is remembered as cut for its tine. The
+        links kept, (n_links before,) bool, are ``self._kept``."""
+        self._kept = ~(torn | slipped)
         if not (torn.any() or slipped.any()):
             return []
         events = []
