@@ -12,6 +12,7 @@ from rotclone_sim.constants import TINE_LENGTH
 from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
 from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
+    damping_share,
     link_forces,
     node_damping,
     tine_velocity_at_nodes,
@@ -178,19 +179,25 @@ def _node_with_links(count: int, total_k: float):
 def test_a_node_is_damped_at_the_ratio_however_many_links_it_carries(count):
     mass, ratio = 3.5e-4, 1.0
     k, idx, w = _node_with_links(count, 100.0)
-    rate = node_damping(k, idx, w, np.array([mass, np.inf]), ratio, np.zeros(count, bool))
+    rate = node_damping(k, idx, w, np.array([mass, np.inf]), ratio)
     assert rate[0] == pytest.approx(2 * ratio * np.sqrt(100.0 * mass), rel=1e-12)
     assert rate[1] == 0.0  # pinned
 
 
-def test_a_node_whose_links_slide_is_held_by_the_grip_alone():
-    k, idx, w = _node_with_links(3, 100.0)
-    w = np.tile(np.array([0.5, 0.5, 0, 0, 0, 0, 0, 0]), (3, 1))
-    idx = np.tile(np.array([0, 1, 2, 2, 2, 2, 2, 2]), (3, 1))
-    idx[2, :2] = (2, 3)  # the third link sits on nodes 2 and 3
-    mass = np.full(4, 3.5e-4)
-    rate = node_damping(k, idx, w, mass, 1.0, np.array([True, False, False]))
-    assert rate[0] == rate[1] == 0.0 and rate[2] > 0.0 and rate[3] > 0.0
+def test_a_nodes_damping_is_shared_among_its_links_by_stiffness():
+    """The grip caps spring and damping together: each link's share of the damping along
+    the tine is its nodes' damping split by the stiffness the link puts on each."""
+    k = np.array([1.0, 3.0, 2.0])
+    idx = np.zeros((3, 8), int)
+    w = np.zeros((3, 8))
+    w[:2, 0] = 1.0  # links 0 and 1 on node 0
+    idx[2, :2], w[2, :2] = (0, 1), (0.5, 0.5)  # link 2 half on node 0, half on node 1
+    along = np.array([0.6, 0.2])  # [N] on nodes 0 and 1
+    got = damping_share(k, idx, w, along)
+    on_0 = 1.0 + 3.0 + 0.5 * 2.0  # stiffness on node 0
+    want = [0.6 / on_0, 3 * 0.6 / on_0, 2 * (0.5 * 0.6 / on_0 + 0.5 * 0.2 / (0.5 * 2.0))]
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    assert got.sum() == pytest.approx(along.sum())
 
 
 def test_the_tines_velocity_at_a_node_is_its_links_mean_by_stiffness():

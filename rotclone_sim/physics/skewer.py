@@ -42,6 +42,7 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.skewer_links import (
+    damping_share,
     link_forces,
     node_damping,
     tine_velocity_at_nodes,
@@ -76,15 +77,15 @@ not, nor does the jitter of a tracked path. (The shipped pierce covers all but i
 0.05 mm above this speed.)"""
 LINK_DAMPING_RATIO = 1.0
 """Damping of the links on a node as a fraction of its critical rate, ``2 sqrt(K m)`` for the
-stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines; none
-on a node whose links slide at their grip (the grip alone holds that flesh). Critical: the
-least at which a held node does not overshoot; not a measured figure (facts.md gives no
-viscosity of the flesh around a tine). It is MuJoCo's dof damping of the node, which the
-discrete integrator applies implicitly, so any rate is stable: damped explicitly, a node at
+stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines.
+Critical: the least at which a held node does not overshoot; not a measured figure
+(facts.md gives no viscosity of the flesh around a tine). It is MuJoCo's dof damping of the
+node, which the discrete integrator applies implicitly, so any rate is stable; the grip
+caps spring and damping together along the tine (``skewer_links.damping_share``), so
+sliding flesh feels the grip, not the grip and a viscosity. Damped explicitly, a node at
 the stiffness limit rings past 0.75 of critical, and at that bound the slice's own motion
-along the tines (its mass on all the links) stayed underdamped, +-0.2-0.3 W in the summed
-link force, enough to slide the firm slice off a 45 deg turn that the static grip holds
-(measured, model 6's explicit damping)."""
+along the tines stayed underdamped (+-0.2-0.3 W in the summed link force) and slid the firm
+slice off a 45 deg turn the static grip holds (measured, model 6's explicit damping)."""
 EventKind = Literal["capture", "slip", "tear"]
 
 
@@ -279,9 +280,12 @@ class Skewer:
         if not len(self.tine):
             self._write_none(data)
             return []
-        cap_along = self.grip_per_length * self.length
-        cap_across = self.cut_per_length * self.length
         k = self._k
+        # the grip caps the whole interface force along the tine: the spring gets what the
+        # damping (its estimate at the last step) leaves of it
+        damping = damping_share(k, self._idx, self._w, self.damping_force @ R_tip[:, 2])
+        cap_along = np.maximum(self.grip_per_length * self.length - np.abs(damping), 0.0)
+        cap_across = self.cut_per_length * self.length
         r_along, r_across, across_per_m, slipped = trial_links(
             nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, k, cap_along,
             self.length, TINE_LENGTH,
@@ -299,21 +303,20 @@ class Skewer:
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
             cap_along, cap_across, data.xipos[self._fork], len(self.material.nodes),
         )  # fmt: skip
-        sliding = np.abs(k * r_along) >= cap_along * (1.0 - 1e-9)  # clipped to the grip
-        drive, reaction = self._damp(data, k, sliding, tips, R_tip, motion)
+        drive, reaction = self._damp(data, k, tips, R_tip, motion)
         self.node_force = springs + self.damping_force
         data.xfrc_applied[self.material.nodes, :3] = springs + drive
         data.xfrc_applied[self._fork] = wrench + reaction
         return events
 
-    def _damp(self, data, k, sliding, tips, R_tip, motion: TineMotion):
+    def _damp(self, data, k, tips, R_tip, motion: TineMotion):
         """The links' damping, per node against the tines (``skewer_links.node_damping``):
         MuJoCo's dof damping of the node, which its discrete integrator applies implicitly
         (stable at any rate), plus the force ``c v_tine`` that makes it act on the node's
         velocity relative to the tines. Sets ``damping_force`` (its estimate at the
         velocities now); returns ``c v_tine`` (n_nodes, 3) [N] and the estimate's reaction
         on the fork (6,) about its centre of mass."""
-        rate = node_damping(k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO, sliding)
+        rate = node_damping(k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO)
         places = tips[self.tine] + self.anchor @ R_tip.T
         v_tine = tine_velocity_at_nodes(
             k, self._idx, self._w, motion.velocity(places), len(self.material.nodes)

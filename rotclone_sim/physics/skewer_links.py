@@ -64,21 +64,28 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     return r_along, r_across, across_per_m, slipped
 
 
-def node_damping(k, idx, w, node_mass, ratio: float, sliding) -> np.ndarray:
+def node_damping(k, idx, w, node_mass, ratio: float) -> np.ndarray:
     """(N,) each node's damping against the tines [N s/m]: ``ratio`` of its critical rate
     ``2 sqrt(K m)``, ``K`` the stiffness its links put on it (``sum w k``, ``k`` (n,) [N/m]),
-    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node: 0); none on a node that
-    a sliding link (``sliding`` (n,) bool: at its grip) touches, whose flesh the grip alone
-    holds. MuJoCo applies it as the node's dof damping, implicitly (``Skewer``)."""
+    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node: 0). MuJoCo applies it as
+    the node's dof damping, implicitly (``Skewer``)."""
     stiffness = np.zeros(len(node_mass))
     np.add.at(stiffness, idx, w * k[:, None])
     moving = np.isfinite(node_mass)
     rate = np.zeros(len(node_mass))
     rate[moving] = 2.0 * ratio * np.sqrt(node_mass[moving] * stiffness[moving])
-    free = np.zeros(len(node_mass), bool)
-    free[idx[sliding][w[sliding] > 0.0]] = True
-    rate[free] = 0.0
     return rate
+
+
+def damping_share(k, idx, w, node_along) -> np.ndarray:
+    """(n,) each link's share of its nodes' damping along the tine [N]: a node's
+    ``node_along`` (N,) split among the links on it by the stiffness each puts there."""
+    stiffness = np.zeros(len(node_along))
+    np.add.at(stiffness, idx, w * k[:, None])
+    per_stiffness = np.divide(
+        node_along, stiffness, out=np.zeros(len(node_along)), where=stiffness > 0.0
+    )
+    return k * (w * per_stiffness[idx]).sum(axis=1)
 
 
 def tine_velocity_at_nodes(k, idx, w, v_place, n_nodes: int) -> np.ndarray:
