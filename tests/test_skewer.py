@@ -98,7 +98,7 @@ def test_a_reused_model_starts_without_the_last_runs_damping():
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
     model.dof_damping[:] = 5.0
     sk = skewer.Skewer(model, mujoco.MjData(model), FIRM)
-    assert np.all(model.dof_damping[sk._dofs] == 0.0)
+    assert np.all(model.dof_damping[sk.damping.dofs] == 0.0)
 
 
 @pytest.fixture(scope="module")

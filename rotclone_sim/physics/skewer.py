@@ -14,18 +14,14 @@ the slice's own material coordinates (``physics.slice_material``), resolved insi
   (``physics.tissue``): along the tine by the grip ``f_l`` per metre (beyond it the flesh
   slides: the link's place on the tine moves), across it by the fracture toughness
   ``G_c`` per metre (beyond it the tine cuts through that flesh: the link is gone and the
-  tine never engages that flesh again). The spring is explicit; its damping is the node's
-  dof damping against the tines, which MuJoCo applies implicitly (``LINK_DAMPING_RATIO``).
-  A channel point slid off the tine is released:
+  tine never engages that flesh again). A channel point slid off the tine is released:
   its flesh lies past the tip and its place on the tine slides past the tip too. (The
   links are softer than the flesh where the stability limit binds, ``STABLE_STIFFNESS``:
   their stretch alone, as when they turn from the pierce's drag to the lift's load, carries
   flesh points past the tip that still hold.)
-- **Forces**: the springs are applied explicitly (``data.xfrc_applied``): each link's force
-  on the flesh goes to the nodes of its cell by its trilinear weights, the opposite force
-  (and its moment) on the fork body, so they are known exactly. The damping acts only while
-  flesh moves against the tines (``Skewer.damping_force``: its estimate at the step's
-  velocities); whatever else carries the slice is a MuJoCo contact of the fork body.
+- **Forces**: the springs are explicit (``data.xfrc_applied``, by the trilinear weights; the
+  opposite force and moment on the fork), their damping implicit (``physics.link_damping``).
+  Whatever else carries the slice is a MuJoCo contact of the fork body.
 
 Nothing is welded or moved by hand; call ``Skewer.step_update`` after every ``mj_step``.
 """
@@ -41,13 +37,8 @@ import numpy as np
 from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
-from rotclone_sim.physics.skewer_links import (
-    damping_share,
-    link_forces,
-    node_damping,
-    tine_velocity_at_nodes,
-    trial_links,
-)
+from rotclone_sim.physics.link_damping import LinkDamping
+from rotclone_sim.physics.skewer_links import damping_share, link_forces, trial_links
 from rotclone_sim.physics.slice_material import SliceMaterial
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -62,9 +53,8 @@ STABLE_STIFFNESS = 1.0
 on a node, no stiffer than this times ``m_node / h^2``: ``h`` the stiffness step (the model's
 2 ms unless a run says otherwise), ``m_node`` the node's mass, at most at ``FLESH_DENSITY``.
 The limit is the model flesh's, not that of a run's step or of a mass a run gives the slice.
-The springs are explicit (written after a step, applied in the next), stable to h^2 K / m = 4
-without damping (semi-implicit Euler); at 3x, undamped, a node rang at 5 mm/s at rest
-(measured in model 3). Their damping is implicit (``LINK_DAMPING_RATIO``)."""
+The springs are explicit (written after a step, applied in the next): at 3x, undamped, a
+node rang at 5 mm/s at rest (measured in model 3)."""
 FLESH_DENSITY = 1000.0
 """Density of tomato flesh [kg/m^3] (facts.md: about 1000-1050; 0.95-1.0 g/cm^3). A slice
 denser than this (mass x2: 1830) keeps the links of flesh of this density: in model 3 the
@@ -75,17 +65,6 @@ DRIVE_SPEED = 2.0e-3
 for tomato): the arm pierces that hard, the slice's own relaxation onto a tine at rest does
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
-LINK_DAMPING_RATIO = 1.0
-"""Damping of the links on a node as a fraction of its critical rate, ``2 sqrt(K m)`` for the
-stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines.
-Critical: the least at which a held node does not overshoot; not a measured figure
-(facts.md gives no viscosity of the flesh around a tine). It is MuJoCo's dof damping of the
-node, which the discrete integrator applies implicitly, so any rate is stable; the grip
-caps spring and damping together along the tine (``skewer_links.damping_share``), so
-sliding flesh feels the grip, not the grip and a viscosity. Damped explicitly, a node at
-the stiffness limit rings past 0.75 of critical, and at that bound the slice's own motion
-along the tines stayed underdamped (+-0.2-0.3 W in the summed link force) and slid the firm
-slice off a 45 deg turn the static grip holds (measured, model 6's explicit damping)."""
 EventKind = Literal["capture", "slip", "tear"]
 
 
@@ -183,12 +162,8 @@ class Skewer:
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
-        self._model = model
-        moving = np.isfinite(self._node_mass)
-        self._moving = moving
-        self._dofs = model.body_dofadr[self.material.nodes[moving]][:, None] + np.arange(3)
-        """(moving nodes, 3) the slice nodes' dofs: the skewer owns their dof damping (the
-        flexcomp gives them none), so a model reused for another run starts from none."""
+        self.damping = LinkDamping(model, self.material, self._node_mass)
+        """The links' damping: the slice nodes' dof damping against the tines."""
         self._stable = STABLE_STIFFNESS * self._node_mass * flesh / h**2
         """(n_nodes,) most link stiffness a node takes at this step [N/m]."""
         self._far = float(np.hypot(self.material.radius, self.material.half_thickness)) + (
@@ -220,11 +195,8 @@ class Skewer:
         """(n_links, 3) force of each link on the flesh, world frame [N]."""
         self.node_force = np.zeros((len(self.material.nodes), 3))
         """(n_nodes, 3) skewer force on each node of the slice, world frame [N]: the springs
-        and ``damping_force``; the fork takes the opposite."""
-        self.damping_force = np.zeros((len(self.material.nodes), 3))
-        """(n_nodes, 3) the links' damping on each node at the last step's velocities [N]
-        (MuJoCo applies it implicitly; this is its explicit estimate, for the accounts)."""
-        self._set_damping(np.zeros(len(self.material.nodes)))
+        and ``damping.force``; the fork takes the opposite."""
+        self.damping.off()
         data.xfrc_applied[self.material.nodes] = 0.0
         data.xfrc_applied[self._fork] = 0.0
         self._frame_before: tuple[np.ndarray, np.ndarray, float] | None = None
@@ -246,7 +218,7 @@ class Skewer:
 
     def lift_n(self) -> float:
         """Upward force of the links on the slice now [N]: springs and damping."""
-        return float(self.force[:, 2].sum() + self.damping_force[:, 2].sum())
+        return float(self.force[:, 2].sum() + self.damping.force[:, 2].sum())
 
     def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
         """Apply the laws to every link, grow the channels, and write the forces for the
@@ -281,9 +253,8 @@ class Skewer:
             self._write_none(data)
             return []
         k = self._k
-        # the grip caps the whole interface force along the tine: the spring gets what the
-        # damping (its estimate at the last step) leaves of it
-        damping = damping_share(k, self._idx, self._w, self.damping_force @ R_tip[:, 2])
+        # the grip caps spring and damping together (the damping's estimate at the last step)
+        damping = damping_share(k, self._idx, self._w, self.damping.force @ R_tip[:, 2])
         cap_along = np.maximum(self.grip_per_length * self.length - np.abs(damping), 0.0)
         cap_across = self.cut_per_length * self.length
         r_along, r_across, across_per_m, slipped = trial_links(
@@ -303,35 +274,14 @@ class Skewer:
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
             cap_along, cap_across, data.xipos[self._fork], len(self.material.nodes),
         )  # fmt: skip
-        drive, reaction = self._damp(data, k, tips, R_tip, motion)
-        self.node_force = springs + self.damping_force
+        places = tips[self.tine] + self.anchor @ R_tip.T
+        drive, reaction = self.damping.apply(
+            data, k, self._idx, self._w, motion.velocity(places), data.xipos[self._fork]
+        )
+        self.node_force = springs + self.damping.force
         data.xfrc_applied[self.material.nodes, :3] = springs + drive
         data.xfrc_applied[self._fork] = wrench + reaction
         return events
-
-    def _damp(self, data, k, tips, R_tip, motion: TineMotion):
-        """The links' damping, per node against the tines (``skewer_links.node_damping``):
-        MuJoCo's dof damping of the node, which its discrete integrator applies implicitly
-        (stable at any rate), plus the force ``c v_tine`` that makes it act on the node's
-        velocity relative to the tines. Sets ``damping_force`` (its estimate at the
-        velocities now); returns ``c v_tine`` (n_nodes, 3) [N] and the estimate's reaction
-        on the fork (6,) about its centre of mass."""
-        rate = node_damping(k, self._idx, self._w, self._node_mass, LINK_DAMPING_RATIO)
-        places = tips[self.tine] + self.anchor @ R_tip.T
-        v_tine = tine_velocity_at_nodes(
-            k, self._idx, self._w, motion.velocity(places), len(self.material.nodes)
-        )
-        self._set_damping(rate)
-        self.damping_force = rate[:, None] * (v_tine - self.material.node_velocities(data))
-        arm = self.material.node_positions(data) - data.xipos[self._fork]
-        reaction = -np.concatenate(
-            [self.damping_force.sum(axis=0), np.cross(arm, self.damping_force).sum(axis=0)]
-        )
-        return rate[:, None] * v_tine, reaction
-
-    def _set_damping(self, rate: np.ndarray) -> None:
-        """The moving nodes' dof damping: ``rate`` (n_nodes,) [N s/m] on each axis."""
-        self._model.dof_damping[self._dofs] = rate[self._moving, None]
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
         """Drop torn and slipped links; torn flesh is remembered as cut for its tine. The
@@ -382,8 +332,7 @@ class Skewer:
         """No links: no skewer forces on the flesh or the fork."""
         self.force = np.zeros((0, 3))
         self.node_force = np.zeros((len(self._stable), 3))
-        self.damping_force = np.zeros((len(self._stable), 3))
-        self._set_damping(np.zeros(len(self._stable)))
+        self.damping.off()
         data.xfrc_applied[self.material.nodes, :3] = 0.0
         data.xfrc_applied[self._fork] = 0.0
 

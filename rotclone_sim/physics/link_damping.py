@@ -1,0 +1,69 @@
+"""The links' damping (physics model 6): each slice node that links hold is damped against
+the tines as MuJoCo's dof damping of the node, which the discrete integrator applies
+implicitly (stable at any rate), plus the explicit force ``c v_tine`` that makes it act on
+the node's velocity relative to the tines (the tines' velocity does not depend on the
+node's). The skewer owns the slice nodes' dof damping: the flexcomp gives them none, and a
+model reused for another run starts from none again.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from rotclone_sim.physics.skewer_links import node_damping, tine_velocity_at_nodes
+from rotclone_sim.physics.slice_material import SliceMaterial
+
+LINK_DAMPING_RATIO = 1.0
+"""Damping of the links on a node as a fraction of its critical rate, ``2 sqrt(K m)`` for the
+stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines.
+Critical: the least at which a held node does not overshoot; not a measured figure
+(facts.md gives no viscosity of the flesh around a tine). It is MuJoCo's dof damping of the
+node, which the discrete integrator applies implicitly, so any rate is stable; the grip
+caps spring and damping together along the tine (``skewer_links.damping_share``), so
+sliding flesh feels the grip, not the grip and a viscosity. Damped explicitly, a node at
+the stiffness limit rings past 0.75 of critical, and at that bound the slice's own motion
+along the tines stayed underdamped (+-0.2-0.3 W in the summed link force) and slid the firm
+slice off a 45 deg turn the static grip holds (measured, model 6's explicit damping)."""
+
+
+class LinkDamping:
+    """The slice nodes' dof damping against the tines.
+
+    Args:
+        model: the scene (its ``dof_damping`` of the slice nodes is written each step).
+        material: the slice's ``SliceMaterial``.
+        node_mass: (n_nodes,) node masses [kg], inf for a pinned node.
+    """
+
+    def __init__(self, model: mujoco.MjModel, material: SliceMaterial, node_mass: np.ndarray):
+        self._model, self._material, self._node_mass = model, material, node_mass
+        self._moving = np.isfinite(node_mass)
+        self._dofs = model.body_dofadr[material.nodes[self._moving]][:, None] + np.arange(3)
+        self.force = np.zeros((len(material.nodes), 3))
+        """(n_nodes, 3) the damping on each node at the last step's velocities [N] (MuJoCo
+        applies it implicitly; this is its explicit estimate, for the accounts)."""
+        self.off()
+
+    @property
+    def dofs(self) -> np.ndarray:
+        """(moving nodes, 3) the dofs whose damping this owns."""
+        return self._dofs
+
+    def off(self) -> None:
+        """No damping (no links)."""
+        self._model.dof_damping[self._dofs] = 0.0
+        self.force = np.zeros((len(self._material.nodes), 3))
+
+    def apply(self, data, k, idx, w, v_place, fork_com):
+        """Damp the nodes the links ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) hold, against
+        their places' velocities ``v_place`` (n, 3) [m/s]: sets the nodes' dof damping and
+        ``force``; returns ``c v_tine`` (n_nodes, 3) [N], to apply with the springs, and
+        the estimate's reaction on the fork (6,) about its centre of mass ``fork_com``."""
+        rate = node_damping(k, idx, w, self._node_mass, LINK_DAMPING_RATIO)
+        v_tine = tine_velocity_at_nodes(k, idx, w, v_place, len(self._material.nodes))
+        self._model.dof_damping[self._dofs] = rate[self._moving, None]
+        self.force = rate[:, None] * (v_tine - self._material.node_velocities(data))
+        arm = self._material.node_positions(data) - fork_com
+        reaction = -np.concatenate([self.force.sum(axis=0), np.cross(arm, self.force).sum(axis=0)])
+        return rate[:, None] * v_tine, reaction
