@@ -15,6 +15,7 @@ from rotclone_sim.physics.skewer_links import (
     damping_share,
     link_forces,
     node_damping,
+    node_stiffness,
     tine_velocity_at_nodes,
     trial_links,
 )
@@ -175,11 +176,23 @@ def _node_with_links(count: int, total_k: float):
     return np.full(count, total_k / count), np.zeros((count, 8), int), w
 
 
+def test_the_stiffness_on_each_node_is_the_sum_over_its_links_corners():
+    rng = np.random.default_rng(3)
+    k = rng.uniform(1.0, 5.0, N_LINKS)
+    idx = rng.integers(0, N_NODES, (N_LINKS, 8))
+    w = rng.dirichlet(np.ones(8), N_LINKS)
+    want = np.zeros(N_NODES)
+    for link in range(N_LINKS):
+        for corner in range(8):
+            want[idx[link, corner]] += w[link, corner] * k[link]
+    np.testing.assert_allclose(node_stiffness(k, idx, w, N_NODES), want, rtol=1e-12)
+
+
 @pytest.mark.parametrize("count", [1, 4, 24])
 def test_a_node_is_damped_at_the_ratio_however_many_links_it_carries(count):
     mass, ratio = 3.5e-4, 1.0
     k, idx, w = _node_with_links(count, 100.0)
-    rate = node_damping(k, idx, w, np.array([mass, np.inf]), ratio)
+    rate = node_damping(node_stiffness(k, idx, w, 2), np.array([mass, np.inf]), ratio)
     assert rate[0] == pytest.approx(2 * ratio * np.sqrt(100.0 * mass), rel=1e-12)
     assert rate[1] == 0.0  # pinned
 
@@ -193,7 +206,7 @@ def test_a_nodes_damping_is_shared_among_its_links_by_stiffness():
     w[:2, 0] = 1.0  # links 0 and 1 on node 0
     idx[2, :2], w[2, :2] = (0, 1), (0.5, 0.5)  # link 2 half on node 0, half on node 1
     along = np.array([0.6, 0.2])  # [N] on nodes 0 and 1
-    got = damping_share(k, idx, w, along)
+    got = damping_share(k, idx, w, node_stiffness(k, idx, w, 2), along)
     on_0 = 1.0 + 3.0 + 0.5 * 2.0  # stiffness on node 0
     want = [0.6 / on_0, 3 * 0.6 / on_0, 2 * (0.5 * 0.6 / on_0 + 0.5 * 0.2 / (0.5 * 2.0))]
     np.testing.assert_allclose(got, want, rtol=1e-12)
@@ -206,7 +219,7 @@ def test_the_tines_velocity_at_a_node_is_its_links_mean_by_stiffness():
     w = np.zeros((2, 8))
     w[:, 0] = 1.0
     v = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
-    got = tine_velocity_at_nodes(k, idx, w, v, 2)
+    got = tine_velocity_at_nodes(k, idx, w, node_stiffness(k, idx, w, 2), v)
     np.testing.assert_allclose(got, [[0.25, 1.5, 0.0], [0.0, 0.0, 0.0]])
 
 

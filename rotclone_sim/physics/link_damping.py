@@ -11,7 +11,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from rotclone_sim.physics.skewer_links import node_damping, tine_velocity_at_nodes
+from rotclone_sim.physics.skewer_links import damping_share, node_damping, tine_velocity_at_nodes
 from rotclone_sim.physics.slice_material import SliceMaterial
 
 LINK_DAMPING_RATIO = 1.0
@@ -55,13 +55,20 @@ class LinkDamping:
         self._model.dof_damping[self._dofs] = 0.0
         self.force = np.zeros((len(self._material.nodes), 3))
 
-    def apply(self, data, k, idx, w, v_place, fork_com):
-        """Damp the nodes the links ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) hold, against
-        their places' velocities ``v_place`` (n, 3) [m/s]: sets the nodes' dof damping and
-        ``force``; returns ``c v_tine`` (n_nodes, 3) [N], to apply with the springs, and
-        the estimate's reaction on the fork (6,) about its centre of mass ``fork_com``."""
-        rate = node_damping(k, idx, w, self._node_mass, LINK_DAMPING_RATIO)
-        v_tine = tine_velocity_at_nodes(k, idx, w, v_place, len(self._material.nodes))
+    def along_shares(self, k, idx, w, stiffness, axis) -> np.ndarray:
+        """(n,) each link's share [N] of its nodes' damping along the tine ``axis`` (3,) at
+        the last step (``skewer_links.damping_share``; the links as in ``apply``)."""
+        return damping_share(k, idx, w, stiffness, self.force @ axis)
+
+    def apply(self, data, k, idx, w, stiffness, v_place, fork_com):
+        """Damp the nodes the links ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) hold, with
+        the stiffness they put on each node ``stiffness`` (n_nodes,) [N/m]
+        (``skewer_links.node_stiffness``), against their places' velocities ``v_place``
+        (n, 3) [m/s]: sets the nodes' dof damping and ``force``; returns ``c v_tine``
+        (n_nodes, 3) [N], to apply with the springs, and the estimate's reaction on the
+        fork (6,) about its centre of mass ``fork_com``."""
+        rate = node_damping(stiffness, self._node_mass, LINK_DAMPING_RATIO)
+        v_tine = tine_velocity_at_nodes(k, idx, w, stiffness, v_place)
         self._model.dof_damping[self._dofs] = rate[self._moving, None]
         self.force = rate[:, None] * (v_tine - self._material.node_velocities(data))
         arm = self._material.node_positions(data) - fork_com

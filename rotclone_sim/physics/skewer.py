@@ -38,7 +38,7 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LinkDamping
-from rotclone_sim.physics.skewer_links import damping_share, link_forces, trial_links
+from rotclone_sim.physics.skewer_links import link_forces, node_stiffness, trial_links
 from rotclone_sim.physics.slice_material import SliceMaterial
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -186,7 +186,7 @@ class Skewer:
         """(n_links,) channel length each point stands for [m]."""
         self._idx = np.zeros((0, 8), int)
         self._w = np.zeros((0, 8))
-        self._k = np.zeros(0)
+        self._k, self._node_stiffness = np.zeros(0), np.zeros(len(self._stable))
         self._cut = [np.zeros((0, 3)) for _ in range(n)]
         self._entry: list[np.ndarray | None] = [None] * n
         """Per tine: where its channel would start (the tip's last material point outside
@@ -247,14 +247,13 @@ class Skewer:
         return TineMotion(tip, R_tip @ R0.T, tip0, data.time - t0)
 
     def _apply_laws(self, data, tips, R_tip, nodes, motion: TineMotion) -> list[SkewerEvent]:
-        """Trial spring forces, then the caps: slide along, cut across, slip off the tip
-        (``skewer_links``: the arithmetic of every link, compiled)."""
+        """Trial spring forces, then the caps (along the tine: the grip less the damping's
+        share, so it caps both): slide along, cut across, slip off the tip (compiled)."""
         if not len(self.tine):
             self._write_none(data)
             return []
-        k = self._k
-        # the grip caps spring and damping together (the damping's estimate at the last step)
-        damping = damping_share(k, self._idx, self._w, self.damping.force @ R_tip[:, 2])
+        k, stiffness = self._k, self._node_stiffness
+        damping = self.damping.along_shares(k, self._idx, self._w, stiffness, R_tip[:, 2])
         cap_along = np.maximum(self.grip_per_length * self.length - np.abs(damping), 0.0)
         cap_across = self.cut_per_length * self.length
         r_along, r_across, across_per_m, slipped = trial_links(
@@ -267,6 +266,7 @@ class Skewer:
         if not keep.all():
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
             cap_along, cap_across = cap_along[keep], cap_across[keep]
+            stiffness = node_stiffness(k, self._idx, self._w, len(stiffness))
         if not len(self.tine):
             self._write_none(data)
             return events
@@ -276,7 +276,7 @@ class Skewer:
         )  # fmt: skip
         places = tips[self.tine] + self.anchor @ R_tip.T
         drive, reaction = self.damping.apply(
-            data, k, self._idx, self._w, motion.velocity(places), data.xipos[self._fork]
+            data, k, self._idx, self._w, stiffness, motion.velocity(places), data.xipos[self._fork]
         )
         self.node_force = springs + self.damping.force
         data.xfrc_applied[self.material.nodes, :3] = springs + drive
@@ -322,11 +322,11 @@ class Skewer:
         """Each link's stiffness [N/m]: the flesh's per metre times its length, scaled down
         where the links on one node together would pass ``STABLE_STIFFNESS``."""
         k = self.link_stiffness * self.length
-        load = np.zeros(len(self._stable))
-        np.add.at(load, self._idx, self._w * k[:, None])
+        load = node_stiffness(k, self._idx, self._w, len(self._stable))
         scale = np.minimum(1.0, self._stable / np.maximum(load, 1e-300))
         touched = np.where(self._w > 0.0, scale[self._idx], 1.0)
         self._k = k * touched.min(axis=1) if len(k) else k
+        self._node_stiffness = node_stiffness(self._k, self._idx, self._w, len(self._stable))
 
     def _write_none(self, data) -> None:
         """No links: no skewer forces on the flesh or the fork."""

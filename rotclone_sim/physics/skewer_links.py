@@ -64,41 +64,44 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
     return r_along, r_across, across_per_m, slipped
 
 
-def node_damping(k, idx, w, node_mass, ratio: float) -> np.ndarray:
-    """(N,) each node's damping against the tines [N s/m]: ``ratio`` of its critical rate
-    ``2 sqrt(K m)``, ``K`` the stiffness its links put on it (``sum w k``, ``k`` (n,) [N/m]),
-    ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node: 0). MuJoCo applies it as
-    the node's dof damping, implicitly (``Skewer``)."""
-    stiffness = np.zeros(len(node_mass))
+def node_stiffness(k, idx, w, n_nodes: int) -> np.ndarray:
+    """(N,) the stiffness the links put on each node [N/m]: ``sum w k`` over the links on
+    it, ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) their trilinear nodes and weights."""
+    stiffness = np.zeros(n_nodes)
     np.add.at(stiffness, idx, w * k[:, None])
+    return stiffness
+
+
+def node_damping(stiffness, node_mass, ratio: float) -> np.ndarray:
+    """(N,) each node's damping against the tines [N s/m]: ``ratio`` of its critical rate
+    ``2 sqrt(K m)``, ``K`` the stiffness its links put on it (``node_stiffness`` (N,)
+    [N/m]), ``m`` its mass (``node_mass`` (N,) [kg], inf for a pinned node: 0). MuJoCo
+    applies it as the node's dof damping, implicitly (``link_damping``)."""
     moving = np.isfinite(node_mass)
     rate = np.zeros(len(node_mass))
     rate[moving] = 2.0 * ratio * np.sqrt(node_mass[moving] * stiffness[moving])
     return rate
 
 
-def damping_share(k, idx, w, node_along) -> np.ndarray:
+def damping_share(k, idx, w, stiffness, node_along) -> np.ndarray:
     """(n,) each link's share of its nodes' damping along the tine [N]: a node's
-    ``node_along`` (N,) split among the links on it by the stiffness each puts there."""
-    stiffness = np.zeros(len(node_along))
-    np.add.at(stiffness, idx, w * k[:, None])
+    ``node_along`` (N,) split among the links on it by the stiffness each puts there
+    (``stiffness`` (N,): ``node_stiffness``)."""
     per_stiffness = np.divide(
         node_along, stiffness, out=np.zeros(len(node_along)), where=stiffness > 0.0
     )
     return k * (w * per_stiffness[idx]).sum(axis=1)
 
 
-def tine_velocity_at_nodes(k, idx, w, v_place, n_nodes: int) -> np.ndarray:
+def tine_velocity_at_nodes(k, idx, w, stiffness, v_place) -> np.ndarray:
     """(N, 3) the tines' velocity at each node [m/s]: its links' places' velocities
-    ``v_place`` (n, 3), weighted by the stiffness each puts on it; 0 on a node without links."""
-    share = w * k[:, None]  # (n, 8)
-    total = np.zeros(n_nodes)
-    np.add.at(total, idx, share)
-    moved = np.zeros((n_nodes, 3))
-    np.add.at(moved, idx, share[:, :, None] * v_place[:, None, :])
-    out = np.zeros((n_nodes, 3))
-    linked = total > 0.0
-    out[linked] = moved[linked] / total[linked, None]
+    ``v_place`` (n, 3), weighted by the stiffness each puts on it (``stiffness`` (N,):
+    ``node_stiffness``, their sum); 0 on a node without links."""
+    moved = np.zeros((len(stiffness), 3))
+    np.add.at(moved, idx, (w * k[:, None])[:, :, None] * v_place[:, None, :])
+    out = np.zeros((len(stiffness), 3))
+    linked = stiffness > 0.0
+    out[linked] = moved[linked] / stiffness[linked, None]
     return out
 
 
