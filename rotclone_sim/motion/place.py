@@ -20,8 +20,9 @@ What the fork rig shows (``physics.rig_place``): the links do not turn the hangi
 with the tines (the channels carry little of its moment about the tine row; its face turns
 13 deg while the tines turn 56 deg, docs/physics.md), so it keeps hanging while the tines
 turn inside it, and the weight's share along the tines grows as
-``sin(beta)`` with the turn ``beta``; it slides off once that share beats the grip (firm: at
-59 deg, ripe at 20 deg), falls over the tips and lands face up beyond them.
+``sin(beta)`` with the turn ``beta``; it comes unstuck once that share beats the grip (firm:
+at 59 deg, ripe at 15 deg for a 5.5 mm channel), slides off the tips (by 66 and 21 deg:
+``physics.place.sliding_release_turn_deg``), falls over them and lands face up beyond them.
 Hence the tips stop short of the target and stay high enough for the hanging slice.
 
 """
@@ -45,11 +46,12 @@ below the flat tines as far as its far rim, 53 mm from a tine row 13 mm from its
 (measured on the fork rig while carried: the lowest vertex 53-54 mm below the tips, firm and
 ripe), so its lowest rim passes about 10 mm above the target's centre height, 14 mm above
 the plate's top for an 8 mm slice."""
-PLACE_LEAD = 0.031
+PLACE_LEAD = 0.036
 """How far short of the target the tips stop, along the flat tines' direction [m]: a slice
-released by the turn slides off the tips and falls over them, its centre landing 30.6 mm
-(firm) and 31.3 mm (ripe) beyond them (measured on the fork rig, physics model 6, with a
-40 mm lead; ``tests/test_place.py``; model 5's: 29-30 mm)."""
+released by the turn slides off the tips and falls over them, its centre landing 33.6 mm
+(firm) and 38.1 mm (ripe) beyond them; the lead is their mean (measured on the fork rig,
+physics model 6 with its implicit link damping, the same with a 26 mm and a 31 mm lead;
+``tests/test_place.py``; model 5's: 29-30 mm)."""
 
 
 @dataclass(frozen=True)
