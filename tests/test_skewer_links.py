@@ -12,10 +12,12 @@ from rotclone_sim.constants import TINE_LENGTH
 from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
 from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
+    along_bounds,
     damping_share,
     link_forces,
     node_damping,
     node_stiffness,
+    saturated_rate,
     tine_velocity_at_nodes,
     trial_links,
 )
@@ -55,6 +57,8 @@ def state(request):
         "grip": rng.uniform(5, 15),  # N/m
         "cut": rng.uniform(5, 20),  # N/m
         "fork_com": rng.normal(0, 0.05, 3),
+        # each link's share of its nodes' damping along the tine [N], up to twice its grip
+        "damping": rng.uniform(-2, 2, N_LINKS) * 15 * 0.00025,
     }
 
 
@@ -68,9 +72,11 @@ def _numpy_laws(s):
     r = tips + anchor @ s["R_tip"].T - p
     r_along = r @ axis
     r_across = r - r_along[:, None] * axis
-    cap_along, cap_across = s["grip"] * s["length"], s["cut"] * s["length"]
+    grip, cap_across = s["grip"] * s["length"], s["cut"] * s["length"]
+    damping = np.clip(s["damping"], -grip, grip)  # spring and damping within the grip
+    lo, hi = -grip - damping, grip - damping
     k = s["k"]
-    stretch = np.clip(r_along, -cap_along / k, cap_along / k)
+    stretch = np.clip(r_along, lo / k, hi / k)
     slid = anchor[:, 2] - (r_along - stretch)
     anchor[:, 2] = np.clip(slid, -TINE_LENGTH, 0.0)
     r_along = (tips - p) @ axis + anchor[:, 2]
@@ -78,7 +84,7 @@ def _numpy_laws(s):
     slipped = (slid > 0.0) & ((tips - p) @ axis < 0.0)
     force = k[:, None] * (r_along[:, None] * axis + r_across)
     places = tips + anchor @ s["R_tip"].T
-    along = np.clip(force @ axis, -cap_along, cap_along)
+    along = np.clip(force @ axis, lo, hi)
     across = force - (force @ axis)[:, None] * axis
     scale = np.minimum(1.0, cap_across / np.maximum(np.linalg.norm(across, axis=1), 1e-300))
     force = along[:, None] * axis + across * scale[:, None]
@@ -92,15 +98,16 @@ def _numpy_laws(s):
 
 def _kernels(s):
     anchor = s["anchor"].copy()
-    cap_along, cap_across = s["grip"] * s["length"], s["cut"] * s["length"]
+    lo, hi = along_bounds(s["grip"] * s["length"], s["damping"])
+    cap_across = s["cut"] * s["length"]
     common = (s["idx"], s["w"])
     r_along, r_across, across_per_m, slipped = trial_links(
-        s["nodes"], *common, s["tips"], s["tine"], anchor, s["R_tip"], s["k"], cap_along,
+        s["nodes"], *common, s["tips"], s["tine"], anchor, s["R_tip"], s["k"], lo, hi,
         s["length"], TINE_LENGTH,
     )  # fmt: skip
     force, node_force, wrench = link_forces(
         r_along, r_across, s["k"], *common, s["tips"], s["tine"], anchor, s["R_tip"],
-        cap_along, cap_across, s["fork_com"], N_NODES,
+        lo, hi, cap_across, s["fork_com"], N_NODES,
     )  # fmt: skip
     return anchor, r_along, r_across, across_per_m, slipped, force, node_force, wrench
 
@@ -120,8 +127,14 @@ def test_the_random_states_reach_every_law(state):
     assert moved.any() and not moved.all()
     assert (across_per_m > state["cut"]).any() and (across_per_m <= state["cut"]).any()
     assert slipped.any() and not slipped.all()
-    along = np.abs(force @ state["R_tip"][:, 2])
-    assert np.isclose(along, state["grip"] * state["length"]).any()
+    grip = state["grip"] * state["length"]
+    lo, hi = along_bounds(grip, state["damping"])
+    along = force @ state["R_tip"][:, 2]
+    assert (np.isclose(along, lo) | np.isclose(along, hi)).any()
+    # spring and damping together at the grip where the spring is clipped
+    clipped = np.isclose(along, lo) | np.isclose(along, hi)
+    total = along + np.clip(state["damping"], -grip, grip)
+    assert np.allclose(np.abs(total[clipped]), grip[clipped])
 
 
 def _contact_loop(probe, model, data) -> tuple[float, float]:
@@ -211,6 +224,30 @@ def test_a_nodes_damping_is_shared_among_its_links_by_stiffness():
     want = [0.6 / on_0, 3 * 0.6 / on_0, 2 * (0.5 * 0.6 / on_0 + 0.5 * 0.2 / (0.5 * 2.0))]
     np.testing.assert_allclose(got, want, rtol=1e-12)
     assert got.sum() == pytest.approx(along.sum())
+
+
+def test_spring_and_damping_together_stay_within_the_grip():
+    grip = np.array([1.0, 1.0, 1.0, 1.0])
+    damping = np.array([0.0, 0.4, -0.4, 1.5])  # the last beyond the grip on its own
+    lo, hi = along_bounds(grip, damping)
+    np.testing.assert_allclose(lo, [-1.0, -1.4, -0.6, -2.0])
+    np.testing.assert_allclose(hi, [1.0, 0.6, 1.4, 0.0])
+    # the spring may take the total to the grip either way, never past it
+    np.testing.assert_allclose(lo + np.clip(damping, -grip, grip), -grip)
+    np.testing.assert_allclose(hi + np.clip(damping, -grip, grip), grip)
+
+
+def test_the_damping_along_a_tine_saturates_at_the_grip():
+    """Viscous while the flesh creeps along the tine, the grip while it slides; across
+    the tine the rate is what the along part leaves."""
+    rate = np.array([2.0, 2.0, 2.0, 0.0])
+    axis = np.array([0.0, 0.0, 1.0])
+    relative = np.array([[0.0, 0.0, 0.1], [0.0, 0.0, -2.0], [3.0, 0.0, 0.0], [0.0, 0.0, 5.0]])
+    node_grip = np.array([1.0, 1.0, 1.0, 1.0])
+    got = saturated_rate(rate, relative, axis, node_grip)
+    np.testing.assert_allclose(got, [2.0, 0.5, 2.0, 0.0])
+    along = np.abs(got * (relative @ axis))
+    assert np.all(along <= node_grip + 1e-12) and along[1] == pytest.approx(1.0)
 
 
 def test_the_tines_velocity_at_a_node_is_its_links_mean_by_stiffness():

@@ -46,11 +46,11 @@ below the flat tines as far as its far rim, 53 mm from a tine row 13 mm from its
 (measured on the fork rig while carried: the lowest vertex 53-54 mm below the tips, firm and
 ripe), so its lowest rim passes about 10 mm above the target's centre height, 14 mm above
 the plate's top for an 8 mm slice."""
-PLACE_LEAD = 0.036
+PLACE_LEAD = 0.031
 """How far short of the target the tips stop, along the flat tines' direction [m]: a slice
-released by the turn slides off the tips and falls over them, its centre landing 33.6 mm
-(firm) and 38.1 mm (ripe) beyond them; the lead is their mean (measured on the fork rig,
-physics model 6 with its implicit link damping, the same with a 26 mm and a 31 mm lead;
+released by the turn slides off the tips and falls over them, its centre landing 31.6 mm
+(firm) and 31.1 mm (ripe) beyond them; the lead is their mean (measured on the fork rig,
+physics model 6 with its saturated implicit link damping, with a 36 mm lead;
 ``tests/test_place.py``; model 5's: 29-30 mm)."""
 
 

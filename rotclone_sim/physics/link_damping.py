@@ -2,8 +2,11 @@
 the tines as MuJoCo's dof damping of the node, which the discrete integrator applies
 implicitly (stable at any rate), plus the explicit force ``c v_tine`` that makes it act on
 the node's velocity relative to the tines (the tines' velocity does not depend on the
-node's). The skewer owns the slice nodes' dof damping: the flexcomp gives them none, and a
-model reused for another run starts from none again.
+node's). It obeys the grip as the springs do: along the tine the damping saturates at the
+grip of the links on the node (viscous while the flesh creeps along a tine, the grip while
+it slides: ``skewer_links.saturated_rate``), and each link's spring keeps spring and damping
+together within its grip (``spring_bounds``). The skewer owns the slice nodes' dof damping:
+the flexcomp gives them none, and a model reused for another run starts from none again.
 """
 
 from __future__ import annotations
@@ -11,7 +14,14 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from rotclone_sim.physics.skewer_links import damping_share, node_damping, tine_velocity_at_nodes
+from rotclone_sim.physics.skewer_links import (
+    along_bounds,
+    damping_share,
+    node_damping,
+    node_stiffness,
+    saturated_rate,
+    tine_velocity_at_nodes,
+)
 from rotclone_sim.physics.slice_material import SliceMaterial
 
 LINK_DAMPING_RATIO = 1.0
@@ -19,9 +29,11 @@ LINK_DAMPING_RATIO = 1.0
 stiffness ``K`` its links put on it (``skewer_links.node_damping``), against the tines.
 Critical: the least at which a held node does not overshoot; not a measured figure
 (facts.md gives no viscosity of the flesh around a tine). It is MuJoCo's dof damping of the
-node, which the discrete integrator applies implicitly, so any rate is stable; the grip
-caps spring and damping together along the tine (``skewer_links.damping_share``), so
-sliding flesh feels the grip, not the grip and a viscosity. Damped explicitly, a node at
+node, which the discrete integrator applies implicitly, so any rate is stable; along the
+tine it saturates at the grip, and the springs keep spring and damping within the grip, so
+sliding flesh feels the grip, not the grip and a viscosity (unsaturated, the damping alone
+carried 0.32 N on a sliding 12 mm slice whose channels' grip was 0.19 N, and held the ripe
+slice on the rig's 1.25 mm tilt that its grip lets go). Damped explicitly, a node at
 the stiffness limit rings past 0.75 of critical, and at that bound the slice's own motion
 along the tines stayed underdamped (+-0.2-0.3 W in the summed link force) and slid the firm
 slice off a 45 deg turn the static grip holds (measured, model 6's explicit damping)."""
@@ -55,22 +67,28 @@ class LinkDamping:
         self._model.dof_damping[self._dofs] = 0.0
         self.force = np.zeros((len(self._material.nodes), 3))
 
-    def along_shares(self, k, idx, w, stiffness, axis) -> np.ndarray:
-        """(n,) each link's share [N] of its nodes' damping along the tine ``axis`` (3,) at
-        the last step (``skewer_links.damping_share``; the links as in ``apply``)."""
-        return damping_share(k, idx, w, stiffness, self.force @ axis)
+    def spring_bounds(self, k, idx, w, stiffness, grip, axis):
+        """(n,), (n,) the least and most spring force of each link along the tine ``axis``
+        (3,) [N] that its grip ``grip`` (n,) [N] leaves beside its share of its nodes'
+        damping at the last step (``skewer_links.damping_share``, ``along_bounds``; the
+        links as in ``apply``)."""
+        return along_bounds(grip, damping_share(k, idx, w, stiffness, self.force @ axis))
 
-    def apply(self, data, k, idx, w, stiffness, v_place, fork_com):
+    def apply(self, data, k, idx, w, stiffness, grip, v_place, axis, fork_com):
         """Damp the nodes the links ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) hold, with
         the stiffness they put on each node ``stiffness`` (n_nodes,) [N/m]
         (``skewer_links.node_stiffness``), against their places' velocities ``v_place``
-        (n, 3) [m/s]: sets the nodes' dof damping and ``force``; returns ``c v_tine``
-        (n_nodes, 3) [N], to apply with the springs, and the estimate's reaction on the
-        fork (6,) about its centre of mass ``fork_com``."""
+        (n, 3) [m/s], the damping along the tine ``axis`` (3,) within the links' grips
+        ``grip`` (n,) [N] (``skewer_links.saturated_rate``): sets the nodes' dof damping
+        and ``force``; returns ``c v_tine`` (n_nodes, 3) [N], to apply with the springs,
+        and the estimate's reaction on the fork (6,) about its centre of mass
+        ``fork_com``."""
         rate = node_damping(stiffness, self._node_mass, LINK_DAMPING_RATIO)
         v_tine = tine_velocity_at_nodes(k, idx, w, stiffness, v_place)
+        relative = v_tine - self._material.node_velocities(data)
+        rate = saturated_rate(rate, relative, axis, node_stiffness(grip, idx, w, len(rate)))
         self._model.dof_damping[self._dofs] = rate[self._moving, None]
-        self.force = rate[:, None] * (v_tine - self._material.node_velocities(data))
+        self.force = rate[:, None] * relative
         arm = self._material.node_positions(data) - fork_com
         reaction = -np.concatenate([self.force.sum(axis=0), np.cross(arm, self.force).sum(axis=0)])
         return rate[:, None] * v_tine, reaction

@@ -247,17 +247,16 @@ class Skewer:
         return TineMotion(tip, R_tip @ R0.T, tip0, data.time - t0)
 
     def _apply_laws(self, data, tips, R_tip, nodes, motion: TineMotion) -> list[SkewerEvent]:
-        """Trial spring forces, then the caps (along the tine: the grip less the damping's
-        share, so it caps both): slide along, cut across, slip off the tip (compiled)."""
+        """Trial springs within the grip beside the damping, then the laws (compiled)."""
         if not len(self.tine):
             self._write_none(data)
             return []
         k, stiffness = self._k, self._node_stiffness
-        damping = self.damping.along_shares(k, self._idx, self._w, stiffness, R_tip[:, 2])
-        cap_along = np.maximum(self.grip_per_length * self.length - np.abs(damping), 0.0)
+        grip = self.grip_per_length * self.length
+        lo, hi = self.damping.spring_bounds(k, self._idx, self._w, stiffness, grip, R_tip[:, 2])
         cap_across = self.cut_per_length * self.length
         r_along, r_across, across_per_m, slipped = trial_links(
-            nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, k, cap_along,
+            nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, k, lo, hi,
             self.length, TINE_LENGTH,
         )  # fmt: skip
         torn = across_per_m > self.cut_per_length
@@ -265,19 +264,20 @@ class Skewer:
         keep = self._kept
         if not keep.all():
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
-            cap_along, cap_across = cap_along[keep], cap_across[keep]
+            lo, hi, grip, cap_across = lo[keep], hi[keep], grip[keep], cap_across[keep]
             stiffness = node_stiffness(k, self._idx, self._w, len(stiffness))
         if not len(self.tine):
             self._write_none(data)
             return events
         self.force, springs, wrench = link_forces(
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
-            cap_along, cap_across, data.xipos[self._fork], len(self.material.nodes),
+            lo, hi, cap_across, data.xipos[self._fork], len(self.material.nodes),
         )  # fmt: skip
         places = tips[self.tine] + self.anchor @ R_tip.T
         drive, reaction = self.damping.apply(
-            data, k, self._idx, self._w, stiffness, motion.velocity(places), data.xipos[self._fork]
-        )
+            data, k, self._idx, self._w, stiffness, grip, motion.velocity(places), R_tip[:, 2],
+            data.xipos[self._fork],
+        )  # fmt: skip
         self.node_force = springs + self.damping.force
         data.xfrc_applied[self.material.nodes, :3] = springs + drive
         data.xfrc_applied[self._fork] = wrench + reaction

@@ -17,7 +17,9 @@ import numpy as np
 
 
 @numba.njit(cache=True, error_model="numpy")
-def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, tine_length):
+def trial_links(
+    nodes, idx, w, tips, tine, anchor, R_tip, k, along_lo, along_hi, length, tine_length
+):
     """Trial springs: where the grip along a tine would be passed the flesh slides (the
     link's place on the tine, ``anchor[:, 2]``, moves in place, within the tine), and the
     measures of the cut and slip laws.
@@ -26,7 +28,8 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
         nodes: (N, 3) node positions; idx, w: (n, 8) cell corners and weights; tips: (4, 3)
             tine tips; tine: (n,) each link's tine; anchor: (n, 3) places in the tip frame
             (z updated in place); R_tip: (3, 3) tip frame (z along the tines); k: (n,)
-            stiffness [N/m]; cap_along: (n,) grip of each link [N]; length: (n,) channel
+            stiffness [N/m]; along_lo, along_hi: (n,) the least and most spring force of
+            each link along the tine that its grip allows [N]; length: (n,) channel
             length each link stands for; tine_length: how far a place may lie from the tip.
 
     Returns:
@@ -50,8 +53,7 @@ def trial_links(nodes, idx, w, tips, tine, anchor, R_tip, k, cap_along, length, 
         for a in range(3):
             along += r[a] * R_tip[a, 2]
             tip_along += (tip[a] - p[a]) * R_tip[a, 2]
-        bound = cap_along[link] / k[link]
-        stretch = min(max(along, -bound), bound)
+        stretch = min(max(along, along_lo[link] / k[link]), along_hi[link] / k[link])
         slid = anchor[link, 2] - (along - stretch)
         anchor[link, 2] = min(max(slid, -tine_length), 0.0)
         r_along[link] = tip_along + anchor[link, 2]
@@ -93,6 +95,23 @@ def damping_share(k, idx, w, stiffness, node_along) -> np.ndarray:
     return k * (w * per_stiffness[idx]).sum(axis=1)
 
 
+def along_bounds(grip, damping) -> tuple[np.ndarray, np.ndarray]:
+    """(n,), (n,) the least and most spring force along the tine [N] that each link's grip
+    ``grip`` (n,) [N] leaves beside its share of the damping there ``damping`` (n,) [N]
+    (``damping_share``): spring and damping together stay within the grip."""
+    damping = np.clip(damping, -grip, grip)
+    return -grip - damping, grip - damping
+
+
+def saturated_rate(rate, relative, axis, node_grip) -> np.ndarray:
+    """(N,) the nodes' damping rates ``rate`` (N,) [N s/m] lowered where the damping along
+    the tine ``axis`` (3,) at the velocity against the tines ``relative`` (N, 3) [m/s] would
+    pass the node's grip ``node_grip`` (N,) [N] (the links' grips on it by their trilinear
+    weights): viscous while the flesh creeps along a tine, at the grip while it slides."""
+    along = np.abs(rate * (relative @ axis))
+    return rate * np.minimum(1.0, node_grip / np.maximum(along, 1e-300))
+
+
 def tine_velocity_at_nodes(k, idx, w, stiffness, v_place) -> np.ndarray:
     """(N, 3) the tines' velocity at each node [m/s]: its links' places' velocities
     ``v_place`` (n, 3), weighted by the stiffness each puts on it (``stiffness`` (N,):
@@ -116,7 +135,8 @@ def link_forces(
     tine,
     anchor,
     R_tip,
-    cap_along,
+    along_lo,
+    along_hi,
     cap_across,
     fork_com,
     n_nodes,
@@ -127,7 +147,8 @@ def link_forces(
 
     Args:
         r_along, r_across: the stretches of ``trial_links`` (of the links kept); k_spring:
-            (n,) the springs' stiffness [N/m]; cap_along, cap_across: (n,) caps [N];
+            (n,) the springs' stiffness [N/m]; along_lo, along_hi: (n,) the bounds of the
+            force along the tine [N]; cap_across: (n,) the cap across it [N];
             fork_com: (3,) the fork body's centre of mass; n_nodes: N. The rest as
             ``trial_links``.
 
@@ -144,7 +165,7 @@ def link_forces(
         f = np.empty(3)
         for a in range(3):
             f[a] = k_spring[link] * (r_along[link] * R_tip[a, 2] + r_across[link, a])
-        force[link] = _capped(f, R_tip, cap_along[link], cap_across[link])
+        force[link] = _capped(f, R_tip, along_lo[link], along_hi[link], cap_across[link])
         for a in range(3):
             for c in range(8):
                 node_force[idx[link, c], a] += w[link, c] * force[link, a]
@@ -179,15 +200,16 @@ def _place(tip, anchor, R_tip):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _capped(f, R_tip, cap_along, cap_across):
-    """(3,) a force within its caps along the tine (``R_tip``'s z) and across it [N]."""
+def _capped(f, R_tip, along_lo, along_hi, cap_across):
+    """(3,) a force within its bounds along the tine (``R_tip``'s z) and its cap across it
+    [N]."""
     along = f[0] * R_tip[0, 2] + f[1] * R_tip[1, 2] + f[2] * R_tip[2, 2]
     across = np.empty(3)
     norm2 = 0.0
     for a in range(3):
         across[a] = f[a] - along * R_tip[a, 2]
         norm2 += across[a] ** 2
-    along = min(max(along, -cap_along), cap_along)
+    along = min(max(along, along_lo), along_hi)
     scale = min(1.0, cap_across / max(math.sqrt(norm2), 1e-300))
     out = np.empty(3)
     for a in range(3):
