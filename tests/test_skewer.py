@@ -34,6 +34,13 @@ class RecordingSkewer(skewer.Skewer):
         self.worst_along = self.worst_across = self.worst_imbalance = 0.0
         self.worst_stiffness = 0.0
         self.recaptured_cut = self.grew_after_cut = False
+        bounds = self.damping.spring_bounds
+
+        def recording(*args):
+            self._bounds = bounds(*args)
+            return self._bounds
+
+        self.damping.spring_bounds = recording  # the bounds each step's springs had
 
     def step_update(self, model, data):
         events = super().step_update(model, data)
@@ -41,10 +48,17 @@ class RecordingSkewer(skewer.Skewer):
             tip, R = self.tip_frame(data)
             along = self.force @ R[:, 2]
             across = np.linalg.norm(self.force - along[:, None] * R[:, 2], axis=1)
-            self.worst_along = max(
-                self.worst_along,
-                float(np.max(np.abs(along) / (self.grip_per_length * self.length))),
-            )
+            # the law: spring and its share of the damping together within the grip (the
+            # links the laws met this step; those grown after them carry no force yet)
+            if hasattr(self, "_bounds"):
+                lo, hi = (b[self._kept] for b in self._bounds)
+                grip, damping = (hi - lo) / 2, -(hi + lo) / 2
+                n = len(grip)
+                want = (self.grip_per_length * self.length)[:n]
+                np.testing.assert_allclose(grip, want, rtol=1e-12)
+                assert np.all(self.force[n:] == 0.0)
+                ratio = np.abs(along[:n] + damping) / grip
+                self.worst_along = max(self.worst_along, float(ratio.max(initial=0.0)))
             self.worst_across = max(
                 self.worst_across, float(np.max(across / (self.cut_per_length * self.length)))
             )
@@ -120,8 +134,8 @@ def test_the_shipped_take_picks_up_the_slice_on_its_channels(nominal):
 
 @pytest.mark.physics
 def test_links_never_pass_their_laws(nominal):
-    """Every link's force stays within the grip along and the cut law across (to rounding),
-    the whole run."""
+    """Every link's force stays within the grip along (its spring and its share of its
+    nodes' damping together) and the cut law across (to rounding), the whole run."""
     _, sk = nominal
     assert sk.worst_along <= 1 + 1e-9 and sk.worst_across <= 1 + 1e-9
     assert sk.worst_along > 0.5  # the pierce and the lift load them: the caps are reached
