@@ -3,8 +3,10 @@ controls on the fork rig (``physics.rig_place``, docs/physics.md "Pick and place
 
 The rig runs: the shipped tilt take, carried to a plate beside the board and turned
 vertical above it, places the firm and the ripe slice (on the plate, off the fork, still)
-within a centimetre of the target; the slice leaves the fork near the turn at which the
-static model lets its weight's share along the tines beat the grip. Controls: a 45 deg turn
+within a centimetre of the target; the slice leaves the fork not before the turn at which
+its weight's share along the tines beats the grip (the static model) and near the turn at
+which a rigid slice sliding from there leaves the tips (the sliding model, checked against
+a stepped integration). Controls: a 45 deg turn
 keeps the firm slice on the fork (the static model holds it to 59 deg); a slice that the
 fork never carried is not placed even when it rests on the plate, at the target, at rest.
 """
