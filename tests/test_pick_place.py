@@ -17,6 +17,7 @@ from rotclone_sim.errors import ConfigError, DemoError
 from rotclone_sim.models.tomato import get_preset
 from rotclone_sim.motion.place import PLACE_LEAD, PlaceMotion
 from rotclone_sim.motion.trajectory import TaskTrajectory
+from rotclone_sim.physics.place import sliding_release_turn_deg
 from rotclone_sim.planning.registry import PlannerChoice
 from rotclone_sim.studies import PickupConfig, compare_location, run_pickup_study
 from rotclone_sim.studies.place import check_releases, parse_place, place_planner
@@ -108,7 +109,10 @@ def test_pick_and_place_on_the_ur5(tmp_path):
     assert r.pickup.outcome == "held"
     assert r.outcome == "placed", r.to_json()
     assert r.landing_error_m < 0.01 and not r.face_down and r.tilt_deg < 5.0
-    assert r.release_turn_deg is not None and abs(r.release_turn_deg - 59.2) < 10.0
+    # the release as on the rig: not before the static angle, near the sliding model's
+    assert r.release_turn_deg is not None and r.release_turn_deg >= r.static_release_deg
+    sliding = sliding_release_turn_deg(get_preset("firm"), r.channel_at_turn_m, PlaceMotion())
+    assert sliding is not None and abs(r.release_turn_deg - sliding) <= 10.0
     assert "place: placed" in study.text and (tmp_path / "place.json").is_file()
 
 

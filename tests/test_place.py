@@ -3,8 +3,10 @@ controls on the fork rig (``physics.rig_place``, docs/physics.md "Pick and place
 
 The rig runs: the shipped tilt take, carried to a plate beside the board and turned
 vertical above it, places the firm and the ripe slice (on the plate, off the fork, still)
-within a centimetre of the target; the slice leaves the fork near the turn at which the
-static model lets its weight's share along the tines beat the grip. Controls: a 45 deg turn
+within a centimetre of the target; the slice leaves the fork not before the turn at which
+its weight's share along the tines beats the grip (the static model) and near the turn at
+which a rigid slice sliding from there leaves the tips (the sliding model, checked against
+a stepped integration). Controls: a 45 deg turn
 keeps the firm slice on the fork (the static model holds it to 59 deg); a slice that the
 fork never carried is not placed even when it rests on the plate, at the target, at rest.
 """
@@ -19,12 +21,14 @@ import pytest
 from rotclone_sim.errors import ConfigError
 from rotclone_sim.models.tomato import get_preset
 from rotclone_sim.motion.place import PLACE_LEAD, PlaceMotion, place_path
+from rotclone_sim.motion.takes import min_jerk
 from rotclone_sim.physics.place import (
     RELEASED_FRACTION,
     RESTING_FRACTION,
     SETTLED_SPEED,
     place_outcome,
     release_turn_deg,
+    sliding_release_turn_deg,
 )
 from rotclone_sim.physics.rig import _take_path
 from rotclone_sim.physics.rig_place import PlaceRigRun, run_rig_place
@@ -107,21 +111,55 @@ def test_the_turn_places_the_slice(preset):
     assert not r.warnings
 
 
+def _slid_off_by_steps(preset, channel_m: float, motion: PlaceMotion, h: float = 1e-5):
+    """The sliding model by fixed steps (semi-implicit Euler), for the test: the turn
+    [deg] at which the stuck-then-sliding slice has slid ``channel_m`` (None: never). Its
+    grip is the static angle's, ``g sin(beta*)`` per unit mass at the full channel."""
+    stick = np.radians(release_turn_deg(preset, channel_m))
+    grip = 9.80665 * np.sin(stick)  # the grip per unit mass at the full channel [m/s^2]
+    s = v = 0.0
+    for t in np.arange(0.0, motion.turn_s + motion.hold_s, h):
+        beta = np.radians(motion.turn_deg) * min_jerk(min(t / motion.turn_s, 1.0))
+        a = 9.80665 * np.sin(beta) - grip * (channel_m - s) / channel_m
+        if v > 0.0 or a > 0.0:
+            v += a * h
+            s += v * h
+        if s >= channel_m:
+            return float(np.degrees(beta))
+    return None
+
+
+@pytest.mark.parametrize("preset", ["firm", "ripe"])
+def test_the_sliding_model_agrees_with_a_stepped_integration(preset):
+    motion, slice_ = PlaceMotion(), get_preset(preset)
+    got = sliding_release_turn_deg(slice_, TAKE_DEPTH_M, motion)
+    assert got == pytest.approx(_slid_off_by_steps(slice_, TAKE_DEPTH_M, motion), abs=0.05)
+    # it slides off only after it has come unstuck, and the firm slice stays on at 45 deg
+    assert release_turn_deg(slice_, TAKE_DEPTH_M) < got < motion.turn_deg
+    assert (
+        sliding_release_turn_deg(get_preset("firm"), TAKE_DEPTH_M, PlaceMotion(turn_deg=45.0))
+        is None
+    )
+
+
 @pytest.mark.physics
 @pytest.mark.parametrize("preset", ["firm", "ripe"])
-def test_the_slice_leaves_the_fork_near_the_static_turn(preset):
-    """The static model: the hanging slice slides off once m g sin(beta) beats the grip
-    n f_l L (firm 59 deg, ripe 15 deg at 5.5 mm). The turn is dynamic (the slice swings on
-    the tines, the links are damped), so the measured angle may stray 10 deg either way."""
+def test_the_slice_leaves_the_fork_as_the_sliding_model_says(preset):
+    """Not before its weight's share along the tines beats the grip (the static model, of
+    the channel the turn met); then as a rigid slice sliding along the tines would
+    (``sliding_release_turn_deg``: firm 62 deg, ripe 21 deg at the channels measured).
+    What that model leaves out (the slice swings on the tines, its links are damped springs)
+    may move the angle 10 deg either way."""
     r = _run(preset)
-    predicted = release_turn_deg(get_preset(preset), TAKE_DEPTH_M)
+    motion = PlaceMotion()
     assert r.release_turn_deg is not None and r.release_s is not None
-    assert abs(r.release_turn_deg - predicted) <= 10.0, (r.release_turn_deg, predicted)
-    assert 0.0 < r.release_s < PlaceMotion().turn_s
-    # the channels the turn met are the pierce's (5.25 mm measured), so the prediction from
-    # the measured channel agrees as well
+    assert 0.0 < r.release_s < motion.turn_s
+    # the channels the turn met are the pierce's (5.25 mm measured)
     assert abs(r.channel_at_turn_m - TAKE_DEPTH_M) < 0.0005
-    assert abs(r.release_turn_deg - r.static_release_deg) <= 10.0
+    assert r.release_turn_deg >= r.static_release_deg
+    predicted = sliding_release_turn_deg(get_preset(preset), r.channel_at_turn_m, motion)
+    assert predicted is not None
+    assert abs(r.release_turn_deg - predicted) <= 10.0, (r.release_turn_deg, predicted)
 
 
 @pytest.mark.physics

@@ -32,9 +32,13 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from rotclone_sim.models.plate import PLATE_GEOM
 from rotclone_sim.models.tomato import TomatoPreset
+from rotclone_sim.motion.place import PlaceMotion
+from rotclone_sim.motion.takes import min_jerk
 from rotclone_sim.physics.outcome import AVERAGE_S, FORK_SENSOR, HELD_FRACTION, PickupResult
 from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.physics.slice_probe import SliceProbe
@@ -95,6 +99,41 @@ def release_turn_deg(preset: TomatoPreset, channel_m: float) -> float:
     grip = N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
     ratio = grip * channel_m / (preset.mass * STANDARD_GRAVITY)
     return 90.0 if ratio >= 1.0 else math.degrees(math.asin(ratio))
+
+
+def sliding_release_turn_deg(
+    preset: TomatoPreset, channel_m: float, motion: PlaceMotion
+) -> float | None:
+    """The turn [deg] at which the slice leaves the fork in ``motion``'s turn by the sliding
+    model (docs/physics.md): it sticks until its weight's share along the tines beats the
+    grip (``release_turn_deg``), then slides rigidly towards the tips,
+    ``s'' = g sin(beta(t)) - n f_l (L - s) / m``, its grip shrinking as its channel points
+    pass the tips, and leaves when ``s = L``. None where it stays on through the hold. (The
+    turn's own accelerations are left out: at most 0.03 m/s^2, the slice within 30 mm of
+    the tip at the min-jerk law's peak 1 rad/s.)"""
+    stick_deg = release_turn_deg(preset, channel_m)
+    if stick_deg >= motion.turn_deg:
+        return None
+    grip = N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
+
+    def turn_rad(t: float) -> float:
+        return math.radians(motion.turn_deg) * float(min_jerk(np.clip(t / motion.turn_s, 0, 1)))
+
+    start = brentq(lambda t: turn_rad(t) - math.radians(stick_deg), 0.0, motion.turn_s)
+
+    def slide(t, y):
+        pull = STANDARD_GRAVITY * math.sin(turn_rad(t)) - grip * (channel_m - y[0]) / preset.mass
+        return [y[1], max(pull, 0.0) if y[1] <= 0.0 else pull]
+
+    def off(t, y):
+        return y[0] - channel_m
+
+    off.terminal = True  # type: ignore[attr-defined]
+    end = motion.turn_s + motion.hold_s
+    sol = solve_ivp(slide, (start, end), [0.0, 0.0], events=off, rtol=1e-9, atol=1e-12)
+    if not len(sol.t_events[0]):
+        return None
+    return math.degrees(turn_rad(float(sol.t_events[0][0])))
 
 
 def place_outcome(
