@@ -32,6 +32,7 @@ from rotclone_sim.physics.place import (
 )
 from rotclone_sim.physics.rig import _take_path
 from rotclone_sim.physics.rig_place import PlaceRigRun, run_rig_place
+from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 
 TAKE_DEPTH_M = 0.0055
 """The shipped take's pierce below the slice's top [m]: each tine's channel."""
@@ -116,11 +117,11 @@ def _slid_off_by_steps(preset, channel_m: float, motion: PlaceMotion, h: float =
     [deg] at which the stuck-then-sliding slice has slid ``channel_m`` (None: never). Its
     grip is the static angle's, ``g sin(beta*)`` per unit mass at the full channel."""
     stick = np.radians(release_turn_deg(preset, channel_m))
-    grip = 9.80665 * np.sin(stick)  # the grip per unit mass at the full channel [m/s^2]
+    grip = STANDARD_GRAVITY * np.sin(stick)  # per unit mass at the full channel [m/s^2]
     s = v = 0.0
     for t in np.arange(0.0, motion.turn_s + motion.hold_s, h):
         beta = np.radians(motion.turn_deg) * min_jerk(min(t / motion.turn_s, 1.0))
-        a = 9.80665 * np.sin(beta) - grip * (channel_m - s) / channel_m
+        a = STANDARD_GRAVITY * np.sin(beta) - grip * (channel_m - s) / channel_m
         if v > 0.0 or a > 0.0:
             v += a * h
             s += v * h

@@ -92,12 +92,16 @@ def add_support_sensors(root, geoms: dict[str, str] | None = None) -> None:
         )
 
 
+def _row_grip_per_length(preset: TomatoPreset) -> float:
+    """The grip of the tine row per metre of each tine's channel [N/m]: ``n f_l``."""
+    return N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
+
+
 def release_turn_deg(preset: TomatoPreset, channel_m: float) -> float:
     """The static model's turn from flat [deg] at which a slice hanging from four channels
     ``channel_m`` [m] long each slides off: its weight's share along the tines,
     ``m g sin(beta)``, beats the grip ``n f_l L`` (docs/physics.md; 90 where it never does)."""
-    grip = N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
-    ratio = grip * channel_m / (preset.mass * STANDARD_GRAVITY)
+    ratio = _row_grip_per_length(preset) * channel_m / (preset.mass * STANDARD_GRAVITY)
     return 90.0 if ratio >= 1.0 else math.degrees(math.asin(ratio))
 
 
@@ -114,7 +118,7 @@ def sliding_release_turn_deg(
     stick_deg = release_turn_deg(preset, channel_m)
     if stick_deg >= motion.turn_deg:
         return None
-    grip = N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
+    grip = _row_grip_per_length(preset)
 
     def turn_rad(t: float) -> float:
         return math.radians(motion.turn_deg) * float(min_jerk(np.clip(t / motion.turn_s, 0, 1)))
