@@ -185,3 +185,9 @@ def test_a_slice_the_fork_never_carried_is_not_placed():
     supports = (r.plate_support, r.board_support, r.table_support)
     assert place_outcome(False, 1.0, r.carried_fraction, supports, r.max_speed_m_s) == "placed"
     assert r.landing_error_m < 0.001
+
+
+@pytest.mark.parametrize("channel_m", [float("nan"), float("inf"), -0.001])
+def test_a_channel_that_is_no_length_is_refused_in_one_line(channel_m):
+    with pytest.raises(ValueError, match="channel_m = .*finite length >= 0"):
+        sliding_release_turn_deg(get_preset("firm"), channel_m, PlaceMotion())

@@ -111,7 +111,13 @@ def sliding_release_turn_deg(
     ``s'' = g sin(beta(t)) - n f_l (L - s) / m``, its grip shrinking as its channel points
     pass the tips, and leaves when ``s = L``. None where it stays on through the hold. (The
     turn's own accelerations are left out: at most 0.03 m/s^2, the slice within 30 mm of
-    the tip at the min-jerk law's peak 1 rad/s.)"""
+    the tip at the min-jerk law's peak 1 rad/s.) Raises ValueError for a channel that is not
+    a finite length >= 0."""
+    if not (math.isfinite(channel_m) and channel_m >= 0.0):
+        raise ValueError(
+            f"channel_m = {channel_m!r}: the channel measured at the turn must be a finite "
+            "length >= 0 [m]"
+        )
     stick_deg = release_turn_deg(preset, channel_m)
     if stick_deg >= motion.turn_deg:
         return None
