@@ -69,3 +69,13 @@ def quat_wxyz(R: np.ndarray) -> np.ndarray:
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, dtype=float).ravel())
     return q if q[0] >= 0 else -q
+
+
+def continuous_signs(quats: np.ndarray) -> np.ndarray:
+    """Signs (T,) that put a sequence of unit quaternions (T, 4) on one path: each signed
+    quaternion on the same hemisphere as the signed one before it, the first kept. (Flipping
+    each against its unsigned neighbour breaks where two flips follow each other: about a
+    half turn, w ~ 0, ``quat_wxyz`` flips on rounding alone.)"""
+    flips = np.sign(np.sum(quats[1:] * quats[:-1], axis=1))
+    flips[flips == 0] = 1.0
+    return np.concatenate([[1.0], np.cumprod(flips)])

@@ -28,7 +28,7 @@ from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
 from rotclone_sim.physics.outcome import Measurements, PickupResult, add_fork_physics
 from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.physics.slice_material import SliceMaterial
-from rotclone_sim.transforms import invert, make_transform, quat_wxyz
+from rotclone_sim.transforms import continuous_signs, invert, make_transform, quat_wxyz
 
 BOARD_TOP = 0.012
 """The board's top above the rig's floor [m] (the pickup scene's figure)."""
@@ -243,7 +243,7 @@ class TipDriver:
 
     def __init__(self, model, data, t_path, positions, rotations) -> None:
         quats = np.array([quat_wxyz(R) for R in rotations])
-        quats[1:] *= np.sign(np.sum(quats[1:] * quats[:-1], axis=1))[:, None]  # one hemisphere
+        quats *= continuous_signs(quats)[:, None]
         self.t, self.positions, self.quats = t_path, positions.copy(), quats
         self.data, self._T_tip_fork = data, invert(T_MOUNT_TIP)
         self._mocap = model.body_mocapid[model.body("fork/").id]
