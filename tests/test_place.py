@@ -191,3 +191,5 @@ def test_a_slice_the_fork_never_carried_is_not_placed():
 def test_a_channel_that_is_no_length_is_refused_in_one_line(channel_m):
     with pytest.raises(ValueError, match="channel_m = .*finite length >= 0"):
         sliding_release_turn_deg(get_preset("firm"), channel_m, PlaceMotion())
+    with pytest.raises(ValueError, match="channel_m = .*finite length >= 0"):
+        release_turn_deg(get_preset("firm"), channel_m)  # was NaN for NaN

@@ -94,10 +94,20 @@ def _row_grip_per_length(preset: TomatoPreset) -> float:
     return N_TINES * friction_per_length(preset.tissue_modulus, preset.steel_friction)
 
 
+def _check_channel(channel_m: float) -> None:
+    if not (math.isfinite(channel_m) and channel_m >= 0.0):
+        raise ValueError(
+            f"channel_m = {channel_m!r}: the channel measured at the turn must be a finite "
+            "length >= 0 [m]"
+        )
+
+
 def release_turn_deg(preset: TomatoPreset, channel_m: float) -> float:
     """The static model's turn from flat [deg] at which a slice hanging from four channels
     ``channel_m`` [m] long each slides off: its weight's share along the tines,
-    ``m g sin(beta)``, beats the grip ``n f_l L`` (docs/physics.md; 90 where it never does)."""
+    ``m g sin(beta)``, beats the grip ``n f_l L`` (docs/physics.md; 90 where it never does).
+    Raises ValueError for a channel that is not a finite length >= 0."""
+    _check_channel(channel_m)
     ratio = _row_grip_per_length(preset) * channel_m / (preset.mass * STANDARD_GRAVITY)
     return 90.0 if ratio >= 1.0 else math.degrees(math.asin(ratio))
 
@@ -113,11 +123,6 @@ def sliding_release_turn_deg(
     turn's own accelerations are left out: at most 0.03 m/s^2, the slice within 30 mm of
     the tip at the min-jerk law's peak 1 rad/s.) Raises ValueError for a channel that is not
     a finite length >= 0."""
-    if not (math.isfinite(channel_m) and channel_m >= 0.0):
-        raise ValueError(
-            f"channel_m = {channel_m!r}: the channel measured at the turn must be a finite "
-            "length >= 0 [m]"
-        )
     stick_deg = release_turn_deg(preset, channel_m)
     if stick_deg >= motion.turn_deg:
         return None
@@ -194,7 +199,8 @@ class PlaceResult:
         release_s: when it left the fork (the last channel point released, after the
             turn began) after the turn's start [s], or None.
         release_turn_deg: the tines' angle below the horizontal then [deg], or None.
-        channel_at_turn_m: the mean channel length of a tine when the turn began [m].
+        channel_at_turn_m: the mean channel length of a tine when the turn began [m] (0
+            where no finite length was measured: an unstable run).
         static_release_deg: the static model's release turn for that channel
             (``release_turn_deg``; 90: it holds the slice even on vertical tines).
         pickup: the pickup's result at the end of the take.
@@ -287,7 +293,8 @@ class PlaceMeasure:
         n = max(self._sums[0], 1.0)
         carried, plate, board, table = (float(x) for x in self._sums[1:] / n / self.weight)
         com = self.probe.com(data)
-        channel = 0.0 if self.channel_at_turn is None else self.channel_at_turn
+        channel = self.channel_at_turn
+        channel = channel if channel is not None and math.isfinite(channel) else 0.0
         material = self.skewer.material
         nodes = material.node_positions(data)
         R, t = material.rigid_fit(nodes)
