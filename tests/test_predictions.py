@@ -209,7 +209,7 @@ def test_the_old_take_drives_the_palm_into_the_slice(rig):
 
 
 def _known_miss(variant: str, reason: str):
-    """A ripe series physics model 6 misses, as docs/physics.md ("Predictions") reports:
+    """A ripe series physics models 6 and 7 miss, as docs/physics.md ("Predictions") reports:
     strict, so the test fails once the series meets its criterion and the mark must go."""
     return pytest.param(variant, "ripe", marks=pytest.mark.xfail(strict=True, reason=reason))
 

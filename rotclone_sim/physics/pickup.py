@@ -28,7 +28,7 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 6
+PHYSICS_MODEL_VERSION = 7
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
@@ -44,7 +44,11 @@ drag to the lift's load. 6: the board under the flex slice is tiled (``models.bo
 that MuJoCo keeps all its contacts with the slice (it keeps 50 a geom): the slice no longer
 sinks 0.2-0.7 mm into the board by its mesh, and a channel is as long on a refined flex;
 the links on a node are damped at 0.3 of its critical rate together (each link at 0.3 of
-its own summed to sqrt(N) times critical and rang)."""
+its own summed to sqrt(N) times critical and rang). 7: the fork rig's driven orientation stays
+on one quaternion hemisphere along the take (``transforms.continuous_signs``): model 6's rig
+swung the fork by up to 10 mm and several degrees for 20 ms wherever the path's quaternion
+flipped sign near the tines-down half turn (16-34 points of each shipped take, two of them
+at the pierce's end); the arm's pickups are unchanged."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 
