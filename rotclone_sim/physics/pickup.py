@@ -47,8 +47,8 @@ the links on a node are damped at 0.3 of its critical rate together (each link a
 its own summed to sqrt(N) times critical and rang). 7: the fork rig's driven orientation stays
 on one quaternion hemisphere along the take (``transforms.continuous_signs``): model 6's rig
 swung the fork by up to 10 mm and several degrees for 20 ms wherever the path's quaternion
-flipped sign near the tines-down half turn (16-34 points of each shipped take, two of them
-at the pierce's end); the arm's pickups are unchanged."""
+flipped sign near the tines-down half turn (16-34 points of each shipped take); the arm's
+pickups are unchanged."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 
