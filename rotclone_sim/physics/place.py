@@ -293,8 +293,8 @@ class PlaceMeasure:
         n = max(self._sums[0], 1.0)
         carried, plate, board, table = (float(x) for x in self._sums[1:] / n / self.weight)
         com = self.probe.com(data)
-        channel = self.channel_at_turn
-        channel = channel if channel is not None and math.isfinite(channel) else 0.0
+        measured = self.channel_at_turn
+        channel = measured if measured is not None and math.isfinite(measured) else 0.0
         material = self.skewer.material
         nodes = material.node_positions(data)
         R, t = material.rigid_fit(nodes)
