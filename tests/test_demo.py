@@ -184,3 +184,50 @@ def test_shipped_recordings_have_no_collisions_in_the_niryo_scene(shipped) -> No
     for demo in shipped.values():
         checker.set_slice_xy(tuple(demo.slice_center[:2]))
         assert checker.first_collision(demo.q) is None, demo.kind
+
+
+def _withdrawal_m(T_tip: np.ndarray) -> float:
+    """Sum of the tip steps back along the tines' axis (toward the roots) [m], T_tip (T, 4, 4):
+    each step projected on the mean of its two ends' tine axes."""
+    step = np.diff(T_tip[:, :3, 3], axis=0)
+    axis = T_tip[:-1, :3, 2] + T_tip[1:, :3, 2]
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    return float(np.clip(-np.einsum("ij,ij->i", step, axis), 0.0, None).sum())
+
+
+def test_the_tilt_never_draws_the_tines_back_along_their_channels(shipped) -> None:
+    """From the pierce's start to the tilt's end (the tines in the flesh) the recorded tips
+    move along the tines' normal only. Negative control: the same take with the rise
+    straight up (model 7's take) draws them back by over a millimetre."""
+    from rotclone_sim.authoring.demo_takes import take_phases
+    from rotclone_sim.motion.takes import tilt_offset
+
+    demo = shipped["tilt"]
+    ends = dict(zip(take_phases("tilt").names, take_phases("tilt").until_s, strict=True))
+    inside = (demo.t >= ends["approach"]) & (demo.t <= ends["tilt"])
+    T = nk.tip_pose(demo.q[inside])
+    assert _withdrawal_m(T) < 1e-5
+
+    t, T_script = scripted_tip_trajectory("tilt")
+    phi = np.arccos(np.clip(-T_script[:, 2, 2], -1.0, 1.0))
+    offset = tilt_offset(phi)
+    T_straight_up = T_script.copy()
+    T_straight_up[:, 0, 3] -= offset[:, 0]
+    assert _withdrawal_m(T_straight_up[inside]) > 1e-3
+
+
+def test_tilt_offset_is_the_integral_of_the_tines_normal() -> None:
+    """``tilt_offset`` against a numerical integral of n(phi) dr, r growing as u^2 from 60 deg
+    and scaled to a 10 mm rise: the closed form's end offset and its path."""
+    from rotclone_sim.motion.takes import TILT_RISE, TILT_RISE_FROM_DEG, tilt_offset
+
+    a = np.radians(TILT_RISE_FROM_DEG)
+    phi = np.linspace(0.0, np.pi / 2, 20001)
+    u = np.clip((phi - a) / (np.pi / 2 - a), 0.0, 1.0)
+    normal = np.stack([-np.cos(phi), np.zeros_like(phi), np.sin(phi)], axis=-1)
+    d_r = np.diff(u**2)[:, None] * 0.5 * (normal[1:] + normal[:-1])
+    path = np.concatenate([np.zeros((1, 3)), np.cumsum(d_r, axis=0)])
+    path *= TILT_RISE / path[-1, 2]
+    np.testing.assert_allclose(tilt_offset(phi), path, atol=1e-9)
+    np.testing.assert_allclose(tilt_offset(np.pi / 2), [-0.00176, 0.0, TILT_RISE], atol=1e-5)
+    np.testing.assert_array_equal(tilt_offset(np.array([0.0, a])), np.zeros((2, 3)))

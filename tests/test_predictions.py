@@ -208,27 +208,9 @@ def test_the_old_take_drives_the_palm_into_the_slice(rig):
     assert r.fork_penetration_m > 0.001 or r.balance.contact_down_n > 0.2 * r.balance.expected_n
 
 
-def _known_miss(variant: str, reason: str):
-    """A ripe series physics models 6 and 7 miss, as docs/physics.md ("Predictions") reports:
-    strict, so the test fails once the series meets its criterion and the mark must go."""
-    return pytest.param(variant, "ripe", marks=pytest.mark.xfail(strict=True, reason=reason))
-
-
 TILT_SERIES = [
     *[(variant, "firm") for variant in ("nominal", "toughness x2", "mass x1.5", "slice 12 mm")],
-    ("nominal", "ripe"),
-    ("toughness x2", "ripe"),
-    _known_miss(
-        "mass x1.5",
-        "holds from 2.5 mm against a range ending 1.45 mm: the take's tilt draws the tines "
-        "1.7 mm back along their axis and the 2.25 mm channels slip, a load the static "
-        "model leaves out",
-    ),
-    _known_miss(
-        "slice 12 mm",
-        "holds from 2.5 mm against a range ending 1.36 mm: the 12 mm slice, coming to hang "
-        "on 2.25 mm channels, swings into the fork body, which knocks it off",
-    ),
+    *[(variant, "ripe") for variant in ("nominal", "toughness x2", "mass x1.5", "slice 12 mm")],
 ]
 
 

@@ -34,7 +34,7 @@ from rotclone_sim.motion.takes import (
     START_HEIGHT,
     START_X,
     min_jerk,
-    tilt_rise,
+    tilt_offset,
 )
 from rotclone_sim.planning.tube import TubeSettings
 from rotclone_sim.transforms import make_transform, rot_y
@@ -68,8 +68,8 @@ the place phase peaks at 0.77 of joint_4's speed limit (3 s carry, 3 s turn; a 2
 passed it)."""
 _DESCRIPTIONS = {
     "tilt": "Scripted Niryo One fork pickup: approach, pierce, tilt the tines flat "
-    "(+90 deg about world Y through the tip, the tips rising 10 mm at the end), "
-    "peel 6 cm slowly, lift to 0.15 m.",
+    "(+90 deg about world Y through the tip, the tips rising 10 mm along the tines' normal "
+    "at the end), peel 6 cm slowly, lift to 0.15 m.",
     "vertical": "Scripted Niryo One fork pickup: approach, pierce, peel 6 cm slowly and "
     "lift to 0.15 m with the tines vertical.",
     "place": "Scripted Niryo One fork pick-and-place: the tilt take, then carry the slice "
@@ -85,7 +85,7 @@ def _keyframes(kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     top, near, low, lift = START_HEIGHT, APPROACH_HEIGHT, PIERCE_HEIGHT, LIFT_HEIGHT
     flat = np.pi / 2
     if kind == "tilt":
-        # hold, approach, pierce, tilt (rising at its end: tilt_rise), pause, peel, lift, hold
+        # hold, approach, pierce, tilt (rising at its end: tilt_offset), pause, peel, lift, hold
         durations = [0.5, 1.2, 1.0, 2.0, 0.5, PEEL_S, 1.5, 0.5]
         peel = low + PEEL_HEIGHT
         heights = [top, top, near, low, low, low, peel, low + lift, low + lift]
@@ -138,10 +138,11 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     (the place take: the tilt take, then ``motion.place.place_path`` to
     ``DEMO_PLACE_OFFSET``).
 
-    The tip stays at x = ``START_X``, y = 0; its height and the tilt angle phi follow
-    minimum-jerk segments, and the tilt take's tips rise with the angle as the tines come
-    flat (``takes.tilt_rise``). Orientation R = Ry(phi) @ ``R_TINES_DOWN`` (tilt about the
-    slice frame's Y axis through the tip: at phi = pi/2 the tines point -X, face up).
+    The tip starts at x = ``START_X``, y = 0; its height and the tilt angle phi follow
+    minimum-jerk segments, and the tilt take's tips rise along the tines' normal as the
+    tines come flat (``takes.tilt_offset``). Orientation R = Ry(phi) @ ``R_TINES_DOWN``
+    (tilt about the slice frame's Y axis through the tip: at phi = pi/2 the tines point -X,
+    face up).
 
     Args:
         kind: 'tilt', 'vertical' or 'place'.
@@ -159,8 +160,7 @@ def scripted_tip_trajectory(kind: str = "tilt") -> tuple[np.ndarray, np.ndarray]
     s = min_jerk(np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0))
     z = heights[seg] + s * (heights[seg + 1] - heights[seg])
     phi = angles[seg] + s * (angles[seg + 1] - angles[seg])
-    z = z + tilt_rise(phi)
-    p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1)
+    p = np.stack([np.full_like(t, START_X), np.zeros_like(t), z], axis=-1) + tilt_offset(phi)
     return t, make_transform(rot_y(phi) @ R_TINES_DOWN, p)
 
 

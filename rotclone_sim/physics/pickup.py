@@ -28,7 +28,7 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 7
+PHYSICS_MODEL_VERSION = 8
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
@@ -48,7 +48,10 @@ its own summed to sqrt(N) times critical and rang). 7: the fork rig's driven ori
 on one quaternion hemisphere along the take (``transforms.continuous_signs``): model 6's rig
 swung the fork by up to 10 mm and several degrees for 20 ms wherever the path's quaternion
 flipped sign near the tines-down half turn (16-34 points of each shipped take); the arm's
-pickups are unchanged."""
+pickups are unchanged. 8: the tilt take's tips rise along the tines' normal
+(``motion.takes.tilt_offset``), not straight up, so the tilt no longer draws the tines 1.7 mm
+back out of their channels; the tilt and place demos re-recorded (the tips end 1.76 mm
+further along -x)."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 

@@ -24,7 +24,7 @@ from rotclone_sim.models.board import add_board_geoms
 from rotclone_sim.models.fork import T_MOUNT_TIP, build_fork_mjcf
 from rotclone_sim.models.plate import add_plate
 from rotclone_sim.models.tomato import PHYSICS_OPTIONS, SLICE_CELLS, TomatoPreset, add_slice
-from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_rise
+from rotclone_sim.motion.takes import PIERCE_HEIGHT, tilt_offset
 from rotclone_sim.physics.outcome import Measurements, PickupResult, add_fork_physics
 from rotclone_sim.physics.skewer import Skewer
 from rotclone_sim.physics.slice_material import SliceMaterial
@@ -189,7 +189,7 @@ def run_rig(run: RigRun) -> PickupResult:
     shift = (run.preset.thickness / 2 - TAKE_DEPTH) - run.depth_m  # move the path up
     positions = poses[:, :3, 3] + centre + np.array([*run.offset_m, shift])  # the tip's
     if not run.rise:
-        positions[:, 2] -= tilt_rise(np.arccos(np.clip(-poses[:, 2, 2], -1.0, 1.0)))
+        positions -= tilt_offset(np.arccos(np.clip(-poses[:, 2, 2], -1.0, 1.0)))
     drive = TipDriver(model, data, t_path, positions, poses[:, :3, :3])
     drive(0.0)
     mujoco.mj_forward(model, data)
