@@ -43,6 +43,19 @@ def test_population_errors_are_seeded_and_shared():
         takes.get_strategy("XX")
 
 
+def test_a_table_of_pierce_tilt_lift_alone_ranks_nothing_of_its_own():
+    rows = [
+        {"strategy": "PTL", "tomato": p, "on_fork": held, "outcome": "held" if held else "missed"}
+        for p in st.PRESETS
+        for held in (True, True, False)
+    ]
+    table = st.comparison_markdown(rows).splitlines()
+    assert len(table) == 2 + 1 + 1 and "2/3" in table[2]
+    ranks = [c.strip() for c in table[-1].strip("|").split("|")][1:]
+    assert ranks[: 2 * len(st.PRESETS)] == ["-"] * (2 * len(st.PRESETS))
+    assert "TA > VS > TV" in ranks  # the published columns keep their ranking
+
+
 @pytest.mark.study
 def test_tiny_strategy_run_table_resume_and_determinism(tmp_path, capsys):
     out = tmp_path / "strategies"

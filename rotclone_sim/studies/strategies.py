@@ -220,7 +220,10 @@ def rate_table(rows: list[dict]) -> dict[str, dict[str, RateCell]]:
 
 
 def ranking(rates: dict[str, float]) -> str:
-    """``'TA > VS > TV'``: highest rate first, ``=`` for ties."""
+    """``'TA > VS > TV'``: highest rate first, ``=`` for ties; ``'-'`` when no strategy
+    is ranked (a run of PTL alone)."""
+    if not rates:
+        return "-"
     order = sorted(rates, key=lambda s: -rates[s])
     text = order[0]
     for a, b in zip(order, order[1:], strict=False):
