@@ -197,23 +197,26 @@ def _withdrawal_m(T_tip: np.ndarray) -> float:
 
 def test_the_tilt_never_draws_the_tines_back_along_their_channels(shipped) -> None:
     """From the pierce's start to the tilt's end (the tines in the flesh) the recorded tips
-    move along the tines' normal only. Negative control: the same take with the rise
-    straight up (model 7's take) draws them back by over a millimetre."""
+    move along the tines' normal only. Negative control: the scripted take with the offset's
+    x travel taken out, so that the tips rise straight up as in model 7, draws them back by
+    over a millimetre."""
     from rotclone_sim.authoring.demo_takes import take_phases
     from rotclone_sim.motion.takes import tilt_offset
 
+    phases = take_phases("tilt")
+    ends = dict(zip(phases.names, phases.until_s, strict=True))
+
+    def in_flesh(t: np.ndarray) -> np.ndarray:
+        return (t >= ends["approach"]) & (t <= ends["tilt"])
+
     demo = shipped["tilt"]
-    ends = dict(zip(take_phases("tilt").names, take_phases("tilt").until_s, strict=True))
-    inside = (demo.t >= ends["approach"]) & (demo.t <= ends["tilt"])
-    T = nk.tip_pose(demo.q[inside])
-    assert _withdrawal_m(T) < 1e-5
+    assert _withdrawal_m(nk.tip_pose(demo.q[in_flesh(demo.t)])) < 1e-5
 
     t, T_script = scripted_tip_trajectory("tilt")
     phi = np.arccos(np.clip(-T_script[:, 2, 2], -1.0, 1.0))
-    offset = tilt_offset(phi)
     T_straight_up = T_script.copy()
-    T_straight_up[:, 0, 3] -= offset[:, 0]
-    assert _withdrawal_m(T_straight_up[inside]) > 1e-3
+    T_straight_up[:, 0, 3] -= tilt_offset(phi)[:, 0]
+    assert _withdrawal_m(T_straight_up[in_flesh(t)]) > 1e-3
 
 
 def test_tilt_offset_is_the_integral_of_the_tines_normal() -> None:
