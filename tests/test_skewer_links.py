@@ -13,6 +13,7 @@ from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
 from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
     along_bounds,
+    damping_forces,
     damping_share,
     link_forces,
     node_damping,
@@ -258,6 +259,42 @@ def test_the_tines_velocity_at_a_node_is_its_links_mean_by_stiffness():
     v = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
     got = tine_velocity_at_nodes(k, idx, w, node_stiffness(k, idx, w, 2), v)
     np.testing.assert_allclose(got, [[0.25, 1.5, 0.0], [0.0, 0.0, 0.0]])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_damping_kernel_is_the_numpy_laws_composed(seed):
+    """``damping_forces`` against ``node_damping``, ``tine_velocity_at_nodes`` and
+    ``saturated_rate`` in numpy, and its reaction on the fork against the sums, on random
+    states with pinned nodes, nodes without links, and nodes on both sides of their grip
+    (each case checked present)."""
+    rng = np.random.default_rng(seed)
+    k = rng.uniform(50, 150, N_LINKS)
+    idx = rng.integers(0, N_NODES - 12, (N_LINKS, 8))  # the last 12 nodes without links
+    w = rng.dirichlet(np.ones(8), N_LINKS)
+    grip = rng.uniform(0.5, 4, N_LINKS) * 1e-3  # [N], 0.25 mm of channel at 2-16 N/m
+    v_place = rng.normal(0, 0.02, (N_LINKS, 3))
+    mass = rng.uniform(2e-4, 5e-4, N_NODES)
+    mass[rng.choice(N_NODES - 12, 5, replace=False)] = np.inf
+    node_vel = rng.normal(0, 0.02, (N_NODES, 3))
+    axis = _rotation(rng)[:, 2]
+    stiffness = node_stiffness(k, idx, w, N_NODES)
+    node_pos, fork_com = rng.normal(0, 0.02, (N_NODES, 3)), rng.normal(0, 0.05, 3)
+    rate, force, drive, reaction = damping_forces(
+        k, idx, w, grip, v_place, stiffness, mass, 1.0, node_vel, axis, node_pos, fork_com
+    )  # fmt: skip
+    v_tine = tine_velocity_at_nodes(k, idx, w, stiffness, v_place)
+    relative = v_tine - node_vel
+    unsaturated = node_damping(stiffness, mass, 1.0)
+    want = saturated_rate(unsaturated, relative, axis, node_stiffness(grip, idx, w, N_NODES))
+    np.testing.assert_allclose(rate, want, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(force, want[:, None] * relative, rtol=1e-12, atol=1e-300)
+    np.testing.assert_allclose(drive, want[:, None] * v_tine, rtol=1e-12, atol=1e-300)
+    moment = np.cross(node_pos - fork_com, force).sum(axis=0)
+    np.testing.assert_allclose(reaction, -np.concatenate([force.sum(axis=0), moment]), rtol=1e-10)
+    linked = stiffness > 0
+    saturated = linked & (want < unsaturated)
+    assert (~linked).any() and (~np.isfinite(mass) & linked).any()
+    assert saturated.any() and (linked & np.isfinite(mass) & ~saturated).any()
 
 
 def _kicked_node(explicit: bool, rate_per_mass_step: float) -> float:

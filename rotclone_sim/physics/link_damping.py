@@ -5,8 +5,9 @@ the node's velocity relative to the tines (the tines' velocity does not depend o
 node's). It obeys the grip as the springs do: along the tine the damping saturates at the
 grip of the links on the node (viscous while the flesh creeps along a tine, the grip while
 it slides: ``skewer_links.saturated_rate``), and each link's spring keeps spring and damping
-together within its grip (``spring_bounds``). The skewer owns the slice nodes' dof damping:
-the flexcomp gives them none, and a model reused for another run starts from none again.
+together within its grip (``spring_bounds``). The per-step arithmetic is compiled
+(``skewer_links.damping_forces``). The skewer owns the slice nodes' dof damping: the
+flexcomp gives them none, and a model reused for another run starts from none again.
 """
 
 from __future__ import annotations
@@ -14,14 +15,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from rotclone_sim.physics.skewer_links import (
-    along_bounds,
-    damping_share,
-    node_damping,
-    node_stiffness,
-    saturated_rate,
-    tine_velocity_at_nodes,
-)
+from rotclone_sim.physics.skewer_links import along_bounds, damping_forces, damping_share
 from rotclone_sim.physics.slice_material import SliceMaterial
 
 LINK_DAMPING_RATIO = 1.0
@@ -83,12 +77,10 @@ class LinkDamping:
         and ``force``; returns ``c v_tine`` (n_nodes, 3) [N], to apply with the springs,
         and the estimate's reaction on the fork (6,) about its centre of mass
         ``fork_com``."""
-        rate = node_damping(stiffness, self._node_mass, LINK_DAMPING_RATIO)
-        v_tine = tine_velocity_at_nodes(k, idx, w, stiffness, v_place)
-        relative = v_tine - self._material.node_velocities(data)
-        rate = saturated_rate(rate, relative, axis, node_stiffness(grip, idx, w, len(rate)))
+        rate, self.force, drive, reaction = damping_forces(
+            k, idx, w, grip, v_place, stiffness, self._node_mass, LINK_DAMPING_RATIO,
+            self._material.node_velocities(data), axis, self._material.node_positions(data),
+            fork_com,
+        )  # fmt: skip
         self._model.dof_damping[self._dofs] = rate[self._moving, None]
-        self.force = rate[:, None] * relative
-        arm = self._material.node_positions(data) - fork_com
-        reaction = -np.concatenate([self.force.sum(axis=0), np.cross(arm, self.force).sum(axis=0)])
-        return rate[:, None] * v_tine, reaction
+        return drive, reaction

@@ -3,8 +3,9 @@ the soft slice (``rotclone_sim.physics.skewer``), and the forces say whether it 
 (``rotclone_sim.physics.outcome``).
 
 The arm starts at rest at the path's first configuration; the slice settles on the board
-for ``settle_s``; then the position actuators track the path (velocity feedforward,
-``rotclone_sim.physics.servo``) and hold its last configuration for ``hold_s``.
+for ``settle_s`` and then sleeps until the fork touches it (``sleep_after``); then the
+position actuators track the path (velocity feedforward, ``rotclone_sim.physics.servo``) and
+hold its last configuration for ``hold_s``.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from rotclone_sim.physics.outcome import (
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
 
-PHYSICS_MODEL_VERSION = 8
+PHYSICS_MODEL_VERSION = 9
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
 baseline of another version is refused. 1: capture at any depth, fixed hold and tear
 limits, success by geometry. 2: hold and tear per embedded length, outcome from forces.
@@ -51,7 +52,15 @@ flipped sign near the tines-down half turn (16-34 points of each shipped take); 
 pickups are unchanged. 8: the tilt take's tips rise along the tines' normal
 (``motion.takes.tilt_offset``), not straight up, so the tilt no longer draws the tines 1.7 mm
 back out of their channels; the tilt and place demos re-recorded (the tips end 1.76 mm
-further along -x)."""
+further along -x). 9: the settled slice sleeps (MuJoCo's ``mjENBL_SLEEP``, ``sleep_after``) until
+the fork touches it: its board contacts are no longer computed while the arm approaches; the
+vertices stay within 0.13 um of model 8's when the fork arrives and the nominal carried
+fractions move by 3e-12 (measured); the rig, the deposit and the place runs do not sleep."""
+SLEEP_TOLERANCE = 1e-3
+"""Largest dof speed at which the settled slice may sleep [m/s] (MuJoCo's default). Awake on
+the board the slice's nodes ring at 1.2-1.7e-4 m/s from 0.2 s on (largest node speed, both
+presets, measured): with this figure it falls asleep 20 ms after the settle. A contact of an
+awake body or a force of the skewer (``xfrc_applied``) wakes it (MuJoCo's sleep rules)."""
 FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData], None]
 
 
@@ -82,6 +91,16 @@ class _Reference:
         w = (tau - self.t[k - 1]) / (self.t[k] - self.t[k - 1])
         q = (1 - w) * self.q[k - 1] + w * self.q[k]
         return q, (1 - w) * self.qdot[k - 1] + w * self.qdot[k], True
+
+
+def sleep_after(model: mujoco.MjModel, data: mujoco.MjData, settle_s: float) -> None:
+    """Let bodies at rest sleep (``mjENBL_SLEEP``, ``SLEEP_TOLERANCE``) from ``settle_s`` [s]
+    on, not before: the slice settles awake, then sleeps on the board until the fork touches
+    it. Call before each step."""
+    sleep = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    flags = model.opt.enableflags
+    model.opt.enableflags = flags | sleep if data.time >= settle_s else flags & ~sleep
+    model.opt.sleep_tolerance = SLEEP_TOLERANCE
 
 
 def run_pickup(
@@ -141,6 +160,7 @@ def run_pickup(
         if tracking:
             max_err = max(max_err, float(np.abs(data.qpos[qadr] - q_now).max()))
         data.ctrl[act] = q_now + gain * v_now  # feedforward_ctrl, gains taken once
+        sleep_after(model, data, settle_s)
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
         measure.after_step(model, data)

@@ -125,6 +125,64 @@ def tine_velocity_at_nodes(k, idx, w, stiffness, v_place) -> np.ndarray:
 
 
 @numba.njit(cache=True, error_model="numpy")
+def damping_forces(
+    k, idx, w, grip, v_place, stiffness, node_mass, ratio, node_vel, axis, node_pos, fork_com
+):
+    """The links' damping of the nodes in one pass: ``node_damping`` at ``ratio``, lowered
+    by ``saturated_rate`` at the links' grips on each node, against the tines' velocity at the
+    node (``tine_velocity_at_nodes``); those functions in numpy are this kernel's oracle.
+
+    Args:
+        k, idx, w: (n,), (n, 8), (n, 8) the links' stiffness [N/m] and trilinear nodes and
+            weights; grip: (n,) their grips [N]; v_place: (n, 3) their places' velocities
+            [m/s]; stiffness: (N,) what they put on each node (``node_stiffness``) [N/m];
+            node_mass: (N,) [kg], inf for a pinned node; node_vel: (N, 3) the nodes'
+            velocities [m/s]; axis: (3,) the tines' axis; node_pos: (N, 3) the nodes'
+            positions [m]; fork_com: (3,) the fork's centre of mass [m].
+
+    Returns:
+        rate (N,) the nodes' damping [N s/m], force (N, 3) the damping at the nodes'
+        velocities against the tines [N], drive (N, 3) its part ``rate v_tine`` [N], and
+        reaction (6,) the opposite of ``force`` on the fork, force and moment about
+        ``fork_com``.
+    """
+    n_nodes = len(stiffness)
+    moved = np.zeros((n_nodes, 3))
+    node_grip = np.zeros(n_nodes)
+    for link in range(len(k)):
+        for c in range(8):
+            j = idx[link, c]
+            node_grip[j] += w[link, c] * grip[link]
+            wk = w[link, c] * k[link]
+            for a in range(3):
+                moved[j, a] += wk * v_place[link, a]
+    rate = np.zeros(n_nodes)
+    force = np.zeros((n_nodes, 3))
+    drive = np.zeros((n_nodes, 3))
+    reaction = np.zeros(6)
+    for j in range(n_nodes):
+        v_tine = np.zeros(3)
+        if stiffness[j] > 0.0:
+            for a in range(3):
+                v_tine[a] = moved[j, a] / stiffness[j]
+        if np.isfinite(node_mass[j]):
+            rate[j] = 2.0 * ratio * math.sqrt(node_mass[j] * stiffness[j])
+        relative = v_tine - node_vel[j]
+        along_v = relative[0] * axis[0] + relative[1] * axis[1] + relative[2] * axis[2]
+        along = abs(rate[j] * along_v)
+        rate[j] *= min(1.0, node_grip[j] / max(along, 1e-300))
+        for a in range(3):
+            force[j, a] = rate[j] * relative[a]
+            drive[j, a] = rate[j] * v_tine[a]
+            reaction[a] -= force[j, a]
+        arm = node_pos[j] - fork_com
+        reaction[3] -= arm[1] * force[j, 2] - arm[2] * force[j, 1]
+        reaction[4] -= arm[2] * force[j, 0] - arm[0] * force[j, 2]
+        reaction[5] -= arm[0] * force[j, 1] - arm[1] * force[j, 0]
+    return rate, force, drive, reaction
+
+
+@numba.njit(cache=True, error_model="numpy")
 def link_forces(
     r_along,
     r_across,
