@@ -8,7 +8,7 @@ import importlib
 import mujoco
 import pytest
 
-from rotclone_sim.physics.pickup import SLEEP_TOLERANCE, pickup, sleep_after
+from rotclone_sim.physics.pickup import SLEEP_TOLERANCE, build_pickup_model, pickup, sleep_after
 
 PICKUP_MODULE = importlib.import_module("rotclone_sim.physics.pickup")
 """The pickup module itself (``rotclone_sim.physics`` exports its function ``pickup`` under
@@ -24,7 +24,12 @@ def test_sleeping_is_on_only_after_the_settle():
         data.time = time
         sleep_after(model, data, 0.3)
         assert bool(model.opt.enableflags & SLEEP) == on  # a reused model starts awake again
+
+
+def test_the_pickup_model_sleeps_below_the_tolerance():
+    model = build_pickup_model("ur5", (0.45, 0.10), "firm")
     assert model.opt.sleep_tolerance == SLEEP_TOLERANCE
+    assert not model.opt.enableflags & SLEEP  # awake until sleep_after turns it on
 
 
 def _filmed(plan, monkeypatch=None):
@@ -45,10 +50,10 @@ def test_the_slice_sleeps_while_the_arm_approaches_and_sleeping_moves_nothing(
     planner16, monkeypatch
 ):
     """Asleep only after the settle, awake from the step after the fork's first capture
-    (whose force wakes it) to the end; the
-    same run kept awake (negative control: it never sleeps) gives the same outcome, carried
-    fraction and channels: within 1e-6 and 1e-6 m, below what another CPU moves them
-    (5.4e-6 and 1.46e-4 m measured, ``tests/test_pickup_reference.py``)."""
+    (whose force wakes it) to the end; the same run kept awake (negative control: it never
+    sleeps) gives the same outcome, carried fraction and channels: within 1e-6 and 1e-6 m,
+    below what another CPU moves them (5.4e-6 and 1.46e-4 m measured,
+    ``tests/test_pickup_reference.py``)."""
     plan = planner16.plan((0.45, 0.10))
     slept, frames = _filmed(plan)
     asleep = [t for t, a in frames if a]

@@ -68,10 +68,13 @@ def build_pickup_model(
     robot: str, slice_xy: tuple[float, float], tomato: str | TomatoPreset
 ) -> mujoco.MjModel:
     """The composed scene with the flex slice at ``slice_xy``, the skewer and the fork-slice
-    contact sensor added."""
+    contact sensor added; its sleep tolerance ``SLEEP_TOLERANCE`` (``sleep_after`` turns
+    sleeping on)."""
     root = build_scene(robot, slice_xy, slice_kind="flex", tomato=tomato)
     add_fork_physics(root)
-    return compile_scene(root)
+    model = compile_scene(root)
+    model.opt.sleep_tolerance = SLEEP_TOLERANCE
+    return model
 
 
 class _Reference:
@@ -94,13 +97,12 @@ class _Reference:
 
 
 def sleep_after(model: mujoco.MjModel, data: mujoco.MjData, settle_s: float) -> None:
-    """Let bodies at rest sleep (``mjENBL_SLEEP``, ``SLEEP_TOLERANCE``) from ``settle_s`` [s]
-    on, not before: the slice settles awake, then sleeps on the board until the fork touches
-    it. Call before each step."""
+    """Let bodies at rest sleep (``mjENBL_SLEEP``, below the model's sleep tolerance:
+    ``build_pickup_model``) from ``settle_s`` [s] on, not before: the slice settles awake,
+    then sleeps on the board until the fork touches it. Call before each step."""
     sleep = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     flags = model.opt.enableflags
     model.opt.enableflags = flags | sleep if data.time >= settle_s else flags & ~sleep
-    model.opt.sleep_tolerance = SLEEP_TOLERANCE
 
 
 def run_pickup(
