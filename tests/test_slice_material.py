@@ -44,6 +44,46 @@ def test_locate_inverts_positions_inside_the_slice(deformed):
     np.testing.assert_allclose(material.locate(material.positions(u, nodes), nodes), u, atol=1e-9)
 
 
+def test_the_rigid_fit_is_kabsch(deformed):
+    """The compiled fit recovers a rigid motion of the rest grid, and on the deformed slice
+    it is the Kabsch fit written out in numpy."""
+    _, data, material = deformed
+    q, r = np.linalg.qr(np.random.default_rng(4).normal(size=(3, 3)))
+    R = q * np.sign(np.diag(r))
+    R *= np.sign(np.linalg.det(R))
+    t = np.array([0.3, -0.1, 0.05])
+    got_R, got_t = material.rigid_fit(material.rest @ R.T + t)
+    np.testing.assert_allclose(got_R, R, atol=1e-12)
+    np.testing.assert_allclose(got_t, t, atol=1e-12)
+    nodes = material.node_positions(data)
+    centred = material.rest - material.rest.mean(axis=0)
+    U, _, Vt = np.linalg.svd(centred.T @ (nodes - nodes.mean(axis=0)))
+    want = Vt.T @ np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U.T))]) @ U.T
+    np.testing.assert_allclose(material.rigid_fit(nodes)[0], want, atol=1e-12)
+
+
+def test_the_depth_bound_is_never_below_the_located_depth(deformed):
+    """``depth_bound`` (no Newton) against the depth of the located point, for world points
+    in and around the deformed slice: never below it where the point is in the flesh,
+    within a few node displacements of it, and negative for points well outside (what lets
+    the probe skip them)."""
+    model, data, material = deformed
+    nodes = material.node_positions(data)
+    rng = np.random.default_rng(2)
+    inside = material.positions(rng.uniform(0.0, 1.0, (300, 3)), nodes)
+    around = nodes.mean(axis=0) + rng.uniform(-0.06, 0.06, (600, 3))
+    points = np.vstack([inside, around])
+    fit = material.rigid_fit(nodes)
+    bound = material.depth_bound(points, nodes, fit)
+    depth = material.depth(material.locate(points, nodes, fit))
+    found = np.isfinite(depth)
+    assert found.sum() > 600 and (depth[found] > 0).sum() > 100
+    flesh = found & (depth > 0)  # only there is it a bound (outside, the map extrapolates)
+    assert np.all(bound[flesh] >= depth[flesh])
+    assert np.all(bound[flesh] - depth[flesh] < 0.02)  # 1.5 mm sd moves: a loose bound
+    assert (bound < 0).sum() > 200
+
+
 def test_depth_of_the_rest_cylinder():
     """Inside: the nearer of rim and face; the centre lies half a thickness deep."""
     root = board_and_slice_root(tomato.get_preset("ripe"))

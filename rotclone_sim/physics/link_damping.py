@@ -6,7 +6,8 @@ node's). It obeys the grip as the springs do: along the tine the damping saturat
 grip of the links on the node (viscous while the flesh creeps along a tine, the grip while
 it slides: ``skewer_links.saturated_rate``), and each link's spring keeps spring and damping
 together within its grip (``spring_bounds``). The per-step arithmetic is compiled
-(``skewer_links.damping_forces``). The skewer owns the slice nodes' dof damping: the
+(``skewer_links.damping_forces``, which the skewer's ``skewer_links.link_step`` calls beside
+the springs; ``set`` writes its rates). The skewer owns the slice nodes' dof damping: the
 flexcomp gives them none, and a model reused for another run starts from none again.
 """
 
@@ -15,8 +16,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from rotclone_sim.physics.skewer_links import along_bounds, damping_forces, damping_share
-from rotclone_sim.physics.slice_material import SliceMaterial
+from rotclone_sim.physics.skewer_links import link_bounds
+from rotclone_sim.physics.slice_material import SliceMaterial, rows
 
 LINK_DAMPING_RATIO = 1.0
 """Damping of the links on a node as a fraction of its critical rate, ``2 sqrt(K m)`` for the
@@ -43,9 +44,10 @@ class LinkDamping:
     """
 
     def __init__(self, model: mujoco.MjModel, material: SliceMaterial, node_mass: np.ndarray):
-        self._model, self._material, self._node_mass = model, material, node_mass
+        self._model, self._material = model, material
         self._moving = np.isfinite(node_mass)
         self._dofs = model.body_dofadr[material.nodes[self._moving]][:, None] + np.arange(3)
+        self._rows = rows(self._dofs.ravel())
         self.force = np.zeros((len(material.nodes), 3))
         """(n_nodes, 3) the damping on each node at the last step's velocities [N] (MuJoCo
         applies it implicitly; this is its explicit estimate, for the accounts)."""
@@ -64,23 +66,13 @@ class LinkDamping:
     def spring_bounds(self, k, idx, w, stiffness, grip, axis):
         """(n,), (n,) the least and most spring force of each link along the tine ``axis``
         (3,) [N] that its grip ``grip`` (n,) [N] leaves beside its share of its nodes'
-        damping at the last step (``skewer_links.damping_share``, ``along_bounds``; the
-        links as in ``apply``)."""
-        return along_bounds(grip, damping_share(k, idx, w, stiffness, self.force @ axis))
+        damping at the last step (``skewer_links.damping_share``, ``along_bounds``,
+        compiled as ``link_bounds``; the links as in ``apply``)."""
+        return link_bounds(k, idx, w, stiffness, grip, self.force, axis)
 
-    def apply(self, data, k, idx, w, stiffness, grip, v_place, axis, fork_com):
-        """Damp the nodes the links ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) hold, with
-        the stiffness they put on each node ``stiffness`` (n_nodes,) [N/m]
-        (``skewer_links.node_stiffness``), against their places' velocities ``v_place``
-        (n, 3) [m/s], the damping along the tine ``axis`` (3,) within the links' grips
-        ``grip`` (n,) [N] (``skewer_links.saturated_rate``): sets the nodes' dof damping
-        and ``force``; returns ``c v_tine`` (n_nodes, 3) [N], to apply with the springs,
-        and the estimate's reaction on the fork (6,) about its centre of mass
-        ``fork_com``."""
-        rate, self.force, drive, reaction = damping_forces(
-            k, idx, w, grip, v_place, stiffness, self._node_mass, LINK_DAMPING_RATIO,
-            self._material.node_velocities(data), axis, self._material.node_positions(data),
-            fork_com,
-        )  # fmt: skip
-        self._model.dof_damping[self._dofs] = rate[self._moving, None]
-        return drive, reaction
+    def set(self, rate: np.ndarray, force: np.ndarray) -> None:
+        """Damp each node at ``rate`` (n_nodes,) [N s/m] from the next step on (its dof
+        damping), ``force`` (n_nodes, 3) [N] the damping at this step's velocities
+        (``skewer_links.damping_forces``, through ``link_step``)."""
+        self._model.dof_damping[self._rows] = np.repeat(rate[self._moving], 3)
+        self.force = force

@@ -96,13 +96,17 @@ class _Reference:
         return q, (1 - w) * self.qdot[k - 1] + w * self.qdot[k], True
 
 
+_SLEEP = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+
+
 def sleep_after(model: mujoco.MjModel, data: mujoco.MjData, settle_s: float) -> None:
     """Let bodies at rest sleep (``mjENBL_SLEEP``, below the model's sleep tolerance:
     ``build_pickup_model``) from ``settle_s`` [s] on, not before: the slice settles awake,
     then sleeps on the board until the fork touches it. Call before each step."""
-    sleep = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     flags = model.opt.enableflags
-    model.opt.enableflags = flags | sleep if data.time >= settle_s else flags & ~sleep
+    want = flags | _SLEEP if data.time >= settle_s else flags & ~_SLEEP
+    if want != flags:
+        model.opt.enableflags = want
 
 
 def run_pickup(

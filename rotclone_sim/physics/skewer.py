@@ -37,9 +37,9 @@ import numpy as np
 from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
-from rotclone_sim.physics.link_damping import LinkDamping
-from rotclone_sim.physics.skewer_links import link_forces, node_stiffness, trial_links
-from rotclone_sim.physics.slice_material import SliceMaterial
+from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
+from rotclone_sim.physics.skewer_links import link_step, node_stiffness, trial_links
+from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
 TINE_CONTYPE = 2
@@ -154,6 +154,7 @@ class Skewer:
             preset.tissue_modulus if link_stiffness is None else link_stiffness
         )
         self.material = SliceMaterial(model, data)
+        self._node_rows = rows(self.material.nodes)
         self._fork = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "fork/fork")
         self._tip_site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "fork/tip")
         if self._fork < 0 or self._tip_site < 0:
@@ -177,6 +178,8 @@ class Skewer:
         n = len(TINE_OFFSETS)
         self.tine = np.zeros(0, int)
         """(n_links,) tine of each channel point."""
+        self._per_tine = [0] * n
+        """Channel points of each tine (``_count``)."""
         self.u = np.zeros((0, 3))
         """(n_links, 3) material coordinates of each channel point."""
         self.anchor = np.zeros((0, 3))
@@ -197,8 +200,9 @@ class Skewer:
         """(n_nodes, 3) skewer force on each node of the slice, world frame [N]: the springs
         and ``damping.force``; the fork takes the opposite."""
         self.damping.off()
-        data.xfrc_applied[self.material.nodes] = 0.0
+        data.xfrc_applied[self._node_rows] = 0.0
         data.xfrc_applied[self._fork] = 0.0
+        self._none_written = True
         self._frame_before: tuple[np.ndarray, np.ndarray, float] | None = None
 
     @property
@@ -269,18 +273,15 @@ class Skewer:
         if not len(self.tine):
             self._write_none(data)
             return events
-        self.force, springs, wrench = link_forces(
+        self.force, self.node_force, applied, fork_applied, rate, damping = link_step(
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
-            lo, hi, cap_across, data.xipos[self._fork], len(self.material.nodes),
+            lo, hi, cap_across, data.xipos[self._fork], grip, stiffness, self._node_mass,
+            LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, *motion,
         )  # fmt: skip
-        places = tips[self.tine] + self.anchor @ R_tip.T
-        drive, reaction = self.damping.apply(
-            data, k, self._idx, self._w, stiffness, grip, motion.velocity(places), R_tip[:, 2],
-            data.xipos[self._fork],
-        )  # fmt: skip
-        self.node_force = springs + self.damping.force
-        data.xfrc_applied[self.material.nodes, :3] = springs + drive
-        data.xfrc_applied[self._fork] = wrench + reaction
+        self.damping.set(rate, damping)
+        data.xfrc_applied[self._node_rows, :3] = applied
+        data.xfrc_applied[self._fork] = fork_applied
+        self._none_written = False
         return events
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
@@ -309,12 +310,18 @@ class Skewer:
 
     def _restart_empty_channels(self) -> None:
         """A tine with no channel points starts a new channel where its tip is next."""
-        for i in np.flatnonzero(np.bincount(self.tine, minlength=len(TINE_OFFSETS)) == 0):
-            self._entry[i] = None
+        for i, count in enumerate(self._per_tine):
+            if not count:
+                self._entry[i] = None
+
+    def _count(self) -> None:
+        """Count each tine's channel points again (after ``tine`` changed)."""
+        self._per_tine = np.bincount(self.tine, minlength=len(TINE_OFFSETS)).tolist()
 
     def _select(self, keep: np.ndarray) -> None:
         """Keep only the links ``keep`` (n_links,) bool."""
         self.tine, self.u, self.anchor = self.tine[keep], self.u[keep], self.anchor[keep]
+        self._count()
         self.length, self._idx, self._w = self.length[keep], self._idx[keep], self._w[keep]
         self._stiffen()
 
@@ -329,11 +336,15 @@ class Skewer:
         self._node_stiffness = node_stiffness(self._k, self._idx, self._w, len(self._stable))
 
     def _write_none(self, data) -> None:
-        """No links: no skewer forces on the flesh or the fork."""
+        """No links: no skewer forces on the flesh or the fork (written once until forces
+        are written again)."""
+        if self._none_written:
+            return
+        self._none_written = True
         self.force = np.zeros((0, 3))
         self.node_force = np.zeros((len(self._stable), 3))
         self.damping.off()
-        data.xfrc_applied[self.material.nodes, :3] = 0.0
+        data.xfrc_applied[self._node_rows, :3] = 0.0
         data.xfrc_applied[self._fork] = 0.0
 
     def _grow(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
@@ -345,17 +356,19 @@ class Skewer:
         fit = self.material.rigid_fit(nodes)
         tip_u = self.material.locate(tips, nodes, fit)
         axis_rest = fit[0].T @ R_tip[:, 2]  # the tines, at rest
+        located = np.isfinite(tip_u).all(axis=1)
+        inside = (self.material.depth(np.where(located[:, None], tip_u, 0.5)) > 0.0).tolist()
         events = []
         for i in range(len(TINE_OFFSETS)):
             now = tip_u[i]
-            if not np.all(np.isfinite(now)):
+            if not located[i]:
                 self._entry[i] = None
                 continue
-            if self.material.depth(now[None])[0] <= 0.0 or self._entry[i] is None:
+            if not inside[i] or self._entry[i] is None:
                 self._entry[i] = now  # outside: where a channel would start
                 continue
             if not driven[i]:
-                if not (self.tine == i).any():
+                if not self._per_tine[i]:
                     self._entry[i] = now  # a new channel would start here
                 continue
             added = self._extend(i, now, tips[i], R_tip, nodes, axis_rest)
@@ -391,6 +404,7 @@ class Skewer:
         p = self.material.positions(u, nodes)
         idx, w = self.material.weights(u)
         self.tine = np.concatenate([self.tine, np.full(len(u), i)])
+        self._count()
         self.u = np.vstack([self.u, u])
         self.anchor = np.vstack([self.anchor, (p - tip) @ R_tip])  # in the tip frame
         self.length = np.concatenate([self.length, np.full(len(u), advance / n)])

@@ -45,21 +45,27 @@ def trial_links(
     across_per_m = np.empty(n)
     slipped = np.empty(n, np.bool_)
     for link in range(n):
-        p = _interpolate(idx[link], w[link], nodes)
-        tip = tips[tine[link]]
-        r = _place(tip, anchor[link], R_tip) - p
-        along = 0.0  # r . axis
-        tip_along = 0.0  # (tip - p) . axis
+        t = tine[link]
+        along = 0.0  # r . axis, r = place - flesh point
+        tip_along = 0.0  # (tip - flesh point) . axis
         for a in range(3):
-            along += r[a] * R_tip[a, 2]
-            tip_along += (tip[a] - p[a]) * R_tip[a, 2]
+            p_a = 0.0
+            for c in range(8):
+                p_a += w[link, c] * nodes[idx[link, c], a]
+            place_a = tips[t, a]
+            for b in range(3):
+                place_a += anchor[link, b] * R_tip[a, b]
+            r_a = place_a - p_a
+            r_across[link, a] = r_a
+            along += r_a * R_tip[a, 2]
+            tip_along += (tips[t, a] - p_a) * R_tip[a, 2]
         stretch = min(max(along, along_lo[link] / k[link]), along_hi[link] / k[link])
         slid = anchor[link, 2] - (along - stretch)
         anchor[link, 2] = min(max(slid, -tine_length), 0.0)
         r_along[link] = tip_along + anchor[link, 2]
         norm2 = 0.0
         for a in range(3):
-            r_across[link, a] = r[a] - along * R_tip[a, 2]
+            r_across[link, a] -= along * R_tip[a, 2]
             norm2 += r_across[link, a] ** 2
         across_per_m[link] = k[link] * math.sqrt(norm2) / length[link]
         slipped[link] = slid > 0.0 and tip_along < 0.0
@@ -125,6 +131,39 @@ def tine_velocity_at_nodes(k, idx, w, stiffness, v_place) -> np.ndarray:
 
 
 @numba.njit(cache=True, error_model="numpy")
+def link_bounds(k, idx, w, stiffness, grip, node_damping_force, axis):
+    """``damping_share`` of the nodes' damping along the tine ``axis`` (3,), then
+    ``along_bounds``, in one pass (those two in numpy are this kernel's oracle).
+
+    Args:
+        k, idx, w: (n,), (n, 8), (n, 8) the links' stiffness [N/m], trilinear nodes and
+            weights; stiffness: (N,) what they put on each node [N/m]; grip: (n,) their
+            grips [N]; node_damping_force: (N, 3) the damping on each node at the last
+            step [N].
+
+    Returns:
+        lo, hi (n,), (n,): the least and most spring force along the tine [N].
+    """
+    per_stiffness = np.zeros(len(stiffness))
+    for j in range(len(stiffness)):
+        if stiffness[j] > 0.0:
+            along = 0.0
+            for a in range(3):
+                along += node_damping_force[j, a] * axis[a]
+            per_stiffness[j] = along / stiffness[j]
+    lo = np.empty(len(k))
+    hi = np.empty(len(k))
+    for link in range(len(k)):
+        share = 0.0
+        for c in range(8):
+            share += w[link, c] * per_stiffness[idx[link, c]]
+        damping = min(max(k[link] * share, -grip[link]), grip[link])
+        lo[link] = -grip[link] - damping
+        hi[link] = grip[link] - damping
+    return lo, hi
+
+
+@numba.njit(cache=True, error_model="numpy")
 def damping_forces(
     k, idx, w, grip, v_place, stiffness, node_mass, ratio, node_vel, axis, node_pos, fork_com
 ):
@@ -161,44 +200,30 @@ def damping_forces(
     drive = np.zeros((n_nodes, 3))
     reaction = np.zeros(6)
     for j in range(n_nodes):
-        v_tine = np.zeros(3)
         if stiffness[j] > 0.0:
             for a in range(3):
-                v_tine[a] = moved[j, a] / stiffness[j]
+                moved[j, a] /= stiffness[j]  # now the tines' velocity at the node
+        else:
+            moved[j] = 0.0
         if np.isfinite(node_mass[j]):
             rate[j] = 2.0 * ratio * math.sqrt(node_mass[j] * stiffness[j])
-        relative = v_tine - node_vel[j]
-        along_v = relative[0] * axis[0] + relative[1] * axis[1] + relative[2] * axis[2]
-        along = abs(rate[j] * along_v)
-        rate[j] *= min(1.0, node_grip[j] / max(along, 1e-300))
+        along_v = 0.0
         for a in range(3):
-            force[j, a] = rate[j] * relative[a]
-            drive[j, a] = rate[j] * v_tine[a]
+            along_v += (moved[j, a] - node_vel[j, a]) * axis[a]
+        rate[j] *= min(1.0, node_grip[j] / max(abs(rate[j] * along_v), 1e-300))
+        for a in range(3):
+            force[j, a] = rate[j] * (moved[j, a] - node_vel[j, a])
+            drive[j, a] = rate[j] * moved[j, a]
             reaction[a] -= force[j, a]
-        arm = node_pos[j] - fork_com
-        reaction[3] -= arm[1] * force[j, 2] - arm[2] * force[j, 1]
-        reaction[4] -= arm[2] * force[j, 0] - arm[0] * force[j, 2]
-        reaction[5] -= arm[0] * force[j, 1] - arm[1] * force[j, 0]
+        _add_moment(reaction, node_pos[j], fork_com, force[j], -1.0)
     return rate, force, drive, reaction
 
 
 @numba.njit(cache=True, error_model="numpy")
 def link_forces(
-    r_along,
-    r_across,
-    k_spring,
-    idx,
-    w,
-    tips,
-    tine,
-    anchor,
-    R_tip,
-    along_lo,
-    along_hi,
-    cap_across,
-    fork_com,
-    n_nodes,
-):
+    r_along, r_across, k_spring, idx, w, tips, tine, anchor, R_tip, along_lo, along_hi,
+    cap_across, fork_com, n_nodes,
+):  # fmt: skip
     """The links' spring forces, each within its caps, scattered onto the nodes by the
     trilinear weights; the opposite force and its moment on the fork. (Their damping is
     the nodes' dof damping: ``node_damping``.)
@@ -218,58 +243,88 @@ def link_forces(
     force = np.empty((n, 3))
     node_force = np.zeros((n_nodes, 3))
     fork_wrench = np.zeros(6)
+    place = np.empty(3)
     for link in range(n):
-        place = _place(tips[tine[link]], anchor[link], R_tip)
-        f = np.empty(3)
+        along = 0.0
         for a in range(3):
-            f[a] = k_spring[link] * (r_along[link] * R_tip[a, 2] + r_across[link, a])
-        force[link] = _capped(f, R_tip, along_lo[link], along_hi[link], cap_across[link])
+            force[link, a] = k_spring[link] * (r_along[link] * R_tip[a, 2] + r_across[link, a])
+            along += force[link, a] * R_tip[a, 2]
+        norm2 = 0.0
         for a in range(3):
+            force[link, a] -= along * R_tip[a, 2]  # the part across the tine
+            norm2 += force[link, a] ** 2
+        along = min(max(along, along_lo[link]), along_hi[link])
+        scale = min(1.0, cap_across[link] / max(math.sqrt(norm2), 1e-300))
+        for a in range(3):
+            force[link, a] = along * R_tip[a, 2] + force[link, a] * scale
             for c in range(8):
                 node_force[idx[link, c], a] += w[link, c] * force[link, a]
             fork_wrench[a] -= force[link, a]
-        arm = place - fork_com
-        fork_wrench[3] -= arm[1] * force[link, 2] - arm[2] * force[link, 1]
-        fork_wrench[4] -= arm[2] * force[link, 0] - arm[0] * force[link, 2]
-        fork_wrench[5] -= arm[0] * force[link, 1] - arm[1] * force[link, 0]
+            place[a] = tips[tine[link], a]
+            for b in range(3):
+                place[a] += anchor[link, b] * R_tip[a, b]
+        _add_moment(fork_wrench, place, fork_com, force[link], -1.0)
     return force, node_force, fork_wrench
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _interpolate(idx, w, values):
-    """(3,) the trilinear interpolation ``sum_c w[c] values[idx[c]]`` over a cell's 8
-    corners (``values`` (N, 3): node positions or velocities)."""
-    out = np.zeros(3)
-    for c in range(8):
-        for a in range(3):
-            out[a] += w[c] * values[idx[c], a]
-    return out
+def link_step(
+    r_along, r_across, k, idx, w, tips, tine, anchor, R_tip, along_lo, along_hi, cap_across,
+    fork_com, grip, stiffness, node_mass, ratio, node_vel, node_pos, tip, R_step, tip_before,
+    dt,
+):  # fmt: skip
+    """One step's forces of the kept links in one call: ``link_forces``, then
+    ``damping_forces`` at ``ratio`` against the places' velocities over the fork's last
+    step (``place_velocities``: its ``tip``, ``R_step``, ``tip_before``, ``dt``). The
+    arguments as those three take them.
+
+    Returns:
+        force (n, 3) of each spring on the flesh; node_force (N, 3) springs and damping on
+        each node; node_applied (N, 3) what to apply at the nodes explicitly (springs and
+        the damping's part ``rate v_tine``); fork_applied (6,) the opposite on the fork
+        about its centre of mass; rate (N,) the nodes' damping [N s/m]; damping (N, 3) the
+        damping at the nodes' velocities (``damping_forces``' force) [N].
+    """
+    force, springs, wrench = link_forces(
+        r_along, r_across, k, idx, w, tips, tine, anchor, R_tip, along_lo, along_hi,
+        cap_across, fork_com, len(stiffness),
+    )  # fmt: skip
+    v_place = place_velocities(tips, tine, anchor, R_tip, tip, R_step, tip_before, dt)
+    rate, damping, drive, reaction = damping_forces(
+        k, idx, w, grip, v_place, stiffness, node_mass, ratio, node_vel, R_tip[:, 2], node_pos,
+        fork_com,
+    )  # fmt: skip
+    return force, springs + damping, springs + drive, wrench + reaction, rate, damping
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _place(tip, anchor, R_tip):
-    """(3,) a link's place on its tine in the world: ``tip + R_tip @ anchor``."""
+def place_velocities(tips, tine, anchor, R_tip, tip, R_step, tip_before, dt):
+    """(n, 3) velocities [m/s] of the links' places on the tines (``tips[tine] + R_tip @
+    anchor``) over the fork's last step (``skewer.TineMotion``: its fields; dt 0: at
+    rest, zero), ``TineMotion.velocity`` in one pass (its oracle)."""
+    n = len(tine)
+    out = np.zeros((n, 3))
+    if dt <= 0.0:
+        return out
     place = np.empty(3)
-    for a in range(3):
-        place[a] = tip[a]
-        for b in range(3):
-            place[a] += anchor[b] * R_tip[a, b]
-    return place
+    for link in range(n):
+        for a in range(3):
+            place[a] = tips[tine[link], a]
+            for b in range(3):
+                place[a] += anchor[link, b] * R_tip[a, b]
+        for a in range(3):
+            before = tip_before[a]
+            for b in range(3):
+                before += (place[b] - tip[b]) * R_step[b, a]
+            out[link, a] = (place[a] - before) / dt
+    return out
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _capped(f, R_tip, along_lo, along_hi, cap_across):
-    """(3,) a force within its bounds along the tine (``R_tip``'s z) and its cap across it
-    [N]."""
-    along = f[0] * R_tip[0, 2] + f[1] * R_tip[1, 2] + f[2] * R_tip[2, 2]
-    across = np.empty(3)
-    norm2 = 0.0
-    for a in range(3):
-        across[a] = f[a] - along * R_tip[a, 2]
-        norm2 += across[a] ** 2
-    along = min(max(along, along_lo), along_hi)
-    scale = min(1.0, cap_across / max(math.sqrt(norm2), 1e-300))
-    out = np.empty(3)
-    for a in range(3):
-        out[a] = along * R_tip[a, 2] + across[a] * scale
-    return out
+def _add_moment(wrench, point, about, force, sign):
+    """Add ``sign`` times the moment of ``force`` (3,) at ``point`` (3,) about ``about``
+    (3,) to ``wrench[3:]`` (6,)."""
+    x, y, z = point[0] - about[0], point[1] - about[1], point[2] - about[2]
+    wrench[3] += sign * (y * force[2] - z * force[1])
+    wrench[4] += sign * (z * force[0] - x * force[2])
+    wrench[5] += sign * (x * force[1] - y * force[0])

@@ -15,6 +15,8 @@ with ``xi = (u - 1/2) size``. Lengths in metres.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numba
 import numpy as np
@@ -70,9 +72,14 @@ class SliceMaterial:
         """Rest radius of the slice [m]: the grid is the cylinder's bounding box."""
         self.half_thickness = float(self.size[2] / 2)
         self._strides = np.array([self.shape[1] * self.shape[2], self.shape[2], 1])
-        self._rest_centred_t = (rest - rest.mean(axis=0)).T
+        self._rest_centred_t = np.ascontiguousarray((rest - rest.mean(axis=0)).T)
         self._rest_mean = rest.mean(axis=0)
         self._dofs = model.body_dofadr[self.nodes[self._moving]][:, None] + np.arange(3)
+        every = len(self._moving) == len(self.nodes)
+        self._node_rows = rows(self.nodes) if every else None
+        """The nodes' rows of ``xpos`` when none is pinned (a slice where consecutive)."""
+        self._dof_rows = rows(self._dofs.ravel()) if every else None
+        """Their dofs, x, y, z of each, likewise."""
 
     def node_masses(self, model: mujoco.MjModel) -> np.ndarray:
         """(n_nodes,) the nodes' masses [kg]; a pinned node's is infinite."""
@@ -82,8 +89,8 @@ class SliceMaterial:
 
     def node_positions(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world positions of the nodes now [m]."""
-        if len(self._moving) == len(self.nodes):
-            return data.xpos[self.nodes]
+        if self._node_rows is not None:
+            return data.xpos[self._node_rows].copy()
         positions = self._pinned_world.copy()
         positions[self._moving] = data.xpos[self.nodes[self._moving]]
         return positions
@@ -91,6 +98,8 @@ class SliceMaterial:
     def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run
         along the grid axes)."""
+        if self._dof_rows is not None:
+            return data.qvel[self._dof_rows].reshape(-1, 3) @ self.R_rest.T
         v = np.zeros((len(self.nodes), 3))
         v[self._moving] = data.qvel[self._dofs] @ self.R_rest.T
         return v
@@ -119,11 +128,7 @@ class SliceMaterial:
     def rigid_fit(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rigid motion carrying the rest grid closest to the nodes (Kabsch): R (3, 3)
         and t (3,) with ``world ~ R @ rest + t``."""
-        mean = nodes.mean(axis=0)
-        U, _, Vt = np.linalg.svd(self._rest_centred_t @ (nodes - mean))
-        D = np.eye(3)
-        D[2, 2] = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
-        R = Vt.T @ D @ U.T
+        R, mean = _kabsch(self._rest_centred_t, nodes)
         return R, mean - R @ self._rest_mean
 
     def locate(
@@ -138,9 +143,29 @@ class SliceMaterial:
         that do not converge (a point far outside a strongly sheared edge cell) are NaN: no
         material lies there."""
         points = np.atleast_2d(np.asarray(points, float))
-        R, t = self.rigid_fit(nodes) if fit is None else fit
-        guess = ((points - t) @ R - self.lo) / self.size
+        fit = self.rigid_fit(nodes) if fit is None else fit
+        guess = self._rigid_guess(points, fit)
         return _locate(points, nodes, guess, self.cells, self._strides, NEWTON_STEPS)
+
+    def _rigid_guess(self, points: np.ndarray, fit: tuple[np.ndarray, np.ndarray]):
+        """(n, 3) the material coordinates of world points (n, 3) if the slice were the rest
+        grid moved by the rigid fit ``fit`` (``rigid_fit``)."""
+        R, t = fit
+        return ((points - t) @ R - self.lo) / self.size
+
+    def depth_bound(
+        self, points: np.ndarray, nodes: np.ndarray, fit: tuple[np.ndarray, np.ndarray]
+    ) -> np.ndarray:
+        """(n,) an upper bound of ``depth(locate(points))`` [m] for world points (n, 3), with
+        no Newton: the depth of their rigid-fit guess plus ``d``, the largest distance of a
+        node from where the rigid fit ``fit`` puts it. Inside the grid the trilinear map
+        is a convex combination of nodes and the rigid map reproduces it for the rest grid,
+        so a point's material point lies within ``d`` (rest metric) of its guess; the depth
+        is 1-Lipschitz there; and every point of positive depth lies inside the grid."""
+        R, t = fit
+        reach = np.sqrt(((nodes - (self.rest @ R.T + t)) ** 2).sum(axis=1).max())
+        shape = (self.radius, self.half_thickness)
+        return _rigid_depths(np.atleast_2d(points), R, t, self.lo + self.size / 2, *shape) + reach
 
     def rest_point(self, u: np.ndarray) -> np.ndarray:
         """(n, 3) rest positions in the slice frame, origin at its centre [m]."""
@@ -153,6 +178,15 @@ class SliceMaterial:
         return np.minimum(
             self.radius - np.hypot(xi[:, 0], xi[:, 1]), self.half_thickness - np.abs(xi[:, 2])
         )
+
+
+def rows(ids: np.ndarray) -> slice | np.ndarray:
+    """The rows ``ids`` (n,) of a MuJoCo array: a slice when they are consecutive (a view:
+    read and written without a copy), else ``ids`` themselves."""
+    ids = np.asarray(ids)
+    if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids))):
+        return slice(int(ids[0]), int(ids[0]) + len(ids))
+    return ids
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -229,4 +263,41 @@ def _locate(points, nodes, guess, cells, strides, steps):
             out[p, 0], out[p, 1], out[p, 2] = u0, u1, u2
         else:
             out[p, 0] = out[p, 1] = out[p, 2] = np.nan
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _kabsch(rest_centred_t, nodes):
+    """The rotation (3, 3) best carrying the centred rest grid ``rest_centred_t`` (3, N)
+    onto the nodes (N, 3) about their mean, and that mean (3,): the SVD of their
+    covariance, a reflection turned into a rotation."""
+    mean = np.zeros(3)
+    for i in range(nodes.shape[0]):
+        for a in range(3):
+            mean[a] += nodes[i, a]
+    mean /= nodes.shape[0]
+    H = np.zeros((3, 3))
+    for i in range(nodes.shape[0]):
+        for a in range(3):
+            for b in range(3):
+                H[a, b] += rest_centred_t[a, i] * (nodes[i, b] - mean[b])
+    U, _, Vt = np.linalg.svd(H)
+    D = np.eye(3)
+    if np.linalg.det(Vt.T @ U.T) < 0.0:
+        D[2, 2] = -1.0
+    return Vt.T @ D @ U.T, mean
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rigid_depths(points, R, t, centre, radius, half_thickness):
+    """(n,) ``depth`` of the rigid-fit guesses of world points (n, 3) (``R``, ``t``: the
+    fit; ``centre`` (3,): the rest grid's centre; the rest cylinder's radius and half
+    thickness) [m]."""
+    out = np.empty(points.shape[0])
+    for p in range(points.shape[0]):
+        d0, d1, d2 = points[p, 0] - t[0], points[p, 1] - t[1], points[p, 2] - t[2]
+        x = d0 * R[0, 0] + d1 * R[1, 0] + d2 * R[2, 0] - centre[0]  # the rest point
+        y = d0 * R[0, 1] + d1 * R[1, 1] + d2 * R[2, 1] - centre[1]
+        z = d0 * R[0, 2] + d1 * R[1, 2] + d2 * R[2, 2] - centre[2]
+        out[p] = min(radius - math.hypot(x, y), half_thickness - abs(z))
     return out

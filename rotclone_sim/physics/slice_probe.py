@@ -125,7 +125,11 @@ class SliceProbe:
         )
         if not len(near):
             return 0.0
-        depth = self.material.depth(self.material.locate(near, nodes))
+        fit = self.material.rigid_fit(nodes)
+        near = near[self.material.depth_bound(near, nodes, fit) > 0.0]  # the rest: outside
+        if not len(near):
+            return 0.0
+        depth = self.material.depth(self.material.locate(near, nodes, fit))
         return float(np.nanmax(depth, initial=0.0).clip(0.0))
 
     def contact_forces(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
