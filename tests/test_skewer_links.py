@@ -12,12 +12,16 @@ from rotclone_sim.constants import TINE_LENGTH
 from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
 from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
+    TineMotion,
     along_bounds,
     damping_forces,
     damping_share,
+    link_bounds,
     link_forces,
+    link_step,
     node_damping,
     node_stiffness,
+    place_velocities,
     saturated_rate,
     tine_velocity_at_nodes,
     trial_links,
@@ -326,3 +330,73 @@ def test_dof_damping_is_implicit_where_an_explicit_damper_diverges():
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_DISCRETE
     assert _kicked_node(False, 100.0) < 1e-4
     assert _kicked_node(True, 100.0) > 1.0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_compiled_bounds_are_the_damping_share_within_the_grip(seed):
+    """``link_bounds`` against ``damping_share`` then ``along_bounds`` in numpy, with nodes
+    without links and shares past the grip either way (each case checked present)."""
+    rng = np.random.default_rng(seed)
+    k = rng.uniform(50, 150, N_LINKS)
+    idx = rng.integers(0, N_NODES - 12, (N_LINKS, 8))
+    w = rng.dirichlet(np.ones(8), N_LINKS)
+    stiffness = node_stiffness(k, idx, w, N_NODES)
+    grip = rng.uniform(0.5, 4, N_LINKS) * 1e-3
+    node_damping_force = rng.normal(0, 0.01, (N_NODES, 3))
+    axis = _rotation(rng)[:, 2]
+    share = damping_share(k, idx, w, stiffness, node_damping_force @ axis)
+    want = along_bounds(grip, share)
+    got = link_bounds(k, idx, w, stiffness, grip, node_damping_force, axis)
+    for a, b in zip(got, want, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-18)
+    assert (share > grip).any() and (share < -grip).any() and (np.abs(share) < grip).any()
+
+
+@pytest.mark.parametrize("dt", [0.0, 0.002])
+def test_the_places_velocities_are_the_forks_rigid_motion(state, dt):
+    """``place_velocities`` against ``TineMotion.velocity`` of the places written out,
+    over a step that turns and moves the fork (and at rest: dt 0)."""
+    rng = np.random.default_rng(5)
+    motion = TineMotion(state["tips"][0], _rotation(rng), state["tips"][0] - 1e-4, dt)
+    places = state["tips"][state["tine"]] + state["anchor"] @ state["R_tip"].T
+    got = place_velocities(state["tips"], state["tine"], state["anchor"], state["R_tip"], *motion)
+    np.testing.assert_allclose(got, motion.velocity(places), rtol=1e-12, atol=1e-12)
+    assert (np.abs(got).max() > 1.0) == (dt > 0)
+
+
+def test_one_step_of_the_links_is_its_parts_composed(state):
+    """``link_step`` against ``link_forces``, ``place_velocities`` and ``damping_forces``
+    called one by one: the sums it returns and what it hands on to each part."""
+    rng = np.random.default_rng(6)
+    s, anchor = state, state["anchor"].copy()
+    length = s["length"]
+    lo, hi = along_bounds(s["grip"] * length, s["damping"])
+    r_along, r_across, _, _ = trial_links(
+        s["nodes"], s["idx"], s["w"], s["tips"], s["tine"], anchor, s["R_tip"], s["k"], lo, hi,
+        length, TINE_LENGTH,
+    )  # fmt: skip
+    stiffness = node_stiffness(s["k"], s["idx"], s["w"], N_NODES)
+    mass = rng.uniform(2e-4, 5e-4, N_NODES)
+    node_vel = rng.normal(0, 0.02, (N_NODES, 3))
+    motion = TineMotion(s["tips"][1], _rotation(rng), s["tips"][1] + 2e-5, 0.002)
+    links = (s["k"], s["idx"], s["w"], s["tips"], s["tine"], anchor, s["R_tip"], lo, hi)
+    cap, grip = s["cut"] * length, s["grip"] * length
+    force, node_force, applied, fork, rate, damping = link_step(
+        r_along, r_across, *links, cap, s["fork_com"], grip, stiffness, mass, 1.0, node_vel,
+        s["nodes"], *motion,
+    )  # fmt: skip
+    want_force, springs, wrench = link_forces(
+        r_along, r_across, *links, cap, s["fork_com"], N_NODES
+    )  # fmt: skip
+    v_place = place_velocities(s["tips"], s["tine"], anchor, s["R_tip"], *motion)
+    want_rate, want_damping, drive, reaction = damping_forces(
+        s["k"], s["idx"], s["w"], grip, v_place, stiffness, mass, 1.0, node_vel,
+        s["R_tip"][:, 2], s["nodes"], s["fork_com"],
+    )  # fmt: skip
+    np.testing.assert_array_equal(force, want_force)
+    np.testing.assert_array_equal(node_force, springs + want_damping)
+    np.testing.assert_array_equal(applied, springs + drive)
+    np.testing.assert_array_equal(fork, wrench + reaction)
+    np.testing.assert_array_equal(rate, want_rate)
+    np.testing.assert_array_equal(damping, want_damping)
+    assert np.abs(drive).max() > 0 and np.abs(reaction).max() > 0

@@ -29,7 +29,7 @@ Nothing is welded or moved by hand; call ``Skewer.step_update`` after every ``mj
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from typing import Literal
 
 import mujoco
 import numpy as np
@@ -38,7 +38,7 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
-from rotclone_sim.physics.skewer_links import link_step, node_stiffness, trial_links
+from rotclone_sim.physics.skewer_links import TineMotion, link_step, node_stiffness, trial_links
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -66,23 +66,6 @@ for tomato): the arm pierces that hard, the slice's own relaxation onto a tine a
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
 EventKind = Literal["capture", "slip", "tear"]
-
-
-class TineMotion(NamedTuple):
-    """The fork's rigid motion over the last step: a point fixed to it, now at ``x``, was
-    at ``R_step^T (x - tip) + tip_before`` (rows: ``(x - tip) @ R_step + tip_before``)
-    ``dt`` ago (dt 0: no step yet, at rest). Positions [m] (3,), R_step (3, 3), dt [s]."""
-
-    tip: np.ndarray
-    R_step: np.ndarray
-    tip_before: np.ndarray
-    dt: float
-
-    def velocity(self, points: np.ndarray) -> np.ndarray:
-        """(n, 3) velocities [m/s] of points (n, 3) fixed to the fork."""
-        if self.dt <= 0.0:
-            return np.zeros_like(points)
-        return (points - ((points - self.tip) @ self.R_step + self.tip_before)) / self.dt
 
 
 @dataclass(frozen=True)

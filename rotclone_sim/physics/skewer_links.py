@@ -1,8 +1,10 @@
 """The skewer's per-step arithmetic on its links, compiled: the trial springs against the
-grip and cut laws, then the kept links' forces on the flesh's nodes and on the fork.
+grip and cut laws, then the kept links' forces (springs and damping) on the flesh's nodes
+and on the fork, over the fork's motion in the step (``TineMotion``).
 
-``physics.skewer`` keeps the channels (which links exist, where they sit) and calls these
-two kernels once a step; the laws and their figures are documented there. Each link ``l``
+``physics.skewer`` keeps the channels (which links exist, where they sit) and calls
+``link_bounds``, ``trial_links`` and ``link_step`` once a step; the laws and their figures
+are documented there; the numpy functions here are the compiled ones' oracles. Each link ``l``
 joins the flesh point ``sum_c w[l, c] nodes[idx[l, c]]`` (its cell's 8 nodes, trilinear
 weights) to its place on tine ``tine[l]``: ``tips[tine[l]] + R_tip @ anchor[l]``. Lengths
 in metres, forces in newtons, world frame; ``n`` links, ``N`` nodes.
@@ -11,9 +13,27 @@ in metres, forces in newtons, world frame; ``n`` links, ``N`` nodes.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
+
+
+class TineMotion(NamedTuple):
+    """The fork's rigid motion over the last step: a point fixed to it, now at ``x``, was
+    at ``R_step^T (x - tip) + tip_before`` (rows: ``(x - tip) @ R_step + tip_before``)
+    ``dt`` ago (dt 0: no step yet, at rest). Positions [m] (3,), R_step (3, 3), dt [s]."""
+
+    tip: np.ndarray
+    R_step: np.ndarray
+    tip_before: np.ndarray
+    dt: float
+
+    def velocity(self, points: np.ndarray) -> np.ndarray:
+        """(n, 3) velocities [m/s] of points (n, 3) fixed to the fork."""
+        if self.dt <= 0.0:
+            return np.zeros_like(points)
+        return (points - ((points - self.tip) @ self.R_step + self.tip_before)) / self.dt
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -300,7 +320,7 @@ def link_step(
 @numba.njit(cache=True, error_model="numpy")
 def place_velocities(tips, tine, anchor, R_tip, tip, R_step, tip_before, dt):
     """(n, 3) velocities [m/s] of the links' places on the tines (``tips[tine] + R_tip @
-    anchor``) over the fork's last step (``skewer.TineMotion``: its fields; dt 0: at
+    anchor``) over the fork's last step (``TineMotion``: its fields; dt 0: at
     rest, zero), ``TineMotion.velocity`` in one pass (its oracle)."""
     n = len(tine)
     out = np.zeros((n, 3))
