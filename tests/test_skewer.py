@@ -12,7 +12,7 @@ from dm_control import mjcf
 
 from rotclone_sim.constants import MESH_DIR, TINE_RADIUS
 from rotclone_sim.errors import SceneError
-from rotclone_sim.models import tomato
+from rotclone_sim.models import fork, tomato
 from rotclone_sim.models.fork import build_fork_mjcf
 from rotclone_sim.physics import skewer
 from rotclone_sim.physics.rig import RigRun
@@ -34,13 +34,12 @@ class RecordingSkewer(skewer.Skewer):
         self.worst_along = self.worst_across = self.worst_imbalance = 0.0
         self.worst_stiffness = 0.0
         self.recaptured_cut = self.grew_after_cut = False
-        bounds = self.damping.spring_bounds
 
-        def recording(*args):
-            self._bounds = bounds(*args)
-            return self._bounds
-
-        self.damping.spring_bounds = recording  # the bounds each step's springs had
+    def _trial(self, *args):
+        trial = super()._trial(*args)
+        self._bounds = trial[:2]  # the bounds each step's springs had
+        self._kept = ~(trial[6] | trial[5])  # not torn, not slipped
+        return trial
 
     def step_update(self, model, data):
         events = super().step_update(model, data)
@@ -84,7 +83,7 @@ class RecordingSkewer(skewer.Skewer):
 
 def test_add_skewer_names_the_missing_fork():
     with pytest.raises(SceneError, match="fork"):
-        skewer.add_skewer(mjcf.RootElement())
+        fork.add_skewer(mjcf.RootElement())
 
 
 def test_skewer_needs_the_fork_and_a_trilinear_slice():
@@ -95,10 +94,10 @@ def test_skewer_needs_the_fork_and_a_trilinear_slice():
     with pytest.raises(SceneError, match="fork"):
         skewer.Skewer(model, mujoco.MjData(model), FIRM)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR)))
-    skewer.add_skewer(root)
+    fork.add_skewer(root)
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
     tine = model.geom("fork/tine_0").id
-    assert model.geom_contype[tine] == skewer.TINE_CONTYPE  # the slice passes through
+    assert model.geom_contype[tine] == fork.TINE_CONTYPE  # the slice passes through
 
 
 def test_a_reused_model_starts_without_the_last_runs_damping():
@@ -108,7 +107,7 @@ def test_a_reused_model_starts_without_the_last_runs_damping():
     root.option.set_attributes(**tomato.PHYSICS_OPTIONS)
     tomato.add_slice(root, (0, 0, 0.02), FIRM)
     root.worldbody.attach(build_fork_mjcf(str(MESH_DIR)))
-    skewer.add_skewer(root)
+    fork.add_skewer(root)
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
     model.dof_damping[:] = 5.0
     sk = skewer.Skewer(model, mujoco.MjData(model), FIRM)
@@ -220,13 +219,12 @@ class StretchReleaseSkewer(skewer.Skewer):
     lies past the tip, though its place on the tine has not slid there (the link's
     compliance alone stretched the flesh past the tip)."""
 
-    def _remove(self, data, torn, slipped, across_per_m):
-        tip, R_tip = self.tip_frame(data)
-        tips = (tip + self._offsets @ R_tip.T)[self.tine]
-        nodes = self.material.node_positions(data)
+    def _trial(self, tips, R_tip, nodes, grip):
+        *trial, slipped, torn, _ = super()._trial(tips, R_tip, nodes, grip)
         flesh = np.einsum("nk,nkj->nj", self._w, nodes[self._idx])
-        past = np.einsum("nj,j->n", flesh - tips, R_tip[:, 2]) > 0.0
-        return super()._remove(data, torn, slipped | past, across_per_m)
+        past = np.einsum("nj,j->n", flesh - tips[self.tine], R_tip[:, 2]) > 0.0
+        slipped = slipped | past
+        return *trial, slipped, torn, int((slipped | torn).sum())
 
 
 @pytest.mark.physics

@@ -8,6 +8,9 @@ tine tips: z along the tines (pointing out), y the face normal (the side a slice
 when the tines are horizontal), x = y cross z across the width. The bend lets the handle
 clear the board when the tines lie flat: then the handle rises at ``BEND_ANGLE``.
 
+``add_skewer`` gives the tines their collision bits: they pass through the slice (MuJoCo
+cannot pierce a flex; ``physics.skewer`` models their hold on the flesh) and touch the board.
+
 Figures from reference/facts.md: length 178-203 mm, head 19-25 mm wide, 4 tines 35-45 mm
 long, 3 mm wide with 3-4 mm gaps, mass 40-85 g.
 """
@@ -17,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
+from rotclone_sim.errors import SceneError
 from rotclone_sim.transforms import make_transform, rot_x
 
 HANDLE_LENGTH = 0.140
@@ -37,6 +41,10 @@ R_MOUNT_TIP = rot_x(-BEND_ANGLE)
 """Orientation of the tip frame in F: z_tip = (0, sin b, cos b)."""
 T_MOUNT_TIP = make_transform(R_MOUNT_TIP, BEND_POINT_F + TINE_LENGTH * R_MOUNT_TIP[:, 2])
 """Pose of the tip frame in the mount frame F, (4, 4)."""
+TINE_CONTYPE = 2
+"""contype of the tines: bit 2 only, so the slice (bit 1) passes through them."""
+TINE_CONAFFINITY = 2
+"""conaffinity of the tines: a board or table they should touch needs bit 2 (e.g. 3)."""
 
 
 def build_fork_mjcf(mesh_dir: str):
@@ -106,3 +114,20 @@ def build_fork_mjcf(mesh_dir: str):
         group=4,
     )
     return root
+
+
+def add_skewer(root) -> None:
+    """Give the tines their collision bits: they touch the board and table, not the slice.
+
+    Args:
+        root: dm_control ``mjcf.RootElement`` holding the attached fork (``fork/tine_i``).
+    """
+    for i in range(len(TINE_OFFSETS)):
+        tine = root.find("geom", f"fork/tine_{i}")
+        if tine is None:
+            raise SceneError(
+                f"add_skewer: no geom fork/tine_{i}; attach the fork of "
+                "rotclone_sim.models.fork.build_fork_mjcf under the prefix 'fork'"
+            )
+        tine.contype = TINE_CONTYPE
+        tine.conaffinity = TINE_CONAFFINITY

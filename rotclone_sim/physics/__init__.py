@@ -4,8 +4,9 @@ calibration."""
 
 from __future__ import annotations
 
+from rotclone_sim.models.fork import add_skewer
 from rotclone_sim.physics.pickup import PickupResult, pickup, replay_demo, run_pickup
-from rotclone_sim.physics.skewer import Skewer, add_skewer
+from rotclone_sim.physics.skewer import Skewer
 
 __all__ = [
     "Skewer",

@@ -5,10 +5,11 @@ the node's velocity relative to the tines (the tines' velocity does not depend o
 node's). It obeys the grip as the springs do: along the tine the damping saturates at the
 grip of the links on the node (viscous while the flesh creeps along a tine, the grip while
 it slides: ``skewer_links.saturated_rate``), and each link's spring keeps spring and damping
-together within its grip (``spring_bounds``). The per-step arithmetic is compiled
-(``skewer_links.damping_forces``, which the skewer's ``skewer_links.link_step`` calls beside
-the springs; ``set`` writes its rates). The skewer owns the slice nodes' dof damping: the
-flexcomp gives them none, and a model reused for another run starts from none again.
+together within its grip (``skewer_links.link_bounds``, from ``force``: the damping at the
+last step). The per-step arithmetic is compiled (``skewer_links.damping_forces``, which the
+skewer's ``skewer_links.link_step`` calls beside the springs; ``set`` writes its rates).
+The skewer owns the slice nodes' dof damping: the flexcomp gives them none, and a model
+reused for another run starts from none again.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from rotclone_sim.physics.skewer_links import link_bounds
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 
 LINK_DAMPING_RATIO = 1.0
@@ -47,7 +47,11 @@ class LinkDamping:
         self._model, self._material = model, material
         self._moving = np.isfinite(node_mass)
         self._dofs = model.body_dofadr[material.nodes[self._moving]][:, None] + np.arange(3)
-        self._rows = rows(self._dofs.ravel())
+        at = rows(self._dofs.ravel())
+        every = isinstance(at, slice) and len(self._dofs) == len(material.nodes)
+        self._every = model.dof_damping[at].reshape(-1, 3) if every else None
+        """(n_nodes, 3) a view of the nodes' dof damping where none is pinned and their
+        dofs are consecutive (written in place), else None."""
         self.force = np.zeros((len(material.nodes), 3))
         """(n_nodes, 3) the damping on each node at the last step's velocities [N] (MuJoCo
         applies it implicitly; this is its explicit estimate, for the accounts)."""
@@ -63,16 +67,12 @@ class LinkDamping:
         self._model.dof_damping[self._dofs] = 0.0
         self.force = np.zeros((len(self._material.nodes), 3))
 
-    def spring_bounds(self, k, idx, w, stiffness, grip, axis):
-        """(n,), (n,) the least and most spring force of each link along the tine ``axis``
-        (3,) [N] that its grip ``grip`` (n,) [N] leaves beside its share of its nodes'
-        damping at the last step (``skewer_links.damping_share``, ``along_bounds``,
-        compiled as ``link_bounds``; the links as in ``apply``)."""
-        return link_bounds(k, idx, w, stiffness, grip, self.force, axis)
-
     def set(self, rate: np.ndarray, force: np.ndarray) -> None:
         """Damp each node at ``rate`` (n_nodes,) [N s/m] from the next step on (its dof
         damping), ``force`` (n_nodes, 3) [N] the damping at this step's velocities
         (``skewer_links.damping_forces``, through ``link_step``)."""
-        self._model.dof_damping[self._rows] = np.repeat(rate[self._moving], 3)
+        if self._every is not None:
+            self._every[:] = rate[:, None]
+        else:
+            self._model.dof_damping[self._dofs] = rate[self._moving, None]
         self.force = force

@@ -18,7 +18,8 @@ import mujoco
 import numpy as np
 
 from rotclone_sim.constants import BOARD_TOP_Z, TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
-from rotclone_sim.physics.skewer import Skewer, SkewerEvent, add_skewer
+from rotclone_sim.models.fork import add_skewer
+from rotclone_sim.physics.skewer import Skewer, SkewerEvent
 from rotclone_sim.physics.slice_probe import SliceProbe
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 
@@ -40,7 +41,7 @@ FORK_SENSOR = "fork_on_slice"
 
 
 def add_fork_physics(root) -> None:
-    """Make a scene's fork a skewer (``skewer.add_skewer``: the tines' collision bits) and
+    """Make a scene's fork a skewer (``fork.add_skewer``: the tines' collision bits) and
     add the ``FORK_SENSOR`` contact sensor that the outcome's force balance reads.
 
     Args:
@@ -209,14 +210,14 @@ class Measurements:
 
     def after_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Record the step just taken (call after ``Skewer.step_update``)."""
-        self.max_embedded = max(self.max_embedded, float(self.skewer.length.sum()))
+        self.max_embedded = max(self.max_embedded, self.skewer.embedded_length)
         if data.time >= self._hold_from and self.skewer.captured_count == 0:
             self.stayed = False
         if data.time >= self._average_from - 1e-9:
             self._average(model, data)
         if self.left_board is None and self._vertex_z.min() > BOARD_TOP_Z + LEFT_BOARD_M:
             self.left_board = float(data.time)
-            self.at_lift = float(self.skewer.length.sum())
+            self.at_lift = self.skewer.embedded_length
         if self._step % EVERY == 0:
             self.peak_bend = max(self.peak_bend, self.probe.bend(data))
             self.max_force = max(self.max_force, self.probe.contact_forces(model, data)[1])

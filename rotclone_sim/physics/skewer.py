@@ -2,8 +2,9 @@
 and the laws that let the flesh follow, slide or be cut (physics model 6).
 
 MuJoCo cannot pierce a flex (a thin tine only sinks into it), so the tines pass through the
-slice (``TINE_CONTYPE``: no tine-slice contact) and their hold on the flesh is modelled, in
-the slice's own material coordinates (``physics.slice_material``), resolved inside a cell:
+slice (``models.fork.add_skewer``: no tine-slice contact) and their hold on the flesh is
+modelled in the slice's own material coordinates (``physics.slice_material``), resolved
+inside a cell:
 
 - **A channel** is the flesh a tine has moved into along its own axis. Each step the tip's
   material point is located; where the tip has advanced along the tine into flesh this
@@ -38,14 +39,16 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
-from rotclone_sim.physics.skewer_links import TineMotion, link_step, node_stiffness, trial_links
+from rotclone_sim.physics.skewer_links import (
+    TineMotion,
+    link_step,
+    node_stiffness,
+    place_velocities,
+    trial_step,
+)
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
-TINE_CONTYPE = 2
-"""contype of the tines: bit 2 only, so the slice (bit 1) passes through them."""
-TINE_CONAFFINITY = 2
-"""conaffinity of the tines: a board or table they should touch needs bit 2 (e.g. 3)."""
 LINK_SPACING = 0.00025
 """Channel points along a tine [m]: 32 over the 8 mm slice (one flex cell): 0.25 mm depth."""
 STABLE_STIFFNESS = 1.0
@@ -88,23 +91,6 @@ class SkewerEvent:
     force: float
 
 
-def add_skewer(root) -> None:
-    """Give the tines their collision bits: they touch the board and table, not the slice.
-
-    Args:
-        root: dm_control ``mjcf.RootElement`` holding the attached fork (``fork/tine_i``).
-    """
-    for i in range(len(TINE_OFFSETS)):
-        tine = root.find("geom", f"fork/tine_{i}")
-        if tine is None:
-            raise SceneError(
-                f"add_skewer: no geom fork/tine_{i}; attach the fork of "
-                "rotclone_sim.models.fork.build_fork_mjcf under the prefix 'fork'"
-            )
-        tine.contype = TINE_CONTYPE
-        tine.conaffinity = TINE_CONAFFINITY
-
-
 class Skewer:
     """The channels of the four tines and their links, updated once a physics step.
 
@@ -142,7 +128,9 @@ class Skewer:
         self._tip_site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "fork/tip")
         if self._fork < 0 or self._tip_site < 0:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
-        self._offsets = np.array([(x, 0.0, 0.0) for x in TINE_OFFSETS])
+        self._tine_x = np.array(TINE_OFFSETS, float)
+        """(4,) the tines' offsets from the tip frame's origin along its x [m]."""
+        self._tine_ids, self._at_tips = np.arange(len(TINE_OFFSETS)), np.zeros((4, 3))
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
@@ -163,6 +151,8 @@ class Skewer:
         """(n_links,) tine of each channel point."""
         self._per_tine = [0] * n
         """Channel points of each tine (``_count``)."""
+        self.embedded_length = 0.0
+        """Total engaged channel length [m] (``length``'s sum)."""
         self.u = np.zeros((0, 3))
         """(n_links, 3) material coordinates of each channel point."""
         self.anchor = np.zeros((0, 3))
@@ -211,7 +201,7 @@ class Skewer:
         """Apply the laws to every link, grow the channels, and write the forces for the
         next step. Returns the events of this step (also appended to ``events``)."""
         tip, R_tip = self.tip_frame(data)
-        tips = tip + self._offsets @ R_tip.T
+        tips = tip + self._tine_x[:, None] * R_tip[:, 0]
         nodes = self.material.node_positions(data)
         new: list[SkewerEvent] = []
         if not len(self.tine) and np.linalg.norm(tip - nodes.mean(axis=0)) > self._far:
@@ -240,22 +230,20 @@ class Skewer:
             return []
         k, stiffness = self._k, self._node_stiffness
         grip = self.grip_per_length * self.length
-        lo, hi = self.damping.spring_bounds(k, self._idx, self._w, stiffness, grip, R_tip[:, 2])
+        lo, hi, r_along, r_across, across_per_m, slipped, torn, dropped = self._trial(
+            tips, R_tip, nodes, grip
+        )
         cap_across = self.cut_per_length * self.length
-        r_along, r_across, across_per_m, slipped = trial_links(
-            nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, k, lo, hi,
-            self.length, TINE_LENGTH,
-        )  # fmt: skip
-        torn = across_per_m > self.cut_per_length
-        events = self._remove(data, torn, slipped, across_per_m)  # may restiffen the rest
-        keep = self._kept
-        if not keep.all():
+        events = []
+        if dropped:
+            events = self._remove(data, torn, slipped, across_per_m)  # restiffens the rest
+            keep = ~(torn | slipped)
             r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
             lo, hi, grip, cap_across = lo[keep], hi[keep], grip[keep], cap_across[keep]
             stiffness = node_stiffness(k, self._idx, self._w, len(stiffness))
-        if not len(self.tine):
-            self._write_none(data)
-            return events
+            if not len(self.tine):
+                self._write_none(data)
+                return events
         self.force, self.node_force, applied, fork_applied, rate, damping = link_step(
             r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
             lo, hi, cap_across, data.xipos[self._fork], grip, stiffness, self._node_mass,
@@ -267,12 +255,19 @@ class Skewer:
         self._none_written = False
         return events
 
+    def _trial(self, tips, R_tip, nodes, grip) -> tuple:
+        """``skewer_links.trial_step`` on the links now: their bounds along the tine (the
+        grip ``grip`` (n_links,) [N] beside the damping), trial springs, and the links the
+        laws drop (slides write ``anchor`` in place)."""
+        return trial_step(
+            nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, self._k,
+            self._node_stiffness, grip, self.damping.force, self.length, TINE_LENGTH,
+            self.cut_per_length,
+        )  # fmt: skip
+
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
-        """Drop torn and slipped links; torn flesh is remembered as cut for its tine. The
-        links kept, (n_links before,) bool, are ``self._kept``."""
-        self._kept = ~(torn | slipped)
-        if not (torn.any() or slipped.any()):
-            return []
+        """Drop torn and slipped links (n_links,) bool; torn flesh is remembered as cut for
+        its tine."""
         events = []
         kinds: tuple[tuple[EventKind, np.ndarray], ...] = (
             ("tear", torn),
@@ -298,14 +293,16 @@ class Skewer:
                 self._entry[i] = None
 
     def _count(self) -> None:
-        """Count each tine's channel points again (after ``tine`` changed)."""
+        """Count each tine's channel points and the channel length again (after the links
+        changed)."""
         self._per_tine = np.bincount(self.tine, minlength=len(TINE_OFFSETS)).tolist()
+        self.embedded_length = float(self.length.sum())
 
     def _select(self, keep: np.ndarray) -> None:
         """Keep only the links ``keep`` (n_links,) bool."""
         self.tine, self.u, self.anchor = self.tine[keep], self.u[keep], self.anchor[keep]
-        self._count()
         self.length, self._idx, self._w = self.length[keep], self._idx[keep], self._w[keep]
+        self._count()
         self._stiffen()
 
     def _stiffen(self) -> None:
@@ -332,8 +329,9 @@ class Skewer:
 
     def _grow(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
         """Add channel points where the fork drives a tip along its tine into uncut flesh."""
-        driven = motion.velocity(tips) @ R_tip[:, 2] > DRIVE_SPEED
-        if not driven.any():  # nothing can grow: a channel starts anew where driving does
+        v_tips = place_velocities(tips, self._tine_ids, self._at_tips, R_tip, *motion)
+        driven = (v_tips @ R_tip[:, 2] > DRIVE_SPEED).tolist()
+        if not any(driven):  # nothing can grow: a channel starts anew where driving does
             self._restart_empty_channels()
             return []
         fit = self.material.rigid_fit(nodes)
@@ -387,11 +385,11 @@ class Skewer:
         p = self.material.positions(u, nodes)
         idx, w = self.material.weights(u)
         self.tine = np.concatenate([self.tine, np.full(len(u), i)])
-        self._count()
         self.u = np.vstack([self.u, u])
         self.anchor = np.vstack([self.anchor, (p - tip) @ R_tip])  # in the tip frame
         self.length = np.concatenate([self.length, np.full(len(u), advance / n)])
         self._idx, self._w = np.vstack([self._idx, idx]), np.vstack([self._w, w])
         self.force = np.vstack([self.force, np.zeros((len(u), 3))])  # no force until next step
+        self._count()
         self._stiffen()
         return float(len(u) * advance / n)

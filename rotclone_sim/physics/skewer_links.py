@@ -92,6 +92,31 @@ def trial_links(
     return r_along, r_across, across_per_m, slipped
 
 
+@numba.njit(cache=True, error_model="numpy")
+def trial_step(
+    nodes, idx, w, tips, tine, anchor, R_tip, k, stiffness, grip, node_damping_force, length,
+    tine_length, cut_per_length,
+):  # fmt: skip
+    """``link_bounds`` then ``trial_links`` in one call, and the links the laws drop: those
+    whose across force per metre passes ``cut_per_length`` [N/m] (torn) and those slipped.
+    The arguments as those two take them.
+
+    Returns:
+        lo, hi (n,), (n,); r_along (n,), r_across (n, 3), across_per_m (n,), slipped (n,)
+        as ``trial_links``; torn (n,) bool; and how many links are dropped (torn or
+        slipped).
+    """
+    lo, hi = link_bounds(k, idx, w, stiffness, grip, node_damping_force, R_tip[:, 2])
+    r_along, r_across, across_per_m, slipped = trial_links(
+        nodes, idx, w, tips, tine, anchor, R_tip, k, lo, hi, length, tine_length
+    )
+    torn = across_per_m > cut_per_length
+    dropped = 0
+    for link in range(len(torn)):
+        dropped += torn[link] or slipped[link]
+    return lo, hi, r_along, r_across, across_per_m, slipped, torn, dropped
+
+
 def node_stiffness(k, idx, w, n_nodes: int) -> np.ndarray:
     """(N,) the stiffness the links put on each node [N/m]: ``sum w k`` over the links on
     it, ``k`` (n,) [N/m], ``idx`` / ``w`` (n, 8) their trilinear nodes and weights."""
