@@ -148,6 +148,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_plan.py
 	$(PY) benchmarks/bench_sweep.py
 	$(PY) benchmarks/bench_physics.py
+	$(PY) benchmarks/pickup_parts.py
 
 clean:
 	rm -rf results .pytest_cache .ruff_cache .mypy_cache .coverage
