@@ -130,7 +130,9 @@ class Skewer:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._tine_x = np.array(TINE_OFFSETS, float)
         """(4,) the tines' offsets from the tip frame's origin along its x [m]."""
-        self._tine_ids, self._at_tips = np.arange(len(TINE_OFFSETS)), np.zeros((4, 3))
+        self._tine_ids = np.arange(len(TINE_OFFSETS))
+        self._at_tips = np.zeros((len(TINE_OFFSETS), 3))
+        """Each tine's id and a place at its tip (the tips' own velocity: ``_grow``)."""
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)

@@ -3,11 +3,12 @@ grip and cut laws, then the kept links' forces (springs and damping) on the fles
 and on the fork, over the fork's motion in the step (``TineMotion``).
 
 ``physics.skewer`` keeps the channels (which links exist, where they sit) and calls
-``link_bounds``, ``trial_links`` and ``link_step`` once a step; the laws and their figures
-are documented there; the numpy functions here are the compiled ones' oracles. Each link ``l``
-joins the flesh point ``sum_c w[l, c] nodes[idx[l, c]]`` (its cell's 8 nodes, trilinear
-weights) to its place on tine ``tine[l]``: ``tips[tine[l]] + R_tip @ anchor[l]``. Lengths
-in metres, forces in newtons, world frame; ``n`` links, ``N`` nodes.
+``trial_step`` (``link_bounds``, ``trial_links``) and ``link_step`` once a step; the laws
+and their figures are documented there; the numpy functions here are the compiled ones'
+oracles. Each link ``l`` joins the flesh point ``sum_c w[l, c] nodes[idx[l, c]]`` (its
+cell's 8 nodes, trilinear weights) to its place on tine ``tine[l]``: ``tips[tine[l]] +
+R_tip @ anchor[l]``. Lengths in metres, forces in newtons, world frame; ``n`` links, ``N``
+nodes.
 """
 
 from __future__ import annotations
@@ -72,10 +73,7 @@ def trial_links(
             p_a = 0.0
             for c in range(8):
                 p_a += w[link, c] * nodes[idx[link, c], a]
-            place_a = tips[t, a]
-            for b in range(3):
-                place_a += anchor[link, b] * R_tip[a, b]
-            r_a = place_a - p_a
+            r_a = _place(tips, t, anchor, link, R_tip, a) - p_a
             r_across[link, a] = r_a
             along += r_a * R_tip[a, 2]
             tip_along += (tips[t, a] - p_a) * R_tip[a, 2]
@@ -260,7 +258,7 @@ def damping_forces(
             force[j, a] = rate[j] * (moved[j, a] - node_vel[j, a])
             drive[j, a] = rate[j] * moved[j, a]
             reaction[a] -= force[j, a]
-        _add_moment(reaction, node_pos[j], fork_com, force[j], -1.0)
+        _subtract_moment(reaction, node_pos[j], fork_com, force[j])
     return rate, force, drive, reaction
 
 
@@ -305,10 +303,8 @@ def link_forces(
             for c in range(8):
                 node_force[idx[link, c], a] += w[link, c] * force[link, a]
             fork_wrench[a] -= force[link, a]
-            place[a] = tips[tine[link], a]
-            for b in range(3):
-                place[a] += anchor[link, b] * R_tip[a, b]
-        _add_moment(fork_wrench, place, fork_com, force[link], -1.0)
+            place[a] = _place(tips, tine[link], anchor, link, R_tip, a)
+        _subtract_moment(fork_wrench, place, fork_com, force[link])
     return force, node_force, fork_wrench
 
 
@@ -354,9 +350,7 @@ def place_velocities(tips, tine, anchor, R_tip, tip, R_step, tip_before, dt):
     place = np.empty(3)
     for link in range(n):
         for a in range(3):
-            place[a] = tips[tine[link], a]
-            for b in range(3):
-                place[a] += anchor[link, b] * R_tip[a, b]
+            place[a] = _place(tips, tine[link], anchor, link, R_tip, a)
         for a in range(3):
             before = tip_before[a]
             for b in range(3):
@@ -366,10 +360,20 @@ def place_velocities(tips, tine, anchor, R_tip, tip, R_step, tip_before, dt):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _add_moment(wrench, point, about, force, sign):
-    """Add ``sign`` times the moment of ``force`` (3,) at ``point`` (3,) about ``about``
-    (3,) to ``wrench[3:]`` (6,)."""
+def _place(tips, tine, anchor, link, R_tip, a):
+    """Coordinate ``a`` of link ``link``'s place on its tine ``tine`` in the world:
+    ``tips[tine] + R_tip @ anchor[link]``."""
+    place = tips[tine, a]
+    for b in range(3):
+        place += anchor[link, b] * R_tip[a, b]
+    return place
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _subtract_moment(wrench, point, about, force):
+    """Subtract the moment of ``force`` (3,) at ``point`` (3,) about ``about`` (3,) from
+    ``wrench[3:]`` (6,)."""
     x, y, z = point[0] - about[0], point[1] - about[1], point[2] - about[2]
-    wrench[3] += sign * (y * force[2] - z * force[1])
-    wrench[4] += sign * (z * force[0] - x * force[2])
-    wrench[5] += sign * (x * force[1] - y * force[0])
+    wrench[3] -= y * force[2] - z * force[1]
+    wrench[4] -= z * force[0] - x * force[2]
+    wrench[5] -= x * force[1] - y * force[0]

@@ -15,8 +15,6 @@ with ``xi = (u - 1/2) size``. Lengths in metres.
 
 from __future__ import annotations
 
-import math
-
 import mujoco
 import numba
 import numpy as np
@@ -164,8 +162,7 @@ class SliceMaterial:
         is 1-Lipschitz there; and every point of positive depth lies inside the grid."""
         R, t = fit
         reach = np.sqrt(((nodes - (self.rest @ R.T + t)) ** 2).sum(axis=1).max())
-        shape = (self.radius, self.half_thickness)
-        return _rigid_depths(np.atleast_2d(points), R, t, self.lo + self.size / 2, *shape) + reach
+        return self.depth(self._rigid_guess(np.atleast_2d(points), fit)) + reach
 
     def rest_point(self, u: np.ndarray) -> np.ndarray:
         """(n, 3) rest positions in the slice frame, origin at its centre [m]."""
@@ -286,18 +283,3 @@ def _kabsch(rest_centred_t, nodes):
     if np.linalg.det(Vt.T @ U.T) < 0.0:
         D[2, 2] = -1.0
     return Vt.T @ D @ U.T, mean
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _rigid_depths(points, R, t, centre, radius, half_thickness):
-    """(n,) ``depth`` of the rigid-fit guesses of world points (n, 3) (``R``, ``t``: the
-    fit; ``centre`` (3,): the rest grid's centre; the rest cylinder's radius and half
-    thickness) [m]."""
-    out = np.empty(points.shape[0])
-    for p in range(points.shape[0]):
-        d0, d1, d2 = points[p, 0] - t[0], points[p, 1] - t[1], points[p, 2] - t[2]
-        x = d0 * R[0, 0] + d1 * R[1, 0] + d2 * R[2, 0] - centre[0]  # the rest point
-        y = d0 * R[0, 1] + d1 * R[1, 1] + d2 * R[2, 1] - centre[1]
-        z = d0 * R[0, 2] + d1 * R[1, 2] + d2 * R[2, 2] - centre[2]
-        out[p] = min(radius - math.hypot(x, y), half_thickness - abs(z))
-    return out
