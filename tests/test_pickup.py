@@ -179,3 +179,43 @@ def test_bad_paths_raise_one_clear_error(q, t):
 def test_unknown_preset_raises():
     with pytest.raises(ConfigError, match="firm"):
         run_pickup(np.zeros((2, 6)), np.arange(2.0), tomato="overripe")
+
+
+def test_the_step_times_are_mujocos_to_the_bit():
+    """``step_times`` against ``data.time`` of a stepped model (the loop reads its
+    schedule by step; a reset of MuJoCo's data stops it)."""
+    import mujoco
+
+    from rotclone_sim.physics.pickup import step_times
+
+    model = mujoco.MjModel.from_xml_string(
+        '<mujoco><option timestep="0.002"/><worldbody><body><freejoint/>'
+        '<geom size="0.01"/></body></worldbody></mujoco>'
+    )
+    data = mujoco.MjData(model)
+    times = step_times(model.opt.timestep, 6000)
+    seen = []
+    for _ in times:
+        seen.append(data.time)
+        mujoco.mj_step(model, data)
+    np.testing.assert_array_equal(times, seen)
+    assert times[-1] != 5999 * 0.002  # adding one at a time is not the product
+
+
+def test_the_reference_along_a_run_is_its_reading_at_each_time():
+    """``_Reference.along`` (the whole run's schedule at once) against ``at`` per time, to
+    the bit: before, on and after the path, at its knots and between."""
+    from rotclone_sim.physics.pickup import _Reference
+
+    rng = np.random.default_rng(5)
+    t_ref = np.cumsum(rng.uniform(0.01, 0.05, 40)) - 0.01
+    t_ref -= t_ref[0]
+    reference = _Reference(rng.normal(0, 1, (40, 6)), t_ref)
+    taus = np.concatenate([rng.uniform(-0.3, t_ref[-1] + 0.3, 500), t_ref, [0.0, -1e-9]])
+    q, qdot, on = reference.along(taus)
+    for i, tau in enumerate(taus):
+        want_q, want_qdot, want_on = reference.at(tau)
+        np.testing.assert_array_equal(q[i], want_q)
+        np.testing.assert_array_equal(qdot[i], want_qdot)
+        assert on[i] == want_on
+    assert on.any() and not on.all()

@@ -35,11 +35,11 @@ class RecordingSkewer(skewer.Skewer):
         self.worst_stiffness = 0.0
         self.recaptured_cut = self.grew_after_cut = False
 
-    def _trial(self, *args):
-        trial = super()._trial(*args)
-        self._bounds = trial[:2]  # the bounds each step's springs had
-        self._kept = ~(trial[6] | trial[5])  # not torn, not slipped
-        return trial
+    def _step(self, *args):
+        step = super()._step(*args)
+        self._bounds = step.lo, step.hi  # the bounds each step's springs had
+        self._kept = ~(step.torn | step.slipped)
+        return step
 
     def step_update(self, model, data):
         events = super().step_update(model, data)
@@ -219,12 +219,12 @@ class StretchReleaseSkewer(skewer.Skewer):
     lies past the tip, though its place on the tine has not slid there (the link's
     compliance alone stretched the flesh past the tip)."""
 
-    def _trial(self, tips, R_tip, nodes, grip):
-        *trial, slipped, torn, _ = super()._trial(tips, R_tip, nodes, grip)
+    def _step(self, data, R_tip, nodes, motion):
+        step = super()._step(data, R_tip, nodes, motion)
         flesh = np.einsum("nk,nkj->nj", self._w, nodes[self._idx])
-        past = np.einsum("nj,j->n", flesh - tips[self.tine], R_tip[:, 2]) > 0.0
-        slipped = slipped | past
-        return *trial, slipped, torn, int((slipped | torn).sum())
+        past = np.einsum("nj,j->n", flesh - step.tips[self.tine], R_tip[:, 2]) > 0.0
+        slipped = step.slipped | past
+        return step._replace(slipped=slipped, dropped=int((slipped | step.torn).sum()))
 
 
 @pytest.mark.physics

@@ -12,7 +12,6 @@ from rotclone_sim.constants import TINE_LENGTH
 from rotclone_sim.models.tomato import SLICE_CELLS, get_preset
 from rotclone_sim.physics import rig
 from rotclone_sim.physics.skewer_links import (
-    TineMotion,
     along_bounds,
     damping_forces,
     damping_share,
@@ -26,6 +25,7 @@ from rotclone_sim.physics.skewer_links import (
     tine_velocity_at_nodes,
     trial_links,
 )
+from rotclone_sim.physics.skewer_step import TineMotion
 
 N_NODES, N_LINKS = 72, 57
 
@@ -180,7 +180,7 @@ def test_contact_forces_match_mujoco_per_contact():
     readings = []
     for _ in range(100):
         mujoco.mj_step(model, data)
-        readings.append((probe.contact_forces(model, data), _contact_loop(probe, model, data)))
+        readings.append((probe.contact_forces(data), _contact_loop(probe, model, data)))
     (down, worst), _ = readings[-1]
     assert down > 0.01 and worst > 0.0  # the palm presses on the slice
     for got, want in readings:

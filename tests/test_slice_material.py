@@ -75,6 +75,10 @@ def test_the_depth_bound_is_never_below_the_located_depth(deformed):
     points = np.vstack([inside, around])
     fit = material.rigid_fit(nodes)
     bound = material.depth_bound(points, nodes, fit)
+    R, t = fit  # the bound in numpy: the rigid guess's depth plus the nodes' reach
+    reach = np.sqrt(((nodes - (material.rest @ R.T + t)) ** 2).sum(axis=1).max())
+    guess = ((points - t) @ R - material.lo) / material.size
+    np.testing.assert_allclose(bound, material.depth(guess) + reach, rtol=0, atol=1e-15)
     depth = material.depth(material.locate(points, nodes, fit))
     found = np.isfinite(depth)
     assert found.sum() > 600 and (depth[found] > 0).sum() > 100

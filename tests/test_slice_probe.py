@@ -39,3 +39,20 @@ def test_a_palm_laid_into_the_slice_measures_its_depth():
 def test_a_palm_above_the_slice_measures_nothing():
     assert _probe_at((-0.030, 0.0, TOP + 0.003)) == 0.0
     assert _probe_at((0.0, 0.2, TOP)) == 0.0  # far beside it
+
+
+def test_the_bend_is_the_largest_distance_from_the_least_squares_plane():
+    """The compiled bend against the SVD's plane, on points scattered about a tilted,
+    curved sheet."""
+    from rotclone_sim.physics.slice_probe import _plane_distance
+
+    rng = np.random.default_rng(4)
+    xy = rng.uniform(-0.03, 0.03, (400, 2))
+    sheet = np.column_stack([xy, 0.002 * np.sin(60 * xy[:, 0]) + rng.normal(0, 1e-4, 400)])
+    R = make_transform(np.linalg.qr(rng.normal(size=(3, 3)))[0], np.zeros(3))[:3, :3]
+    points = sheet @ R.T + (0.4, 0.1, 0.02)
+    centred = points - points.mean(axis=0)
+    normal = np.linalg.svd(centred, full_matrices=False)[2][2]
+    want = np.abs(centred @ normal).max()
+    assert want > 5e-4  # the curve, well above the 0.1 mm scatter
+    assert _plane_distance(points) == pytest.approx(want, rel=1e-12)

@@ -220,7 +220,7 @@ class Measurements:
             self.at_lift = self.skewer.embedded_length
         if self._step % EVERY == 0:
             self.peak_bend = max(self.peak_bend, self.probe.bend(data))
-            self.max_force = max(self.max_force, self.probe.contact_forces(model, data)[1])
+            self.max_force = max(self.max_force, self.probe.contact_forces(data)[1])
             self.deepest = max(self.deepest, self.probe.fork_penetration(data))
         self._step += 1
 
@@ -230,7 +230,7 @@ class Measurements:
         mass = float(model.body_mass[self.probe.nodes].sum())  # a load test may raise it
         v_z = float(self.probe.com_velocity(data)[2])
         if self._v_before is not None:
-            down, _ = self.probe.contact_forces(model, data)
+            down, _ = self.probe.contact_forces(data)
             a_z = (v_z - self._v_before) / self._dt
             self._sums += (
                 1.0,

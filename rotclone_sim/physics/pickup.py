@@ -28,6 +28,7 @@ from rotclone_sim.physics.outcome import (
 )
 from rotclone_sim.physics.servo import feedforward_ctrl
 from rotclone_sim.physics.skewer import Skewer
+from rotclone_sim.physics.slice_material import rows
 
 PHYSICS_MODEL_VERSION = 9
 """Version of the pickup physics (skewer laws, outcome rule). Baselines record it and a
@@ -95,6 +96,26 @@ class _Reference:
         q = (1 - w) * self.q[k - 1] + w * self.q[k]
         return q, (1 - w) * self.qdot[k - 1] + w * self.qdot[k], True
 
+    def along(self, taus: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``at`` for many times at once: q (m, n), qdot (m, n) and on the path (m,) bool at
+        ``taus`` (m,) [s], equal to ``at``'s to the bit (the same operations per element)."""
+        on = (taus >= 0.0) & (taus <= self.t[-1])
+        k = np.minimum(np.searchsorted(self.t, taus, side="right"), len(self.t) - 1)
+        k = np.maximum(k, 1)  # off the path k is unused; keep k - 1 a valid row
+        w = ((taus - self.t[k - 1]) / (self.t[k] - self.t[k - 1]))[:, None]
+        q = np.where(on[:, None], (1 - w) * self.q[k - 1] + w * self.q[k], 0.0)
+        q[~on & (taus < 0)] = self.q[0]
+        q[~on & (taus > 0)] = self.q[-1]
+        qdot = np.where(on[:, None], (1 - w) * self.qdot[k - 1] + w * self.qdot[k], 0.0)
+        return q, qdot, on
+
+
+def step_times(timestep: float, steps: int) -> np.ndarray:
+    """(steps,) ``data.time`` at the start of each of ``steps`` steps from 0 [s]: MuJoCo
+    adds the timestep once a step, in this order (``np.add.accumulate`` adds one after
+    another), so these equal its times to the bit (``tests/test_pickup.py``)."""
+    return np.concatenate([[0.0], np.add.accumulate(np.full(max(steps - 1, 0), timestep))])
+
 
 _SLEEP = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
 
@@ -155,26 +176,33 @@ def run_pickup(
     data.ctrl[act] = q_ref[0]
     mujoco.mj_forward(model, data)
     skewer = Skewer(model, data, preset)
-    reference = _Reference(q_ref, t_ref)
     gain = feedforward_ctrl(model, np.zeros(n), np.ones(n), act)  # kv / kp of each actuator
     t_end = settle_s + t_ref[-1] + hold_s
     measure = Measurements(model, data, skewer, t_end, settle_s + t_ref[-1])
-    max_err, next_frame = 0.0, 0.0
+    times = step_times(model.opt.timestep, int(round(t_end / model.opt.timestep)))
+    q_now, v_now, tracking = _Reference(q_ref, t_ref).along(times - settle_s)
+    ctrl = q_now + gain * v_now  # feedforward_ctrl, gains taken once
+    sleep_from = int(np.searchsorted(times, settle_s))  # the first step at >= settle_s
+    seen = np.empty_like(q_now)  # the arm's joints at each step's start
+    qpos, act, next_frame, ran = rows(qadr), rows(act), 0.0, 0
     wall0 = time.perf_counter()
-    for _ in range(int(round(t_end / model.opt.timestep))):
-        q_now, v_now, tracking = reference.at(data.time - settle_s)
-        if tracking:
-            max_err = max(max_err, float(np.abs(data.qpos[qadr] - q_now).max()))
-        data.ctrl[act] = q_now + gain * v_now  # feedforward_ctrl, gains taken once
-        sleep_after(model, data, settle_s)
+    for k, t in enumerate(times):
+        if data.time != t:  # MuJoCo reset the data (a bad acceleration): it warned, stop
+            break
+        seen[k] = data.qpos[qpos]
+        data.ctrl[act] = ctrl[k]
+        if k in (0, sleep_from):
+            sleep_after(model, data, settle_s)
         mujoco.mj_step(model, data)
         skewer.step_update(model, data)
         measure.after_step(model, data)
         if on_frame is not None and data.time >= next_frame:
             on_frame(model, data)
             next_frame += frame_dt
+        ran = k + 1
         if not np.isfinite(data.qpos).all():
             break
+    max_err = float(np.abs(seen - q_now)[:ran][tracking[:ran]].max(initial=0.0))
     return measure.result(data, slice_xy, time.perf_counter() - wall0, max_err)
 
 

@@ -39,13 +39,8 @@ from rotclone_sim.constants import TINE_LENGTH, TINE_OFFSETS, TINE_RADIUS
 from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
-from rotclone_sim.physics.skewer_links import (
-    TineMotion,
-    link_step,
-    node_stiffness,
-    place_velocities,
-    trial_step,
-)
+from rotclone_sim.physics.skewer_links import link_step, node_stiffness
+from rotclone_sim.physics.skewer_step import HoldStep, MotionTracker, TineMotion, hold_step
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -130,9 +125,6 @@ class Skewer:
             raise SceneError("Skewer: the model has no body fork/fork or site fork/tip")
         self._tine_x = np.array(TINE_OFFSETS, float)
         """(4,) the tines' offsets from the tip frame's origin along its x [m]."""
-        self._tine_ids = np.arange(len(TINE_OFFSETS))
-        self._at_tips = np.zeros((len(TINE_OFFSETS), 3))
-        """Each tine's id and a place at its tip (the tips' own velocity: ``_grow``)."""
         self._node_mass = self.material.node_masses(model)
         h = model.opt.timestep if stiffness_step is None else stiffness_step
         flesh = min(1.0, FLESH_DENSITY / preset.density)
@@ -178,7 +170,8 @@ class Skewer:
         data.xfrc_applied[self._node_rows] = 0.0
         data.xfrc_applied[self._fork] = 0.0
         self._none_written = True
-        self._frame_before: tuple[np.ndarray, np.ndarray, float] | None = None
+        self._motion = MotionTracker()
+        self._viewed: mujoco.MjData | None = None
 
     @property
     def embedded(self) -> np.ndarray:
@@ -202,70 +195,78 @@ class Skewer:
     def step_update(self, model: mujoco.MjModel, data: mujoco.MjData) -> list[SkewerEvent]:
         """Apply the laws to every link, grow the channels, and write the forces for the
         next step. Returns the events of this step (also appended to ``events``)."""
-        tip, R_tip = self.tip_frame(data)
-        tips = tip + self._tine_x[:, None] * R_tip[:, 0]
-        nodes = self.material.node_positions(data)
-        new: list[SkewerEvent] = []
+        tip, R_tip, nodes = self._read(data)
         if not len(self.tine) and np.linalg.norm(tip - nodes.mean(axis=0)) > self._far:
             self._entry = [None] * len(TINE_OFFSETS)
             self._write_none(data)
-            return new
-        motion = self._tine_motion(data, tip, R_tip)
-        new += self._apply_laws(data, tips, R_tip, nodes, motion)
-        new += self._grow(data, tips, R_tip, nodes, motion)
+            return []
+        motion = self._motion.step(tip, R_tip, data.time)
+        step = self._step(data, R_tip, nodes, motion)
+        new: list[SkewerEvent] = []
+        if not len(self.tine):
+            self._write_none(data)
+        elif step.dropped:
+            new += self._drop(data, step, R_tip, nodes, motion)
+        else:
+            self._apply(data, *step[10:])
+        if step.driven.any():
+            new += self._grow(data, step.tips, R_tip, nodes, step.driven.tolist())
+        else:  # nothing can grow: a channel starts anew where driving does
+            self._restart_empty_channels()
         self.events.extend(new)
         return new
 
-    def _tine_motion(self, data, tip, R_tip) -> TineMotion:
-        """The tines' rigid motion over the last step (finite differences of the tip frame:
-        the same for a fork on an arm or driven kinematically)."""
-        before, self._frame_before = self._frame_before, (tip.copy(), R_tip.copy(), data.time)
-        if before is None or data.time <= before[2]:
-            return TineMotion(tip, np.eye(3), tip, 0.0)
-        tip0, R0, t0 = before
-        return TineMotion(tip, R_tip @ R0.T, tip0, data.time - t0)
+    def _read(self, data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The tip frame's position (3,) (a copy) and rotation (3, 3), the nodes' positions
+        (n_nodes, 3) now: views of ``data`` taken once (``_views``; the nodes copied where
+        one is pinned)."""
+        if data is not self._viewed:
+            self._viewed, self._views = data, (
+                data.site_xpos[self._tip_site], data.site_xmat[self._tip_site].reshape(3, 3),
+                data.xipos[self._fork], self.material.node_view(data),
+            )  # fmt: skip
+        tip, R_tip, _, nodes = self._views
+        return tip.copy(), R_tip, self.material.node_positions(data) if nodes is None else nodes
 
-    def _apply_laws(self, data, tips, R_tip, nodes, motion: TineMotion) -> list[SkewerEvent]:
-        """Trial springs within the grip beside the damping, then the laws (compiled)."""
+    def _step(self, data, R_tip, nodes, motion: TineMotion) -> HoldStep:
+        """``skewer_step.hold_step`` on the links now: the tips, the trial springs within
+        the grip beside the damping, the links the laws drop (slides write ``anchor`` in
+        place), the kept links' forces where none is dropped, and the driven tips."""
+        return HoldStep(*hold_step(
+            motion.tip, R_tip, self._tine_x, nodes, self._idx, self._w, self.tine,
+            self.anchor, self._k, self._node_stiffness, self.grip_per_length,
+            self.cut_per_length, self.length, TINE_LENGTH, self.damping.force,
+            self._views[2], self._node_mass, LINK_DAMPING_RATIO,
+            self.material.node_velocities(data), motion.R_step, motion.tip_before, motion.dt,
+            DRIVE_SPEED,
+        ))  # fmt: skip
+
+    def _drop(self, data, step: HoldStep, R_tip, nodes, motion) -> list[SkewerEvent]:
+        """Drop the links the laws tore or slid off, then the kept links' forces from their
+        trial springs (at this step's stiffness: the rest restiffen from the next)."""
+        k, keep = self._k, ~(step.torn | step.slipped)
+        events = self._remove(data, step.torn, step.slipped, step.across_per_m)
         if not len(self.tine):
             self._write_none(data)
-            return []
-        k, stiffness = self._k, self._node_stiffness
-        grip = self.grip_per_length * self.length
-        lo, hi, r_along, r_across, across_per_m, slipped, torn, dropped = self._trial(
-            tips, R_tip, nodes, grip
-        )
-        cap_across = self.cut_per_length * self.length
-        events = []
-        if dropped:
-            events = self._remove(data, torn, slipped, across_per_m)  # restiffens the rest
-            keep = ~(torn | slipped)
-            r_along, r_across, k = r_along[keep], r_across[keep], k[keep]
-            lo, hi, grip, cap_across = lo[keep], hi[keep], grip[keep], cap_across[keep]
-            stiffness = node_stiffness(k, self._idx, self._w, len(stiffness))
-            if not len(self.tine):
-                self._write_none(data)
-                return events
-        self.force, self.node_force, applied, fork_applied, rate, damping = link_step(
-            r_along, r_across, k, self._idx, self._w, tips, self.tine, self.anchor, R_tip,
-            lo, hi, cap_across, data.xipos[self._fork], grip, stiffness, self._node_mass,
+            return events
+        k = k[keep]
+        self._apply(data, *link_step(
+            step.r_along[keep], step.r_across[keep], k, self._idx, self._w, step.tips,
+            self.tine, self.anchor, R_tip, step.lo[keep], step.hi[keep],
+            self.cut_per_length * self.length, self._views[2],
+            self.grip_per_length * self.length,
+            node_stiffness(k, self._idx, self._w, len(self._stable)), self._node_mass,
             LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, *motion,
-        )  # fmt: skip
+        ))  # fmt: skip
+        return events
+
+    def _apply(self, data, force, node_force, applied, fork_applied, rate, damping) -> None:
+        """Write the links' forces (``link_step``'s results) for the next step."""
+        self.force, self.node_force = force, node_force
         self.damping.set(rate, damping)
         data.xfrc_applied[self._node_rows, :3] = applied
         data.xfrc_applied[self._fork] = fork_applied
         self._none_written = False
-        return events
-
-    def _trial(self, tips, R_tip, nodes, grip) -> tuple:
-        """``skewer_links.trial_step`` on the links now: their bounds along the tine (the
-        grip ``grip`` (n_links,) [N] beside the damping), trial springs, and the links the
-        laws drop (slides write ``anchor`` in place)."""
-        return trial_step(
-            nodes, self._idx, self._w, tips, self.tine, self.anchor, R_tip, self._k,
-            self._node_stiffness, grip, self.damping.force, self.length, TINE_LENGTH,
-            self.cut_per_length,
-        )  # fmt: skip
 
     def _remove(self, data, torn, slipped, across_per_m) -> list[SkewerEvent]:
         """Drop torn and slipped links (n_links,) bool; torn flesh is remembered as cut for
@@ -329,13 +330,9 @@ class Skewer:
         data.xfrc_applied[self._node_rows, :3] = 0.0
         data.xfrc_applied[self._fork] = 0.0
 
-    def _grow(self, data, tips, R_tip, nodes, motion) -> list[SkewerEvent]:
-        """Add channel points where the fork drives a tip along its tine into uncut flesh."""
-        v_tips = place_velocities(tips, self._tine_ids, self._at_tips, R_tip, *motion)
-        driven = (v_tips @ R_tip[:, 2] > DRIVE_SPEED).tolist()
-        if not any(driven):  # nothing can grow: a channel starts anew where driving does
-            self._restart_empty_channels()
-            return []
+    def _grow(self, data, tips, R_tip, nodes, driven: list[bool]) -> list[SkewerEvent]:
+        """Add channel points where the fork drives a tip (``driven``, per tine) along its
+        tine into uncut flesh."""
         fit = self.material.rigid_fit(nodes)
         tip_u = self.material.locate(tips, nodes, fit)
         axis_rest = fit[0].T @ R_tip[:, 2]  # the tines, at rest

@@ -1,6 +1,6 @@
 """The skewer's per-step arithmetic on its links, compiled: the trial springs against the
 grip and cut laws, then the kept links' forces (springs and damping) on the flesh's nodes
-and on the fork, over the fork's motion in the step (``TineMotion``).
+and on the fork, over the fork's motion in the step (``skewer_step.TineMotion``).
 
 ``physics.skewer`` keeps the channels (which links exist, where they sit) and calls
 ``trial_step`` (``link_bounds``, ``trial_links``) and ``link_step`` once a step; the laws
@@ -14,27 +14,9 @@ nodes.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numba
 import numpy as np
-
-
-class TineMotion(NamedTuple):
-    """The fork's rigid motion over the last step: a point fixed to it, now at ``x``, was
-    at ``R_step^T (x - tip) + tip_before`` (rows: ``(x - tip) @ R_step + tip_before``)
-    ``dt`` ago (dt 0: no step yet, at rest). Positions [m] (3,), R_step (3, 3), dt [s]."""
-
-    tip: np.ndarray
-    R_step: np.ndarray
-    tip_before: np.ndarray
-    dt: float
-
-    def velocity(self, points: np.ndarray) -> np.ndarray:
-        """(n, 3) velocities [m/s] of points (n, 3) fixed to the fork."""
-        if self.dt <= 0.0:
-            return np.zeros_like(points)
-        return (points - ((points - self.tip) @ self.R_step + self.tip_before)) / self.dt
 
 
 @numba.njit(cache=True, error_model="numpy")

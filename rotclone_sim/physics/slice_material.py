@@ -15,6 +15,8 @@ with ``xi = (u - 1/2) size``. Lengths in metres.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numba
 import numpy as np
@@ -93,6 +95,11 @@ class SliceMaterial:
         positions[self._moving] = data.xpos[self.nodes[self._moving]]
         return positions
 
+    def node_view(self, data: mujoco.MjData) -> np.ndarray | None:
+        """(n_nodes, 3) the nodes' rows of ``data.xpos``, a view that follows the data, where
+        none is pinned; else None (``node_positions`` places the pinned ones)."""
+        return None if self._node_rows is None else data.xpos[self._node_rows]
+
     def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
         """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run
         along the grid axes)."""
@@ -161,8 +168,9 @@ class SliceMaterial:
         so a point's material point lies within ``d`` (rest metric) of its guess; the depth
         is 1-Lipschitz there; and every point of positive depth lies inside the grid."""
         R, t = fit
-        reach = np.sqrt(((nodes - (self.rest @ R.T + t)) ** 2).sum(axis=1).max())
-        return self.depth(self._rigid_guess(np.atleast_2d(points), fit)) + reach
+        points = np.ascontiguousarray(np.atleast_2d(points), dtype=float)
+        return _depth_bounds(points, nodes, self.rest, R, t, self.lo, self.size, self.radius,
+                             self.half_thickness)  # fmt: skip
 
     def rest_point(self, u: np.ndarray) -> np.ndarray:
         """(n, 3) rest positions in the slice frame, origin at its centre [m]."""
@@ -260,6 +268,32 @@ def _locate(points, nodes, guess, cells, strides, steps):
             out[p, 0], out[p, 1], out[p, 2] = u0, u1, u2
         else:
             out[p, 0] = out[p, 1] = out[p, 2] = np.nan
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _depth_bounds(points, nodes, rest, R, t, lo, size, radius, half_thickness):
+    """``SliceMaterial.depth_bound`` in one pass (its numpy form is the test's oracle):
+    (n,) the rest depth of each point's rigid-fit guess ``((p - t) @ R - lo) / size`` plus
+    the largest node distance from the fit ``R @ rest + t``."""
+    reach2 = 0.0
+    for j in range(nodes.shape[0]):
+        d2 = 0.0
+        for a in range(3):
+            fitted = t[a] + R[a, 0] * rest[j, 0] + R[a, 1] * rest[j, 1] + R[a, 2] * rest[j, 2]
+            d2 += (nodes[j, a] - fitted) ** 2
+        reach2 = max(reach2, d2)
+    reach = math.sqrt(reach2)
+    out = np.empty(points.shape[0])
+    xi = np.empty(3)
+    for i in range(points.shape[0]):
+        for a in range(3):
+            rest_a = 0.0
+            for b in range(3):
+                rest_a += (points[i, b] - t[b]) * R[b, a]
+            xi[a] = ((rest_a - lo[a]) / size[a] - 0.5) * size[a]
+        rim = radius - math.hypot(xi[0], xi[1])
+        out[i] = min(rim, half_thickness - abs(xi[2])) + reach
     return out
 
 

@@ -89,7 +89,6 @@ class SliceProbe:
             samples.append(local @ R.reshape(3, 3).T + model.geom_pos[g])
         self._surface = np.vstack(samples)
         """(n, 3) sample points of the fork body's surfaces in the fork body's frame [m]."""
-        self._force = np.zeros(6)
 
     def com(self, data: mujoco.MjData) -> np.ndarray:
         """(3,) the slice's centre of mass [m]."""
@@ -105,10 +104,7 @@ class SliceProbe:
 
     def bend(self, data: mujoco.MjData) -> float:
         """Largest vertex distance from the least-squares plane through the vertices [m]."""
-        v = self.vertices(data)
-        centred = v - v.mean(axis=0)
-        normal = np.linalg.svd(centred, full_matrices=False)[2][2]
-        return float(np.abs(centred @ normal).max())
+        return _plane_distance(self.vertices(data))
 
     def fork_penetration(self, data: mujoco.MjData) -> float:
         """How deep the fork body reaches into the flesh now [m]: the deepest of its surface
@@ -132,25 +128,69 @@ class SliceProbe:
         depth = self.material.depth(self.material.locate(near, nodes, fit))
         return float(np.nanmax(depth, initial=0.0).clip(0.0))
 
-    def contact_forces(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
+    def contact_forces(self, data: mujoco.MjData) -> tuple[float, float]:
         """The fork body's contacts on the slice now: the sum of their downward parts [N]
-        (>= 0) and the largest normal force of any contact on the slice [N]."""
-        contact = data.contact
-        on_slice = np.flatnonzero(
-            (contact.flex == self.flex).any(axis=1) & (contact.efc_address >= 0)
-        )  # a contact without constraint rows carries no force
-        if not len(on_slice):
+        (>= 0) and the largest normal force of any contact on the slice [N]. (The cone is
+        elliptic: a contact's force in its frame is its constraint rows' forces, the
+        normal first, as ``mj_contactForce`` reads them.)"""
+        if not data.ncon:
             return 0.0, 0.0
-        worst = float(np.abs(data.efc_force[contact.efc_address[on_slice]]).max())
-        down = 0.0
-        for i in on_slice[np.isin(contact.geom[on_slice], self._body_geoms).any(axis=1)]:
-            c = contact[i]
-            mujoco.mj_contactForce(model, data, i, self._force)
-            world = c.frame.reshape(3, 3).T @ self._force[:3]  # force on geom/flex 2 by 1
-            fork_first = c.geom[0] in self._body_geoms
-            on_slice_force = world if fork_first else -world
-            down += max(0.0, -on_slice_force[2])
+        contact = data.contact
+        down, worst = _slice_contact_forces(
+            contact.flex, contact.geom, contact.efc_address, contact.dim, contact.frame,
+            data.efc_force, self.flex, self._body_geoms,
+        )  # fmt: skip
         return down, worst
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _plane_distance(points):
+    """Largest distance [m] of points (n, 3) from their least-squares plane (its normal: the
+    eigenvector of the smallest eigenvalue of their scatter)."""
+    mean = np.zeros(3)
+    for i in range(points.shape[0]):
+        for a in range(3):
+            mean[a] += points[i, a]
+    mean /= points.shape[0]
+    scatter = np.zeros((3, 3))
+    for i in range(points.shape[0]):
+        for a in range(3):
+            for b in range(3):
+                scatter[a, b] += (points[i, a] - mean[a]) * (points[i, b] - mean[b])
+    normal = np.linalg.eigh(scatter)[1][:, 0]
+    worst = 0.0
+    for i in range(points.shape[0]):
+        d = 0.0
+        for a in range(3):
+            d += (points[i, a] - mean[a]) * normal[a]
+        worst = max(worst, abs(d))
+    return worst
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _slice_contact_forces(flex, geom, efc_address, dim, frame, efc_force, slice_flex, body):
+    """(down, worst) of ``SliceProbe.contact_forces`` from MuJoCo's contact arrays: flex,
+    geom (ncon, 2), efc_address, dim (ncon,), frame (ncon, 9), efc_force (nefc,), the
+    slice's flex id and the fork body's geom ids (m,)."""
+    down = worst = 0.0
+    for i in range(flex.shape[0]):
+        adr = efc_address[i]
+        if adr < 0 or (flex[i, 0] != slice_flex and flex[i, 1] != slice_flex):
+            continue  # not on the slice, or no constraint rows: no force
+        worst = max(worst, abs(efc_force[adr]))
+        side = 0.0  # +1: the fork body is geom 1 (the force is on the slice), -1: geom 2
+        for g in body:
+            if geom[i, 0] == g:
+                side = 1.0
+            elif geom[i, 1] == g:
+                side = -1.0
+        if side == 0.0:
+            continue
+        up = 0.0  # the force on geom 2 by geom 1, world z
+        for r in range(min(dim[i], 3)):
+            up += frame[i, 3 * r + 2] * efc_force[adr + r]
+        down += max(0.0, -side * up)
+    return down, worst
 
 
 @numba.njit(cache=True)
