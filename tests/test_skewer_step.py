@@ -36,8 +36,8 @@ def _state(seed: int, cut: float):
     tips = tip + tine_x[:, None] * R_tip[:, 0]
     anchor = (flesh - tips[tine]) @ R_tip + rng.normal(0, 3e-5, (N_LINKS, 3))
     k = rng.uniform(50, 150, N_LINKS)
-    step = rng.normal(0, 0.3, 3)  # a small turn, and the tips driven along +z or -z
-    R_step = np.linalg.qr(np.eye(3) + np.cross(np.eye(3), step * 0.01))[0]
+    turn = np.linalg.qr(np.eye(3) + np.cross(np.eye(3), rng.normal(0, 0.003, 3)))[0]
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
     return dict(
         tip=tip, R_tip=R_tip, tine_x=tine_x, nodes=nodes, idx=idx, w=w, tine=tine,
         anchor=anchor, k=k, stiffness=node_stiffness(k, idx, w, N_NODES),
@@ -45,8 +45,10 @@ def _state(seed: int, cut: float):
         length=np.full(N_LINKS, 0.00025), tine_length=TINE_LENGTH,
         node_damping_force=rng.normal(0, 1e-3, (N_NODES, 3)),
         fork_com=rng.normal(0, 0.05, 3), node_mass=rng.uniform(2e-4, 5e-4, N_NODES),
-        ratio=1.0, node_vel=rng.normal(0, 0.02, (N_NODES, 3)), R_step=R_step,
-        tip_before=tip - rng.choice([-1.0, 1.0]) * 2e-5 * R_tip[:, 2], dt=0.002,
+        ratio=1.0, grid_vel=rng.normal(0, 0.02, (N_NODES, 3)),
+        R_grid=q * np.sign(np.diag(r)),
+        tip_before=tip - rng.choice([-1.0, 1.0]) * 2e-5 * R_tip[:, 2],
+        R_before=turn @ R_tip, dt=0.002, tip_now=np.zeros(3), R_now=np.zeros((3, 3)),
         drive_speed=2e-3,
     )  # fmt: skip
 
@@ -70,7 +72,9 @@ def test_the_step_in_one_call_is_its_parts_composed(seed, cut):
     trial = (lo, hi, r_along, r_across, per_m, slipped, torn)
     for name, want in zip(HoldStep._fields[3:10], trial, strict=True):
         np.testing.assert_array_equal(getattr(got, name), want)
-    motion = TineMotion(s["tip"], s["R_step"], s["tip_before"], s["dt"])
+    R_step = s["R_tip"] @ s["R_before"].T
+    np.testing.assert_allclose(got.R_step, R_step, rtol=0, atol=1e-15)
+    motion = TineMotion(s["tip"], got.R_step, s["tip_before"], s["dt"])
     if dropped:  # the caller drops the links and calls link_step: nothing computed here
         assert cut == 2.0 and len(got.force) == 0 and len(got.rate) == 0
     else:
@@ -78,11 +82,23 @@ def test_the_step_in_one_call_is_its_parts_composed(seed, cut):
         want = link_step(
             r_along, r_across, s["k"], s["idx"], s["w"], tips, s["tine"], anchor, s["R_tip"],
             lo, hi, cut * s["length"], s["fork_com"], grip, s["stiffness"], s["node_mass"],
-            1.0, s["node_vel"], s["nodes"], *motion,
+            1.0, s["grid_vel"] @ s["R_grid"].T, s["nodes"], *motion,
         )  # fmt: skip
-        for name, value in zip(HoldStep._fields[10:], want, strict=True):
-            np.testing.assert_array_equal(getattr(got, name), value)
+        for name, value in zip(HoldStep._fields[10:16], want, strict=True):
+            np.testing.assert_allclose(getattr(got, name), value, rtol=1e-12, atol=1e-15)
+            assert np.abs(value).max() > 0
     v_tips = place_velocities(tips, np.arange(4), np.zeros((4, 3)), s["R_tip"], *motion)
     driven = v_tips @ s["R_tip"][:, 2] > s["drive_speed"]
     np.testing.assert_array_equal(got.driven, driven)
     assert np.abs(v_tips @ s["R_tip"][:, 2]).min() > 2 * s["drive_speed"]  # not at the edge
+    np.testing.assert_array_equal(s["tip_now"], s["tip"])  # this frame, for the next step
+    np.testing.assert_array_equal(s["R_now"], s["R_tip"])
+
+
+def test_a_first_step_is_at_rest():
+    """dt 0 (no frame before): no turn, no tip driven, the damping against tines at rest."""
+    s = _state(0, 1e9)
+    s["dt"] = 0.0
+    got = HoldStep(*hold_step(*s.values()))
+    np.testing.assert_array_equal(got.R_step, np.eye(3))
+    assert not got.driven.any()

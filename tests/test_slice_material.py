@@ -100,6 +100,10 @@ def test_depth_of_the_rest_cylinder():
     assert depth[0] == pytest.approx(m.half_thickness)
     assert depth[1] == pytest.approx(0.0, abs=1e-12)
     assert depth[2] < 0  # the grid's corner is outside the disc
+    u = np.random.default_rng(7).uniform(-0.2, 1.2, (500, 3))
+    xi = (u - 0.5) * m.size  # the depth in numpy, the compiled one's oracle
+    want = np.minimum(m.radius - np.hypot(xi[:, 0], xi[:, 1]), m.half_thickness - np.abs(xi[:, 2]))
+    np.testing.assert_array_equal(m.depth(u), want)
 
 
 def test_needs_a_trilinear_flex():

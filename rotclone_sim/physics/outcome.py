@@ -193,6 +193,7 @@ class Measurements:
         self.skewer, self.probe = skewer, SliceProbe(model, data)
         self._sensor_z = model.sensor(FORK_SENSOR).adr[0] + 2
         self._vertex_z = self.probe.vertices(data)[:, 2]  # a view: follows the data
+        self._left_z = BOARD_TOP_Z + LEFT_BOARD_M  # the lowest vertex above it: left the board
         self._average_from = end_s - AVERAGE_S
         self._hold_from = hold_from_s
         self._dt = model.opt.timestep
@@ -215,7 +216,7 @@ class Measurements:
             self.stayed = False
         if data.time >= self._average_from - 1e-9:
             self._average(model, data)
-        if self.left_board is None and self._vertex_z.min() > BOARD_TOP_Z + LEFT_BOARD_M:
+        if self.left_board is None and np.minimum.reduce(self._vertex_z) > self._left_z:
             self.left_board = float(data.time)
             self.at_lift = self.skewer.embedded_length
         if self._step % EVERY == 0:

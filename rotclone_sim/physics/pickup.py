@@ -11,6 +11,7 @@ hold its last configuration for ``hold_s``.
 from __future__ import annotations
 
 import bisect
+import math
 import time
 from collections.abc import Callable
 
@@ -200,7 +201,7 @@ def run_pickup(
             on_frame(model, data)
             next_frame += frame_dt
         ran = k + 1
-        if not np.isfinite(data.qpos).all():
+        if not math.isfinite(np.add.reduce(data.qpos)):  # a NaN or inf in it: diverged
             break
     max_err = float(np.abs(seen - q_now)[:ran][tracking[:ran]].max(initial=0.0))
     return measure.result(data, slice_xy, time.perf_counter() - wall0, max_err)

@@ -40,7 +40,7 @@ from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
 from rotclone_sim.physics.skewer_links import link_step, node_stiffness
-from rotclone_sim.physics.skewer_step import HoldStep, MotionTracker, TineMotion, hold_step
+from rotclone_sim.physics.skewer_step import HoldStep, MotionTracker, centre_distance, hold_step
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -196,52 +196,53 @@ class Skewer:
         """Apply the laws to every link, grow the channels, and write the forces for the
         next step. Returns the events of this step (also appended to ``events``)."""
         tip, R_tip, nodes = self._read(data)
-        if not len(self.tine) and np.linalg.norm(tip - nodes.mean(axis=0)) > self._far:
+        if not len(self.tine) and centre_distance(tip, nodes) > self._far:
             self._entry = [None] * len(TINE_OFFSETS)
             self._write_none(data)
             return []
-        motion = self._motion.step(tip, R_tip, data.time)
-        step = self._step(data, R_tip, nodes, motion)
+        step = self._step(data, tip, R_tip, nodes, self._motion.dt(data.time))
         new: list[SkewerEvent] = []
         if not len(self.tine):
             self._write_none(data)
         elif step.dropped:
-            new += self._drop(data, step, R_tip, nodes, motion)
+            new += self._drop(data, step, tip, R_tip, nodes)
         else:
-            self._apply(data, *step[10:])
-        if step.driven.any():
-            new += self._grow(data, step.tips, R_tip, nodes, step.driven.tolist())
+            self._apply(data, *step[10:16])
+        self._motion.advance(data.time)
+        driven = step.driven.tolist()
+        if True in driven:
+            new += self._grow(data, step.tips, R_tip, nodes, driven)
         else:  # nothing can grow: a channel starts anew where driving does
             self._restart_empty_channels()
         self.events.extend(new)
         return new
 
     def _read(self, data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The tip frame's position (3,) (a copy) and rotation (3, 3), the nodes' positions
-        (n_nodes, 3) now: views of ``data`` taken once (``_views``; the nodes copied where
-        one is pinned)."""
+        """The tip frame's position (3,) and rotation (3, 3), the nodes' positions (n_nodes,
+        3) now: views of ``data`` taken once (``_views``; the nodes copied where one is
+        pinned)."""
         if data is not self._viewed:
             self._viewed, self._views = data, (
                 data.site_xpos[self._tip_site], data.site_xmat[self._tip_site].reshape(3, 3),
                 data.xipos[self._fork], self.material.node_view(data),
             )  # fmt: skip
         tip, R_tip, _, nodes = self._views
-        return tip.copy(), R_tip, self.material.node_positions(data) if nodes is None else nodes
+        return tip, R_tip, self.material.node_positions(data) if nodes is None else nodes
 
-    def _step(self, data, R_tip, nodes, motion: TineMotion) -> HoldStep:
-        """``skewer_step.hold_step`` on the links now: the tips, the trial springs within
-        the grip beside the damping, the links the laws drop (slides write ``anchor`` in
-        place), the kept links' forces where none is dropped, and the driven tips."""
+    def _step(self, data, tip, R_tip, nodes, dt: float) -> HoldStep:
+        """``skewer_step.hold_step`` on the links now, ``dt`` [s] after the last frame: the
+        tips, the trial springs within the grip beside the damping, the links the laws drop
+        (slides write ``anchor`` in place), the kept links' forces where none is dropped,
+        and the driven tips."""
         return HoldStep(*hold_step(
-            motion.tip, R_tip, self._tine_x, nodes, self._idx, self._w, self.tine,
-            self.anchor, self._k, self._node_stiffness, self.grip_per_length,
-            self.cut_per_length, self.length, TINE_LENGTH, self.damping.force,
-            self._views[2], self._node_mass, LINK_DAMPING_RATIO,
-            self.material.node_velocities(data), motion.R_step, motion.tip_before, motion.dt,
-            DRIVE_SPEED,
+            tip, R_tip, self._tine_x, nodes, self._idx, self._w, self.tine, self.anchor,
+            self._k, self._node_stiffness, self.grip_per_length, self.cut_per_length,
+            self.length, TINE_LENGTH, self.damping.force, self._views[2], self._node_mass,
+            LINK_DAMPING_RATIO, self.material.grid_velocities(data), self.material.R_rest,
+            *self._motion.before, dt, *self._motion.now, DRIVE_SPEED,
         ))  # fmt: skip
 
-    def _drop(self, data, step: HoldStep, R_tip, nodes, motion) -> list[SkewerEvent]:
+    def _drop(self, data, step: HoldStep, tip, R_tip, nodes) -> list[SkewerEvent]:
         """Drop the links the laws tore or slid off, then the kept links' forces from their
         trial springs (at this step's stiffness: the rest restiffen from the next)."""
         k, keep = self._k, ~(step.torn | step.slipped)
@@ -256,7 +257,8 @@ class Skewer:
             self.cut_per_length * self.length, self._views[2],
             self.grip_per_length * self.length,
             node_stiffness(k, self._idx, self._w, len(self._stable)), self._node_mass,
-            LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, *motion,
+            LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, tip, step.R_step,
+            self._motion.before[0], self._motion.dt(data.time),
         ))  # fmt: skip
         return events
 

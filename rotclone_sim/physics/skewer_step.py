@@ -10,12 +10,14 @@ the Python between MuJoCo's steps short. Lengths in metres, forces in newtons, w
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numba
 import numpy as np
 
 from rotclone_sim.physics.skewer_links import link_step, place_velocities, trial_step
+from rotclone_sim.physics.slice_material import point_mean
 
 
 class TineMotion(NamedTuple):
@@ -36,21 +38,24 @@ class TineMotion(NamedTuple):
 
 
 class MotionTracker:
-    """The tip frame at the last step, and the fork's motion since (finite differences of
-    the tip frame: the same for a fork on an arm or driven kinematically)."""
+    """The tip frame at the last step, for the fork's motion over the next (finite
+    differences of the tip frame: the same for a fork on an arm or driven kinematically).
+    ``hold_step`` reads the last frame (``before``: tip (3,) [m], R_tip (3, 3)) and writes
+    the frame now into ``now``; ``advance`` then makes it the last."""
 
     def __init__(self) -> None:
-        self._before: tuple[np.ndarray, np.ndarray, float] | None = None
+        self.before = (np.zeros(3), np.zeros((3, 3)))
+        self.now = (np.zeros(3), np.zeros((3, 3)))
+        self._time: float | None = None
 
-    def step(self, tip: np.ndarray, R_tip: np.ndarray, time: float) -> TineMotion:
-        """The motion from the last frame to the tip frame now, ``tip`` (3,) [m] (kept: not
-        to be changed after) and ``R_tip`` (3, 3) (copied) at ``time`` [s]; at rest (dt 0)
-        on the first call or where time did not advance."""
-        before, self._before = self._before, (tip, R_tip.copy(), time)
-        if before is None or time <= before[2]:
-            return TineMotion(tip, np.eye(3), tip, 0.0)
-        tip0, R0, t0 = before
-        return TineMotion(tip, R_tip @ R0.T, tip0, time - t0)
+    def dt(self, time: float) -> float:
+        """Time [s] from the last frame to ``time``; 0 (at rest) before the first frame or
+        where time did not advance."""
+        return 0.0 if self._time is None or time <= self._time else time - self._time
+
+    def advance(self, time: float) -> None:
+        """The frame written into ``now`` at ``time`` [s] becomes the last one."""
+        self.before, self.now, self._time = self.now, self.before, time
 
 
 class HoldStep(NamedTuple):
@@ -72,13 +77,14 @@ class HoldStep(NamedTuple):
     fork_applied: np.ndarray
     rate: np.ndarray
     damping: np.ndarray
+    R_step: np.ndarray
 
 
 @numba.njit(cache=True, error_model="numpy")
 def hold_step(
     tip, R_tip, tine_x, nodes, idx, w, tine, anchor, k, stiffness, grip_per_length,
     cut_per_length, length, tine_length, node_damping_force, fork_com, node_mass, ratio,
-    node_vel, R_step, tip_before, dt, drive_speed,
+    grid_vel, R_grid, tip_before, R_before, dt, tip_now, R_now, drive_speed,
 ):  # fmt: skip
     """One step of the skewer's arithmetic in one call (``Skewer.step_update``): the tines'
     tips, ``trial_step``, ``link_step`` where the laws drop no link (the caller drops them
@@ -88,15 +94,20 @@ def hold_step(
     Args:
         tip, R_tip: (3,), (3, 3) the tip frame; tine_x: (4,) the tines' offsets along its
             x [m]; grip_per_length, cut_per_length: the laws' caps per metre of channel
-            [N/m]; R_step, tip_before, dt: the fork's last step (``TineMotion``). The rest
-            as ``trial_step`` and ``link_step`` take them.
+            [N/m]; grid_vel: (N, 3) the nodes' velocities along the grid's axes [m/s],
+            R_grid (3, 3) those axes in the world; tip_before, R_before: the tip frame
+            ``dt`` [s] ago (``MotionTracker.before``; dt 0: at rest), and tip_now, R_now
+            (3,), (3, 3) where this frame is written (``MotionTracker.now``). The rest as
+            ``trial_step`` and ``link_step`` take them.
 
     Returns:
         tips (4, 3); driven (4,) bool; the number of links dropped; ``trial_step``'s lo,
-        hi, r_along, r_across, across_per_m, slipped, torn; and ``link_step``'s force,
+        hi, r_along, r_across, across_per_m, slipped, torn; ``link_step``'s force,
         node_force, node_applied, fork_applied, rate, damping (empty where links are
-        dropped or there are none).
+        dropped or there are none); and R_step (3, 3), the fork's turn over the step
+        (``TineMotion``).
     """
+    R_step = np.dot(R_tip, R_before.T) if dt > 0.0 else np.eye(3)  # BLAS, as numpy's @
     tips = np.empty((len(tine_x), 3))
     for i in range(len(tine_x)):
         for a in range(3):
@@ -109,6 +120,7 @@ def hold_step(
     force, node_force, applied = np.empty((0, 3)), np.empty((0, 3)), np.empty((0, 3))
     fork_applied, rate, damping = np.empty(0), np.empty(0), np.empty((0, 3))
     if len(tine) and not dropped:
+        node_vel = np.dot(grid_vel, R_grid.T)
         force, node_force, applied, fork_applied, rate, damping = link_step(
             r_along, r_across, k, idx, w, tips, tine, anchor, R_tip, lo, hi,
             cut_per_length * length, fork_com, grip, stiffness, node_mass, ratio, node_vel,
@@ -123,7 +135,16 @@ def hold_step(
         for a in range(3):
             speed += v_tips[i, a] * R_tip[a, 2]
         driven[i] = speed > drive_speed
+    tip_now[:] = tip
+    R_now[:] = R_tip
     return (
         tips, driven, dropped, lo, hi, r_along, r_across, across_per_m, slipped, torn, force,
-        node_force, applied, fork_applied, rate, damping,
+        node_force, applied, fork_applied, rate, damping, R_step,
     )  # fmt: skip
+
+
+@numba.njit(cache=True, error_model="numpy")
+def centre_distance(point, points):
+    """Distance [m] of ``point`` (3,) from the mean of ``points`` (n, 3)."""
+    offset = point - point_mean(points)
+    return math.sqrt(offset[0] ** 2 + offset[1] ** 2 + offset[2] ** 2)

@@ -101,12 +101,16 @@ class SliceMaterial:
         return None if self._node_rows is None else data.xpos[self._node_rows]
 
     def node_velocities(self, data: mujoco.MjData) -> np.ndarray:
-        """(n_nodes, 3) world velocities of the nodes now [m/s] (their slide joints run
-        along the grid axes)."""
+        """(n_nodes, 3) world velocities of the nodes now [m/s]."""
+        return self.grid_velocities(data) @ self.R_rest.T
+
+    def grid_velocities(self, data: mujoco.MjData) -> np.ndarray:
+        """(n_nodes, 3) the nodes' velocities along the grid's axes now [m/s] (their slide
+        joints' rates; 0 for a pinned node): a view of ``data.qvel`` where none is pinned."""
         if self._dof_rows is not None:
-            return data.qvel[self._dof_rows].reshape(-1, 3) @ self.R_rest.T
+            return data.qvel[self._dof_rows].reshape(-1, 3)
         v = np.zeros((len(self.nodes), 3))
-        v[self._moving] = data.qvel[self._dofs] @ self.R_rest.T
+        v[self._moving] = data.qvel[self._dofs]
         return v
 
     def weights(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -133,8 +137,7 @@ class SliceMaterial:
     def rigid_fit(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rigid motion carrying the rest grid closest to the nodes (Kabsch): R (3, 3)
         and t (3,) with ``world ~ R @ rest + t``."""
-        R, mean = _kabsch(self._rest_centred_t, nodes)
-        return R, mean - R @ self._rest_mean
+        return _kabsch(self._rest_centred_t, self._rest_mean, nodes)
 
     def locate(
         self,
@@ -147,16 +150,10 @@ class SliceMaterial:
         ``rigid_fit(nodes)`` if the caller has it), extrapolated outside the grid. Rows
         that do not converge (a point far outside a strongly sheared edge cell) are NaN: no
         material lies there."""
-        points = np.atleast_2d(np.asarray(points, float))
-        fit = self.rigid_fit(nodes) if fit is None else fit
-        guess = self._rigid_guess(points, fit)
-        return _locate(points, nodes, guess, self.cells, self._strides, NEWTON_STEPS)
-
-    def _rigid_guess(self, points: np.ndarray, fit: tuple[np.ndarray, np.ndarray]):
-        """(n, 3) the material coordinates of world points (n, 3) if the slice were the rest
-        grid moved by the rigid fit ``fit`` (``rigid_fit``)."""
-        R, t = fit
-        return ((points - t) @ R - self.lo) / self.size
+        points = np.ascontiguousarray(np.atleast_2d(points), dtype=float)
+        R, t = self.rigid_fit(nodes) if fit is None else fit
+        return _locate(points, nodes, R, t, self.lo, self.size, self.cells, self._strides,
+                       NEWTON_STEPS)  # fmt: skip
 
     def depth_bound(
         self, points: np.ndarray, nodes: np.ndarray, fit: tuple[np.ndarray, np.ndarray]
@@ -179,10 +176,8 @@ class SliceMaterial:
     def depth(self, u: np.ndarray) -> np.ndarray:
         """(n,) how far inside the rest cylinder material points lie [m]: the smaller of
         the distances to the rim and to the nearer face; negative outside."""
-        xi = self.rest_point(u)
-        return np.minimum(
-            self.radius - np.hypot(xi[:, 0], xi[:, 1]), self.half_thickness - np.abs(xi[:, 2])
-        )
+        u = np.ascontiguousarray(np.atleast_2d(u), dtype=float)
+        return _depths(u, self.size, self.radius, self.half_thickness)
 
 
 def rows(ids: np.ndarray) -> slice | np.ndarray:
@@ -195,9 +190,12 @@ def rows(ids: np.ndarray) -> slice | np.ndarray:
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _locate(points, nodes, guess, cells, strides, steps):
-    """Newton on the trilinear map, one point at a time (see ``SliceMaterial.locate``):
-    scalar arithmetic (no array per iteration), the 3 x 3 step by Cramer's rule."""
+def _locate(points, nodes, R, t, lo, size, cells, strides, steps):
+    """Newton on the trilinear map, one point at a time (see ``SliceMaterial.locate``),
+    from the material point each would have if the slice were the rest grid moved by the
+    rigid fit ``R``, ``t``: scalar arithmetic (no array per iteration), the 3 x 3 step by
+    Cramer's rule."""
+    guess = (np.dot(points - t, R) - lo) / size  # BLAS, as numpy's @
     n = points.shape[0]
     out = np.empty((n, 3))
     for p in range(n):
@@ -272,6 +270,17 @@ def _locate(points, nodes, guess, cells, strides, steps):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _depths(u, size, radius, half_thickness):
+    """``SliceMaterial.depth`` of material points u (n, 3), one at a time (its numpy
+    form, the rest point's distances to rim and face, is the test's oracle)."""
+    out = np.empty(u.shape[0])
+    for i in range(u.shape[0]):
+        x, y, z = ((u[i, 0] - 0.5) * size[0], (u[i, 1] - 0.5) * size[1], (u[i, 2] - 0.5) * size[2])
+        out[i] = min(radius - math.hypot(x, y), half_thickness - abs(z))
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _depth_bounds(points, nodes, rest, R, t, lo, size, radius, half_thickness):
     """``SliceMaterial.depth_bound`` in one pass (its numpy form is the test's oracle):
     (n,) the rest depth of each point's rigid-fit guess ``((p - t) @ R - lo) / size`` plus
@@ -298,15 +307,21 @@ def _depth_bounds(points, nodes, rest, R, t, lo, size, radius, half_thickness):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _kabsch(rest_centred_t, nodes):
-    """The rotation (3, 3) best carrying the centred rest grid ``rest_centred_t`` (3, N)
-    onto the nodes (N, 3) about their mean, and that mean (3,): the SVD of their
-    covariance, a reflection turned into a rotation."""
+def point_mean(points):
+    """(3,) the mean of points (n, 3), summed in order."""
     mean = np.zeros(3)
-    for i in range(nodes.shape[0]):
+    for i in range(points.shape[0]):
         for a in range(3):
-            mean[a] += nodes[i, a]
-    mean /= nodes.shape[0]
+            mean[a] += points[i, a]
+    return mean / points.shape[0]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _kabsch(rest_centred_t, rest_mean, nodes):
+    """The rigid motion R (3, 3), t (3,) best carrying the rest grid (centred:
+    ``rest_centred_t`` (3, N), its mean ``rest_mean`` (3,)) onto the nodes (N, 3): R by
+    the SVD of their covariance, a reflection turned into a rotation."""
+    mean = point_mean(nodes)
     H = np.zeros((3, 3))
     for i in range(nodes.shape[0]):
         for a in range(3):
@@ -316,4 +331,5 @@ def _kabsch(rest_centred_t, nodes):
     D = np.eye(3)
     if np.linalg.det(Vt.T @ U.T) < 0.0:
         D[2, 2] = -1.0
-    return Vt.T @ D @ U.T, mean
+    R = Vt.T @ D @ U.T
+    return R, mean - np.dot(R, rest_mean)  # BLAS, as numpy's @

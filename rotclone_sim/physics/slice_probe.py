@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from rotclone_sim.errors import SceneError
-from rotclone_sim.physics.slice_material import SliceMaterial
+from rotclone_sim.physics.slice_material import SliceMaterial, point_mean
 
 BODY_GEOMS = ("fork/palm", "fork/neck", "fork/handle")
 """The fork body's collision geoms: the parts that must stay outside the flesh."""
@@ -147,11 +147,7 @@ class SliceProbe:
 def _plane_distance(points):
     """Largest distance [m] of points (n, 3) from their least-squares plane (its normal: the
     eigenvector of the smallest eigenvalue of their scatter)."""
-    mean = np.zeros(3)
-    for i in range(points.shape[0]):
-        for a in range(3):
-            mean[a] += points[i, a]
-    mean /= points.shape[0]
+    mean = point_mean(points)
     scatter = np.zeros((3, 3))
     for i in range(points.shape[0]):
         for a in range(3):
