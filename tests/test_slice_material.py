@@ -112,3 +112,17 @@ def test_needs_a_trilinear_flex():
     data = mujoco.MjData(model)
     with pytest.raises(SceneError, match="add_slice"):
         SliceMaterial(model, data, "no_such_flex")
+
+
+def test_outside_the_nodes_box_by_a_margin(deformed):
+    """``outside``: every point beyond the nodes' box plus the margin along some axis; one
+    point within it (or inside the slice) is enough to say no."""
+    _, data, material = deformed
+    nodes = material.node_positions(data)
+    lo, hi = nodes.min(axis=0), nodes.max(axis=0)
+    centre = (lo + hi) / 2
+    beyond = np.array([[hi[0] + 0.011, centre[1], centre[2]], [centre[0], lo[1] - 0.012, hi[2]]])
+    assert material.outside(beyond, nodes, 0.010)
+    assert not material.outside(beyond, nodes, 0.0115)  # the first lies within that margin
+    assert not material.outside(np.vstack([beyond, centre]), nodes, 0.010)
+    assert not material.outside(np.array([[hi[0] + 0.009, hi[1] + 0.009, hi[2]]]), nodes, 0.010)

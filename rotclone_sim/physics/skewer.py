@@ -29,9 +29,6 @@ Nothing is welded or moved by hand; call ``Skewer.step_update`` after every ``mj
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
-
 import mujoco
 import numpy as np
 
@@ -40,7 +37,14 @@ from rotclone_sim.errors import SceneError
 from rotclone_sim.models.tomato import TomatoPreset
 from rotclone_sim.physics.link_damping import LINK_DAMPING_RATIO, LinkDamping
 from rotclone_sim.physics.skewer_links import link_step, node_stiffness
-from rotclone_sim.physics.skewer_step import HoldStep, MotionTracker, centre_distance, hold_step
+from rotclone_sim.physics.skewer_step import (
+    EventKind,
+    HoldStep,
+    MotionTracker,
+    SkewerEvent,
+    centre_distance,
+    hold_step,
+)
 from rotclone_sim.physics.slice_material import SliceMaterial, rows
 from rotclone_sim.physics.tissue import cut_per_length, friction_per_length
 
@@ -63,27 +67,15 @@ DRIVE_SPEED = 2.0e-3
 for tomato): the arm pierces that hard, the slice's own relaxation onto a tine at rest does
 not, nor does the jitter of a tracked path. (The shipped pierce covers all but its last
 0.05 mm above this speed.)"""
-EventKind = Literal["capture", "slip", "tear"]
-
-
-@dataclass(frozen=True)
-class SkewerEvent:
-    """One change of a channel.
-
-    Attributes:
-        time: simulation time [s].
-        kind: ``capture`` (channel points added), ``slip`` (points slid past the tip) or
-            ``tear`` (points the tine cut through: the across load beat ``G_c`` per metre).
-        tine: the tine (0..3).
-        length: channel length it concerns [m].
-        force: the largest across force per metre among the cut points [N/m]; 0 otherwise.
-    """
-
-    time: float
-    kind: EventKind
-    tine: int
-    length: float
-    force: float
+GROW_REACH = 0.010
+"""Where the fork drives its tips along the tines while every tip lies more than this [m]
+outside the nodes' bounding box (so outside the flesh), no channel can start or grow: the
+tips' material points are not located, and each channel starts where its tip is next
+(as when the fork is far), the same channels as locating them: a tip reaches the flesh
+only through steps nearer than this, where its last point outside is located. Only a tip
+crossing it in one step (5 m/s at the 2 ms step) would start its channel one step late;
+the shipped take moves a tip at most 0.25 mm and a node 0.74 mm a step (measured, the
+nominal firm pickup)."""
 
 
 class Skewer:
@@ -335,6 +327,9 @@ class Skewer:
     def _grow(self, data, tips, R_tip, nodes, driven: list[bool]) -> list[SkewerEvent]:
         """Add channel points where the fork drives a tip (``driven``, per tine) along its
         tine into uncut flesh."""
+        if self.material.outside(tips, nodes, GROW_REACH):
+            self._entry = [None] * len(TINE_OFFSETS)
+            return []
         fit = self.material.rigid_fit(nodes)
         tip_u = self.material.locate(tips, nodes, fit)
         axis_rest = fit[0].T @ R_tip[:, 2]  # the tines, at rest

@@ -1,5 +1,6 @@
-"""One step of the skewer's arithmetic in one compiled call (``hold_step``), and the fork's
-rigid motion over the step that it takes (``TineMotion``, from ``MotionTracker``).
+"""One step of the skewer's arithmetic in one compiled call (``hold_step``), the fork's
+rigid motion over the step that it takes (``TineMotion``, from ``MotionTracker``), and the
+changes of a channel that a step reports (``SkewerEvent``).
 
 ``physics.skewer`` calls ``hold_step`` once a physics step: the tines' tips from the tip
 frame, the trial springs against the grip and cut laws (``skewer_links.trial_step``), the
@@ -11,13 +12,36 @@ the Python between MuJoCo's steps short. Lengths in metres, forces in newtons, w
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
 
 import numba
 import numpy as np
 
 from rotclone_sim.physics.skewer_links import link_step, place_velocities, trial_step
 from rotclone_sim.physics.slice_material import point_mean
+
+EventKind = Literal["capture", "slip", "tear"]
+
+
+@dataclass(frozen=True)
+class SkewerEvent:
+    """One change of a channel.
+
+    Attributes:
+        time: simulation time [s].
+        kind: ``capture`` (channel points added), ``slip`` (points slid past the tip) or
+            ``tear`` (points the tine cut through: the across load beat ``G_c`` per metre).
+        tine: the tine (0..3).
+        length: channel length it concerns [m].
+        force: the largest across force per metre among the cut points [N/m]; 0 otherwise.
+    """
+
+    time: float
+    kind: EventKind
+    tine: int
+    length: float
+    force: float
 
 
 class TineMotion(NamedTuple):

@@ -113,6 +113,12 @@ class SliceMaterial:
         v[self._moving] = data.qvel[self._dofs]
         return v
 
+    def outside(self, points: np.ndarray, nodes: np.ndarray, margin: float) -> bool:
+        """Whether every world point (n, 3) lies more than ``margin`` [m] outside the
+        bounding box of the nodes (n_nodes, 3) along some world axis: then outside the
+        flesh, which the trilinear map keeps within the nodes' hull."""
+        return _outside_box(points, nodes, margin)
+
     def weights(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Cell corners and trilinear weights of material points.
 
@@ -304,6 +310,23 @@ def _depth_bounds(points, nodes, rest, R, t, lo, size, radius, half_thickness):
         rim = radius - math.hypot(xi[0], xi[1])
         out[i] = min(rim, half_thickness - abs(xi[2])) + reach
     return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _outside_box(points, nodes, margin):
+    """``SliceMaterial.outside``: points (n, 3) each beyond the nodes' (N, 3) box plus
+    ``margin`` [m] along some axis."""
+    lo, hi = nodes[0].copy(), nodes[0].copy()
+    for j in range(1, nodes.shape[0]):
+        for a in range(3):
+            lo[a], hi[a] = min(lo[a], nodes[j, a]), max(hi[a], nodes[j, a])
+    for i in range(points.shape[0]):
+        beyond = False
+        for a in range(3):
+            beyond = beyond or points[i, a] < lo[a] - margin or points[i, a] > hi[a] + margin
+        if not beyond:
+            return False
+    return True
 
 
 @numba.njit(cache=True, error_model="numpy")
