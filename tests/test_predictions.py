@@ -44,9 +44,13 @@ class AnyDepthSkewer(skewer.Skewer):
 
     REACH = 0.0075  # [m] the 8 mm slice less 0.5 mm: a 0.25 mm prick reaches inside it
 
-    def tip_frame(self, data):
+    def tip_frame(self, data):  # what the outcome reads
         tip, R_tip = super().tip_frame(data)
         return tip + self.REACH * R_tip[:, 2], R_tip
+
+    def _read(self, data):  # what each step reads
+        tip, R_tip, nodes = super()._read(data)
+        return tip + self.REACH * R_tip[:, 2], R_tip, nodes
 
 
 class UncutSkewer(skewer.Skewer):

@@ -219,8 +219,8 @@ class StretchReleaseSkewer(skewer.Skewer):
     lies past the tip, though its place on the tine has not slid there (the link's
     compliance alone stretched the flesh past the tip)."""
 
-    def _step(self, data, R_tip, nodes, motion):
-        step = super()._step(data, R_tip, nodes, motion)
+    def _step(self, data, tip, R_tip, nodes, dt):
+        step = super()._step(data, tip, R_tip, nodes, dt)
         flesh = np.einsum("nk,nkj->nj", self._w, nodes[self._idx])
         past = np.einsum("nj,j->n", flesh - step.tips[self.tine], R_tip[:, 2]) > 0.0
         slipped = step.slipped | past
