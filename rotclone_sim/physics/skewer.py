@@ -42,6 +42,7 @@ from rotclone_sim.physics.skewer_step import (
     HoldStep,
     MotionTracker,
     SkewerEvent,
+    TineMotion,
     centre_distance,
     hold_step,
 )
@@ -192,12 +193,15 @@ class Skewer:
             self._entry = [None] * len(TINE_OFFSETS)
             self._write_none(data)
             return []
-        step = self._step(data, tip, R_tip, nodes, self._motion.dt(data.time))
+        dt = self._motion.dt(data.time)
+        step = self._step(data, tip, R_tip, nodes, dt)
         new: list[SkewerEvent] = []
         if not len(self.tine):
             self._write_none(data)
         elif step.dropped:
-            new += self._drop(data, step, tip, R_tip, nodes)
+            new += self._drop(
+                data, step, R_tip, nodes, TineMotion(tip, step.R_step, self._motion.before[0], dt)
+            )
         else:
             self._apply(data, *step[10:16])
         self._motion.advance(data.time)
@@ -211,14 +215,15 @@ class Skewer:
 
     def _read(self, data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The tip frame's position (3,) and rotation (3, 3), the nodes' positions (n_nodes,
-        3) now: views of ``data`` taken once (``_views``; the nodes copied where one is
-        pinned)."""
+        3) now: views of ``data`` taken once (the nodes copied where one is pinned; the
+        fork's centre of mass ``_fork_com`` beside them)."""
         if data is not self._viewed:
-            self._viewed, self._views = data, (
+            self._viewed, self._fork_com = data, data.xipos[self._fork]
+            self._views = (
                 data.site_xpos[self._tip_site], data.site_xmat[self._tip_site].reshape(3, 3),
-                data.xipos[self._fork], self.material.node_view(data),
+                self.material.node_view(data),
             )  # fmt: skip
-        tip, R_tip, _, nodes = self._views
+        tip, R_tip, nodes = self._views
         return tip, R_tip, self.material.node_positions(data) if nodes is None else nodes
 
     def _step(self, data, tip, R_tip, nodes, dt: float) -> HoldStep:
@@ -229,14 +234,15 @@ class Skewer:
         return HoldStep(*hold_step(
             tip, R_tip, self._tine_x, nodes, self._idx, self._w, self.tine, self.anchor,
             self._k, self._node_stiffness, self.grip_per_length, self.cut_per_length,
-            self.length, TINE_LENGTH, self.damping.force, self._views[2], self._node_mass,
+            self.length, TINE_LENGTH, self.damping.force, self._fork_com, self._node_mass,
             LINK_DAMPING_RATIO, self.material.grid_velocities(data), self.material.R_rest,
             *self._motion.before, dt, *self._motion.now, DRIVE_SPEED,
         ))  # fmt: skip
 
-    def _drop(self, data, step: HoldStep, tip, R_tip, nodes) -> list[SkewerEvent]:
+    def _drop(self, data, step: HoldStep, R_tip, nodes, motion) -> list[SkewerEvent]:
         """Drop the links the laws tore or slid off, then the kept links' forces from their
-        trial springs (at this step's stiffness: the rest restiffen from the next)."""
+        trial springs (at this step's stiffness: the rest restiffen from the next) over the
+        fork's ``motion`` (``TineMotion``)."""
         k, keep = self._k, ~(step.torn | step.slipped)
         events = self._remove(data, step.torn, step.slipped, step.across_per_m)
         if not len(self.tine):
@@ -246,11 +252,10 @@ class Skewer:
         self._apply(data, *link_step(
             step.r_along[keep], step.r_across[keep], k, self._idx, self._w, step.tips,
             self.tine, self.anchor, R_tip, step.lo[keep], step.hi[keep],
-            self.cut_per_length * self.length, self._views[2],
+            self.cut_per_length * self.length, self._fork_com,
             self.grip_per_length * self.length,
             node_stiffness(k, self._idx, self._w, len(self._stable)), self._node_mass,
-            LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, tip, step.R_step,
-            self._motion.before[0], self._motion.dt(data.time),
+            LINK_DAMPING_RATIO, self.material.node_velocities(data), nodes, *motion,
         ))  # fmt: skip
         return events
 

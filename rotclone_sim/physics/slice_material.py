@@ -281,9 +281,16 @@ def _depths(u, size, radius, half_thickness):
     form, the rest point's distances to rim and face, is the test's oracle)."""
     out = np.empty(u.shape[0])
     for i in range(u.shape[0]):
-        x, y, z = ((u[i, 0] - 0.5) * size[0], (u[i, 1] - 0.5) * size[1], (u[i, 2] - 0.5) * size[2])
-        out[i] = min(radius - math.hypot(x, y), half_thickness - abs(z))
+        out[i] = _rest_depth(u[i, 0], u[i, 1], u[i, 2], size, radius, half_thickness)
     return out
+
+
+@numba.njit(cache=True, inline="always")
+def _rest_depth(u0, u1, u2, size, radius, half_thickness):
+    """The depth [m] of the material point (u0, u1, u2) in the rest cylinder: the smaller
+    of its distances to the rim and to the nearer face."""
+    x, y, z = (u0 - 0.5) * size[0], (u1 - 0.5) * size[1], (u2 - 0.5) * size[2]
+    return min(radius - math.hypot(x, y), half_thickness - abs(z))
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -300,15 +307,14 @@ def _depth_bounds(points, nodes, rest, R, t, lo, size, radius, half_thickness):
         reach2 = max(reach2, d2)
     reach = math.sqrt(reach2)
     out = np.empty(points.shape[0])
-    xi = np.empty(3)
+    u = np.empty(3)
     for i in range(points.shape[0]):
         for a in range(3):
             rest_a = 0.0
             for b in range(3):
                 rest_a += (points[i, b] - t[b]) * R[b, a]
-            xi[a] = ((rest_a - lo[a]) / size[a] - 0.5) * size[a]
-        rim = radius - math.hypot(xi[0], xi[1])
-        out[i] = min(rim, half_thickness - abs(xi[2])) + reach
+            u[a] = (rest_a - lo[a]) / size[a]
+        out[i] = _rest_depth(u[0], u[1], u[2], size, radius, half_thickness) + reach
     return out
 
 
