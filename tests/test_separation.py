@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from rotclone_sim.planning.collision import CollisionChecker
+from rotclone_sim.planning.reach import first_reaching
 from rotclone_sim.planning.separation import SEPARATION_SLACK, SeparationProof
 
 BOARD_PLACES = [(0.45, 0.10), (-0.3, 0.5), (0.0, -0.6), (0.7, 0.0)]
@@ -188,3 +189,86 @@ def test_mesh_ellipsoid_and_sphere_gaps_are_lower_bounds():
     assert worst < 1e-6  # MuJoCo's convex solver: ccd_tolerance
     assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
     assert (~unproven).sum() > 100
+
+
+def _smooth_paths(checker, n_legs: int, seed: int, step: float = 0.004) -> np.ndarray:
+    """(S, joints) random configurations joined by straight joint-space legs of steps of at
+    most ``step`` [rad]: paths along which a proof carries over."""
+    ends = _configurations(checker, n_legs + 1, seed)
+    legs = []
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
+        n = int(np.ceil(np.abs(b - a).max() / step))
+        legs.append(a + (b - a) * np.linspace(0.0, 1.0, n, endpoint=False)[:, None])
+    return np.concatenate(legs)
+
+
+def test_pair_reach_bounds_the_change_of_every_exact_distance(checker):
+    """Between two configurations no pair's ``mj_geomDistance`` changes by more than
+    ``pair_reach`` . |dq|, for steps of 0.01 rad and of up to 1 rad."""
+    proof, model, data = checker._separation, checker.model, checker.data
+    checker.set_slice_xy((0.45, 0.10))
+    rng = np.random.default_rng(5)
+
+    def distances(q):
+        data.qpos[checker._qadr] = q
+        mujoco.mj_kinematics(model, data)
+        return np.array(
+            [mujoco.mj_geomDistance(model, data, a, b, 10.0, None) for a, b in checker.pairs]
+        )
+
+    worst = -np.inf
+    for q in _configurations(checker, 40, 6):
+        for scale in (0.01, 1.0):
+            dq = rng.uniform(-scale, scale, len(q))
+            before, after = distances(q), distances(q + dq)
+            apart = (before >= 0) & (after >= 0)
+            ratio = np.abs(after - before)[apart] / (proof.reach[apart] @ np.abs(dq))
+            worst = max(worst, float(ratio.max()))
+    assert worst < 1.0
+    assert worst > 0.05  # the bound is not so loose that it proves nothing along a path
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.02])
+def test_a_proof_carried_along_a_path_never_proves_a_contact_free(checker, scale):
+    """Along smooth paths through random configurations: every sample with a MuJoCo contact
+    is left unproven, the samples proven have every pair's exact distance above its margin,
+    and the carried proof leaves no sample unproven that a proof at every sample proves.
+    Negative control (``scale`` 0.02): a reach bound 50 times too small carries proofs into
+    contacts."""
+    proof, model, data = checker._separation, checker.model, checker.data
+    checker.set_slice_xy((0.45, 0.10))
+    path = _smooth_paths(checker, 12, 7)
+    true_reach = proof.reach
+    proof.reach = true_reach * scale
+    try:
+        unproven = np.zeros(len(path), dtype=bool)
+        unproven[proof.unproven(path, np.zeros(len(path), dtype=bool))] = True
+    finally:
+        proof.reach = true_reach
+    colliding = np.array([checker.collides(q) for q in path])
+    assert colliding.sum() > 50 and (~colliding).sum() > 1000
+    if scale < 1.0:
+        assert not unproven[colliding].all()
+        return
+    assert unproven[colliding].all()
+    each = np.array([(proof.gaps(q) <= proof._threshold).any() for q in path])
+    assert not (unproven & ~each).any()
+    margin = model.geom_margin[checker.pairs].max(axis=1)
+    for k in np.flatnonzero(~unproven)[::25]:
+        data.qpos[checker._qadr] = path[k]
+        mujoco.mj_kinematics(model, data)
+        exact = [mujoco.mj_geomDistance(model, data, a, b, 0.05, None) for a, b in checker.pairs]
+        assert (np.array(exact) > margin).all()
+
+
+def test_the_first_sample_reaching_a_slack_is_found_as_by_a_scan():
+    """``first_reaching`` (doubling, then bisection) against a scan of every sample."""
+    rng = np.random.default_rng(8)
+    for _ in range(300):
+        n = int(rng.integers(2, 60))
+        travelled = np.cumsum(rng.exponential(0.01, (n, 3)) * (rng.random((n, 3)) < 0.7), axis=0)
+        rate, r, slack = rng.uniform(0, 1, 3), int(rng.integers(0, n)), float(rng.exponential(0.02))
+        moved = (travelled - travelled[r]) @ rate
+        later = np.flatnonzero((np.arange(n) > r) & (moved >= slack))
+        expected = int(later[0]) if len(later) else n
+        assert first_reaching(travelled, rate, r, slack) == expected

@@ -1,27 +1,17 @@
 """Samples of an executed path at which no pair of geoms can touch, proven without MuJoCo.
 
-For two convex shapes A and B, symmetric about their centres c_A and c_B, and any unit
-direction n, the gap
-
-    g(n) = |n . (c_B - c_A)| - h_A(n) - h_B(n)
-
-is a lower bound on their distance, where h(n) is the shape's support half-width along n:
-
-- box of half-sizes s and axes R_k: sum_k |n . R_k| s_k;
-- capsule of radius r and half-length l along u: |n . u| l + r;
-- cylinder: |n . u| l + r sqrt(1 - (n . u)^2);
-- sphere: r; ellipsoid: sqrt(sum_k (s_k n . R_k)^2);
-- mesh: the box of its ``geom_aabb``, which holds the convex hull MuJoCo collides;
-- plane, height field, SDF: infinite (never proven: MuJoCo decides).
-
-A pair is proven apart at a sample where some tried direction gives a gap above
-``max(margin_A, margin_B) + SEPARATION_SLACK``: first the world axes (the geoms' bounding
-boxes, one per geom and sample), then the closest points of the two geoms' axis segments
-(the exact distance of two capsules), the centres, each geom's own axes (box faces,
-cylinder caps) and their cross products (box edges). A sample is proven free where every
+A pair is proven apart at a sample where some tried direction gives a gap
+(``gap_bounds.lower_bound``, a lower bound on the pair's distance) above
+``max(margin_A, margin_B) + SEPARATION_SLACK``. A sample is proven free where every
 collidable pair is; the others go to MuJoCo's contacts, which decide every reported
 collision. The geoms' poses come from the arm's hinge chain here (the same rule as
 ``mj_kinematics``: tests/test_separation.py compares them).
+
+Along a path a pair's proof carries over (conservative advancement): ``reach.pair_reach``
+bounds how fast each hinge can change the pair's distance, so a pair proven at sample r
+with a gap g stays proven up to the first later sample where the summed bound over the
+samples after r reaches g - threshold (``reach.first_reaching``); its gap is computed
+again there. A sample where no pair is due is proven without posing anything.
 """
 
 from __future__ import annotations
@@ -32,22 +22,14 @@ import mujoco
 import numba
 import numpy as np
 
+from rotclone_sim.planning.gap_bounds import SHAPE_OF, UNBOUNDED, box_gap, lower_bound, support
+from rotclone_sim.planning.reach import first_reaching, pair_reach
+
 SEPARATION_SLACK = 1e-5
 """[m] a proven pair's gap exceeds its contact margin by more than this: 10x MuJoCo's
 convex-collider tolerance (``opt.ccd_tolerance``, 1e-6 m); the poses here agree with
 ``mj_kinematics`` to 4e-14 m and the gaps exceed ``mj_geomDistance`` by at most 1e-12 m
 (rounding), both measured (tests/test_separation.py)."""
-
-BOX, CAPSULE, CYLINDER, SPHERE, ELLIPSOID, UNBOUNDED = 0, 1, 2, 3, 4, 5
-"""Shape codes of the kernel (a mesh is its bounding box)."""
-_SHAPE_OF = {
-    mujoco.mjtGeom.mjGEOM_BOX: BOX,
-    mujoco.mjtGeom.mjGEOM_MESH: BOX,
-    mujoco.mjtGeom.mjGEOM_CAPSULE: CAPSULE,
-    mujoco.mjtGeom.mjGEOM_CYLINDER: CYLINDER,
-    mujoco.mjtGeom.mjGEOM_SPHERE: SPHERE,
-    mujoco.mjtGeom.mjGEOM_ELLIPSOID: ELLIPSOID,
-}
 
 
 class SeparationProof:
@@ -76,7 +58,7 @@ class SeparationProof:
                 raise ValueError(f"SeparationProof: body {body} has two joints")
             self._body_column[body] = column_of[adr]
         types = model.geom_type[self.geoms]
-        shape = np.array([_SHAPE_OF.get(mujoco.mjtGeom(t), UNBOUNDED) for t in types])
+        shape = np.array([SHAPE_OF.get(mujoco.mjtGeom(t), UNBOUNDED) for t in types])
         mesh = (types == mujoco.mjtGeom.mjGEOM_MESH)[:, None]
         aabb = model.geom_aabb[self.geoms]  # (G, 6) centre and half-sizes, geom frame
         geom_mat = _matrices(model.geom_quat[self.geoms])
@@ -99,6 +81,9 @@ class SeparationProof:
         joint = np.maximum(model.body_jntadr, 0)  # bodies without a joint: column -1
         self._joint_pos, self._joint_axis = model.jnt_pos[joint], model.jnt_axis[joint]
         self._joint_ref = model.qpos0[model.jnt_qposadr[joint]]
+        self.reach = pair_reach(model, self._body_column, len(qadr), self._shapes, self._pairs)
+        """(P, n) [m/rad] a bound on how fast path column i changes each pair's distance
+        (``pair_reach``, from the arm's body offsets as built: only the board moves)."""
 
     def unproven(self, path: np.ndarray, skip: np.ndarray) -> np.ndarray:
         """Increasing indices of the samples of ``path`` (S, n) [rad] not proven free,
@@ -106,7 +91,7 @@ class SeparationProof:
         out = np.empty(len(path), dtype=np.int64)
         count = _unproven_samples(
             np.ascontiguousarray(path, dtype=float), skip, self._chain(), self._shapes,
-            self._pairs, self._threshold, out,
+            self._pairs, self._threshold, self.reach, out,
         )  # fmt: skip
         return out[:count]
 
@@ -192,126 +177,6 @@ def _body_frames(q, chain, xpos, xmat):
 
 
 @numba.njit(cache=True, inline="always")
-def _support(shape, size, mat, g, nx, ny, nz):
-    """Half-width [m] of geom g (sizes ``size[g]``, axes the columns of ``mat[g]``) along
-    the unit direction (nx, ny, nz)."""
-    a0 = abs(nx * mat[g, 0, 0] + ny * mat[g, 1, 0] + nz * mat[g, 2, 0])
-    a1 = abs(nx * mat[g, 0, 1] + ny * mat[g, 1, 1] + nz * mat[g, 2, 1])
-    a2 = abs(nx * mat[g, 0, 2] + ny * mat[g, 1, 2] + nz * mat[g, 2, 2])
-    kind = shape[g]
-    if kind == BOX:
-        return a0 * size[g, 0] + a1 * size[g, 1] + a2 * size[g, 2]
-    if kind == CAPSULE:
-        return a2 * size[g, 1] + size[g, 0]
-    if kind == CYLINDER:
-        return a2 * size[g, 1] + size[g, 0] * math.sqrt(max(0.0, 1.0 - a2 * a2))
-    if kind == SPHERE:
-        return size[g, 0]
-    if kind == ELLIPSOID:
-        return math.sqrt((a0 * size[g, 0]) ** 2 + (a1 * size[g, 1]) ** 2 + (a2 * size[g, 2]) ** 2)
-    return np.inf
-
-
-@numba.njit(cache=True, inline="always")
-def _gap(shape, size, pos, mat, a, b, nx, ny, nz):
-    """Lower bound [m] on the distance of geoms a and b from direction (nx, ny, nz), any
-    length (-inf for a zero direction)."""
-    norm = math.sqrt(nx * nx + ny * ny + nz * nz)
-    if norm < 1e-12:
-        return -np.inf
-    nx, ny, nz = nx / norm, ny / norm, nz / norm
-    dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
-    apart = abs(nx * dx + ny * dy + nz * dz)
-    half_a = _support(shape, size, mat, a, nx, ny, nz)
-    return apart - half_a - _support(shape, size, mat, b, nx, ny, nz)
-
-
-@numba.njit(cache=True)
-def _closest_direction(pos, mat, a, la, b, lb):
-    """From the closest point of segment a (centre ``pos[a]``, half-length ``la`` [m] along
-    ``mat[a]``'s z axis) to that of segment b: a vector (3 floats); a zero half-length is
-    the centre point."""
-    d1x, d1y, d1z = la * mat[a, 0, 2], la * mat[a, 1, 2], la * mat[a, 2, 2]
-    d2x, d2y, d2z = lb * mat[b, 0, 2], lb * mat[b, 1, 2], lb * mat[b, 2, 2]
-    rx, ry, rz = pos[a, 0] - pos[b, 0], pos[a, 1] - pos[b, 1], pos[a, 2] - pos[b, 2]
-    aa, ee = d1x * d1x + d1y * d1y + d1z * d1z, d2x * d2x + d2y * d2y + d2z * d2z
-    bb = d1x * d2x + d1y * d2y + d1z * d2z
-    cc, ff = d1x * rx + d1y * ry + d1z * rz, d2x * rx + d2y * ry + d2z * rz
-    s = 0.0
-    if aa > 0.0 and ee > 0.0 and aa * ee - bb * bb > 1e-12 * aa * ee:
-        s = min(1.0, max(-1.0, (bb * ff - cc * ee) / (aa * ee - bb * bb)))
-    elif aa > 0.0 and ee == 0.0:
-        s = min(1.0, max(-1.0, -cc / aa))
-    t = (bb * s + ff) / ee if ee > 0.0 else 0.0
-    if t < -1.0 or t > 1.0:
-        t = min(1.0, max(-1.0, t))
-        s = min(1.0, max(-1.0, (bb * t - cc) / aa)) if aa > 0.0 else 0.0
-    return (
-        t * d2x - s * d1x - rx,
-        t * d2y - s * d1y - ry,
-        t * d2z - s * d1z - rz,
-    )
-
-
-@numba.njit(cache=True, inline="always")
-def _box_gap(box, a, b):
-    """The gap [m] of the world bounding boxes (``box`` (G, 3, 2)) of geoms a and b along
-    the world axis that separates them most."""
-    best = -np.inf
-    for i in range(3):
-        best = max(best, box[b, i, 0] - box[a, i, 1], box[a, i, 0] - box[b, i, 1])
-    return best
-
-
-@numba.njit(cache=True, inline="always")
-def _boxes_apart(box, a, b, threshold):
-    """Whether the world bounding boxes of geoms a and b are more than ``threshold`` [m]
-    apart along some world axis (``_box_gap`` above it, stopping at the first such axis)."""
-    for i in range(3):
-        if box[b, i, 0] - box[a, i, 1] > threshold or box[a, i, 0] - box[b, i, 1] > threshold:
-            return True
-    return False
-
-
-@numba.njit(cache=True)
-def _lower_bound(shape, size, pos, mat, box, a, b, enough):
-    """The largest gap [m] of geoms a and b over the tried directions: the world axes
-    (their bounding boxes ``box``), their axis segments' closest points, their centres,
-    their own axes and the cross products of those (the module docstring); it stops
-    once a gap exceeds ``enough`` [m]."""
-    best = _box_gap(box, a, b)
-    if best > enough:
-        return best
-    la = size[a, 1] if shape[a] == CAPSULE or shape[a] == CYLINDER else 0.0
-    lb = size[b, 1] if shape[b] == CAPSULE or shape[b] == CYLINDER else 0.0
-    if la > 0.0 or lb > 0.0:
-        nx, ny, nz = _closest_direction(pos, mat, a, la, b, lb)
-        best = max(best, _gap(shape, size, pos, mat, a, b, nx, ny, nz))
-        if best > enough:
-            return best
-    dx, dy, dz = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
-    best = max(best, _gap(shape, size, pos, mat, a, b, dx, dy, dz))
-    box_a, box_b = shape[a] == BOX, shape[b] == BOX  # three axes each; else the z axis
-    for i in range(3):
-        if best > enough:
-            return best
-        for g in (a, b):
-            if shape[g] == BOX or i == 2:
-                nx, ny, nz = mat[g, 0, i], mat[g, 1, i], mat[g, 2, i]
-                best = max(best, _gap(shape, size, pos, mat, a, b, nx, ny, nz))
-    for i in range(3):
-        for j in range(3):
-            if best > enough:
-                return best
-            if (box_a or i == 2) and (box_b or j == 2):
-                ux, uy, uz = mat[a, 0, i], mat[a, 1, i], mat[a, 2, i]
-                vx, vy, vz = mat[b, 0, j], mat[b, 1, j], mat[b, 2, j]
-                nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-                best = max(best, _gap(shape, size, pos, mat, a, b, nx, ny, nz))
-    return best
-
-
-@numba.njit(cache=True, inline="always")
 def _place_geom(g, xpos, xmat, shapes, pos, mat, box):
     """Geom g's world centre ``pos[g]``, axes ``mat[g]`` and bounding box ``box[g]``
     (3, 2) from its body's frame."""
@@ -328,7 +193,7 @@ def _place_geom(g, xpos, xmat, shapes, pos, mat, box):
                 + xmat[body, i, 2] * geom_mat[g, 2, k]
             )
     for i in range(3):  # the support along world axis i
-        half = _support(shape, size, mat, g, 1.0 * (i == 0), 1.0 * (i == 1), 1.0 * (i == 2))
+        half = support(shape, size, mat, g, 1.0 * (i == 0), 1.0 * (i == 1), 1.0 * (i == 2))
         box[g, i, 0], box[g, i, 1] = pos[g, i] - half, pos[g, i] + half
 
 
@@ -346,35 +211,62 @@ def _pose(q, chain, shapes, every_geom, pos, mat, box):
 
 @numba.njit(cache=True)
 def _pair_gaps(q, chain, shapes, pairs, out):
-    """Writes each pair's ``_lower_bound`` (every direction) at q (n,) [rad] to out (P,)."""
+    """Writes each pair's ``lower_bound`` (every direction) at q (n,) [rad] to out (P,)."""
     shape, size = shapes[3], shapes[4]
     n_geom = shape.shape[0]
     pos, mat, box = np.empty((n_geom, 3)), np.empty((n_geom, 3, 3)), np.empty((n_geom, 3, 2))
     _pose(q, chain, shapes, True, pos, mat, box)
     for p in range(pairs.shape[0]):
-        out[p] = _lower_bound(shape, size, pos, mat, box, pairs[p, 0], pairs[p, 1], np.inf)
+        out[p] = lower_bound(shape, size, pos, mat, box, pairs[p, 0], pairs[p, 1], np.inf)
 
 
 @numba.njit(cache=True)
-def _unproven_samples(path, skip, chain, shapes, pairs, threshold, out):
+def _unproven_samples(path, skip, chain, shapes, pairs, threshold, reach, out):
     """Writes to ``out`` the samples of ``path`` (S, n) [rad] not proven free (some pair's
-    ``_lower_bound`` at most its ``threshold`` (P,) [m]), ``skip`` (S,) left out;
-    returns their count."""
-    shape, size = shapes[3], shapes[4]
-    n_geom = shape.shape[0]
+    ``lower_bound`` at most its ``threshold`` (P,) [m]), ``skip`` (S,) left out;
+    returns their count. A pair proven at a sample is tried again only at the first sample
+    where its travel bound (``reach`` (P, n) [m/rad] times each joint's travel) reaches its
+    gap's excess over the threshold (the module docstring); samples where no pair is due
+    are proven without posing anything."""
+    shape, size, moving = shapes[3], shapes[4], shapes[5]
+    n_geom, n_body, n_sample = shape.shape[0], chain[1].shape[0], path.shape[0]
     pos, mat, box = np.empty((n_geom, 3)), np.empty((n_geom, 3, 3)), np.empty((n_geom, 3, 2))
-    count, placed = 0, False
-    for k in range(path.shape[0]):
+    xpos, xmat = np.empty((n_body, 3)), np.empty((n_body, 3, 3))
+    travelled = np.zeros(path.shape)  # [rad] each joint's travel from the first sample
+    for k in range(1, n_sample):
+        for i in range(path.shape[1]):
+            travelled[k, i] = travelled[k - 1, i] + abs(path[k, i] - path[k - 1, i])
+    due = np.zeros(pairs.shape[0], dtype=np.int64)  # the sample each pair is tried again at
+    placed = np.full(n_geom, -1)  # the sample each geom was last posed at
+    count, k = 0, 0
+    while k < n_sample:
         if skip[k]:
+            k += 1
             continue
-        _pose(path[k], chain, shapes, not placed, pos, mat, box)
-        placed = True
+        framed, proven, soonest = False, True, n_sample
         for p in range(pairs.shape[0]):
-            a, b, t = pairs[p, 0], pairs[p, 1], threshold[p]
-            if _boxes_apart(box, a, b, t):
+            if due[p] > k:
+                soonest = min(soonest, due[p])
                 continue
-            if _lower_bound(shape, size, pos, mat, box, a, b, t) <= t:
+            if not framed:
+                _body_frames(path[k], chain, xpos, xmat)
+                framed = True
+            a, b, t = pairs[p, 0], pairs[p, 1], threshold[p]
+            if placed[a] < 0 or (moving[a] and placed[a] != k):
+                _place_geom(a, xpos, xmat, shapes, pos, mat, box)
+                placed[a] = k
+            if placed[b] < 0 or (moving[b] and placed[b] != k):
+                _place_geom(b, xpos, xmat, shapes, pos, mat, box)
+                placed[b] = k
+            gap = box_gap(box, a, b)  # the cheapest direction first
+            if gap <= t:
+                gap = lower_bound(shape, size, pos, mat, box, a, b, t)
+            if gap <= t:
                 out[count] = k
                 count += 1
+                proven = False
                 break
+            due[p] = first_reaching(travelled, reach[p], k, gap - t)
+            soonest = min(soonest, due[p])
+        k = soonest if proven else k + 1
     return count
