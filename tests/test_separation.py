@@ -83,7 +83,7 @@ def test_every_contact_mujoco_reports_is_left_unproven(checker):
     q = _configurations(checker, 600, 3)
     colliding = np.array([checker.collides(c) for c in q])
     unproven = np.zeros(len(q), dtype=bool)
-    unproven[proof.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    unproven[list(proof.unproven(q, np.zeros(len(q), dtype=bool)))] = True
     assert colliding.sum() > 50
     assert unproven[colliding].all()
     assert (~unproven[~colliding]).mean() > 0.5
@@ -99,7 +99,7 @@ def test_a_wrong_pose_would_prove_a_contact_free():
     q = _configurations(checker, 600, 3)
     colliding = np.array([checker.collides(c) for c in q])
     unproven = np.zeros(len(q), dtype=bool)
-    unproven[wrong.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    unproven[list(wrong.unproven(q, np.zeros(len(q), dtype=bool)))] = True
     assert not unproven[colliding].all()
 
 
@@ -185,7 +185,7 @@ def test_mesh_ellipsoid_and_sphere_gaps_are_lower_bounds():
         exact = [mujoco.mj_geomDistance(model, data, a, b, 1.0, None) for a, b in pairs]
         worst = max(worst, float((proof.gaps(config) - exact).max()))
     unproven = np.zeros(len(q), dtype=bool)
-    unproven[proof.unproven(q, np.zeros(len(q), dtype=bool))] = True
+    unproven[list(proof.unproven(q, np.zeros(len(q), dtype=bool)))] = True
     assert worst < 1e-6  # MuJoCo's convex solver: ccd_tolerance
     assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
     assert (~unproven).sum() > 100
@@ -242,7 +242,7 @@ def test_a_proof_carried_along_a_path_never_proves_a_contact_free(checker, scale
     proof.reach = true_reach * scale
     try:
         unproven = np.zeros(len(path), dtype=bool)
-        unproven[proof.unproven(path, np.zeros(len(path), dtype=bool))] = True
+        unproven[list(proof.unproven(path, np.zeros(len(path), dtype=bool)))] = True
     finally:
         proof.reach = true_reach
     colliding = np.array([checker.collides(q) for q in path])

@@ -17,6 +17,7 @@ again there. A sample where no pair is due is proven without posing anything.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import mujoco
 import numba
@@ -24,6 +25,10 @@ import numpy as np
 
 from rotclone_sim.planning.gap_bounds import SHAPE_OF, UNBOUNDED, box_gap, lower_bound, support
 from rotclone_sim.planning.reach import first_reaching, pair_reach
+
+MAX_BATCH = 64
+"""The most unproven samples one call of the kernel finds (``SeparationProof.unproven``): a
+speed setting only."""
 
 SEPARATION_SLACK = 1e-5
 """[m] a proven pair's gap exceeds its contact margin by more than this: 10x MuJoCo's
@@ -85,15 +90,24 @@ class SeparationProof:
         """(P, n) [m/rad] a bound on how fast path column i changes each pair's distance
         (``pair_reach``, from the arm's body offsets as built: only the board moves)."""
 
-    def unproven(self, path: np.ndarray, skip: np.ndarray) -> np.ndarray:
-        """Increasing indices of the samples of ``path`` (S, n) [rad] not proven free,
-        leaving out those where the boolean mask ``skip`` (S,) is set."""
-        out = np.empty(len(path), dtype=np.int64)
-        count = _unproven_samples(
-            np.ascontiguousarray(path, dtype=float), skip, self._chain(), self._shapes,
-            self._pairs, self._threshold, self.reach, out,
-        )  # fmt: skip
-        return out[:count]
+    def unproven(self, path: np.ndarray, skip: np.ndarray) -> Iterator[int]:
+        """The samples of ``path`` (S, n) [rad] not proven free, in increasing order,
+        leaving out those where the boolean mask ``skip`` (S,) is set. The proof runs only
+        as far as the caller reads: it finds 1, 2, 4, ... (up to ``MAX_BATCH``) unproven
+        samples a call and starts afresh after the last one, so a check that stops at its
+        first contact proves nothing beyond it."""
+        path = np.ascontiguousarray(path, dtype=float)
+        start, batch, chain = 0, 1, self._chain()
+        while start < len(path):
+            out = np.empty(batch, dtype=np.int64)
+            count = _unproven_samples(
+                path, skip, start, chain, self._shapes, self._pairs, self._threshold,
+                self.reach, out,
+            )  # fmt: skip
+            yield from out[:count].tolist()
+            if count < batch:
+                return
+            start, batch = int(out[-1]) + 1, min(2 * batch, MAX_BATCH)
 
     def gaps(self, q: np.ndarray) -> np.ndarray:
         """(P,) the best lower bound [m] found on each pair's distance at one
@@ -221,25 +235,25 @@ def _pair_gaps(q, chain, shapes, pairs, out):
 
 
 @numba.njit(cache=True)
-def _unproven_samples(path, skip, chain, shapes, pairs, threshold, reach, out):
-    """Writes to ``out`` the samples of ``path`` (S, n) [rad] not proven free (some pair's
-    ``lower_bound`` at most its ``threshold`` (P,) [m]), ``skip`` (S,) left out;
-    returns their count. A pair proven at a sample is tried again only at the first sample
-    where its travel bound (``reach`` (P, n) [m/rad] times each joint's travel) reaches its
-    gap's excess over the threshold (the module docstring); samples where no pair is due
-    are proven without posing anything."""
+def _unproven_samples(path, skip, start, chain, shapes, pairs, threshold, reach, out):
+    """Writes to ``out`` the samples of ``path`` (S, n) [rad] from ``start`` on not proven
+    free (some pair's ``lower_bound`` at most its ``threshold`` (P,) [m]), ``skip`` (S,)
+    left out, up to ``len(out)`` of them; returns their count. A pair proven at a sample is
+    tried again only at the first sample where its travel bound (``reach`` (P, n) [m/rad]
+    times each joint's travel) reaches its gap's excess over the threshold (the module
+    docstring); samples where no pair is due are proven without posing anything."""
     shape, size, moving = shapes[3], shapes[4], shapes[5]
     n_geom, n_body, n_sample = shape.shape[0], chain[1].shape[0], path.shape[0]
     pos, mat, box = np.empty((n_geom, 3)), np.empty((n_geom, 3, 3)), np.empty((n_geom, 3, 2))
     xpos, xmat = np.empty((n_body, 3)), np.empty((n_body, 3, 3))
-    travelled = np.zeros(path.shape)  # [rad] each joint's travel from the first sample
-    for k in range(1, n_sample):
+    travelled = np.zeros(path.shape)  # [rad] each joint's travel from ``start``
+    for k in range(start + 1, n_sample):
         for i in range(path.shape[1]):
             travelled[k, i] = travelled[k - 1, i] + abs(path[k, i] - path[k - 1, i])
     due = np.zeros(pairs.shape[0], dtype=np.int64)  # the sample each pair is tried again at
     placed = np.full(n_geom, -1)  # the sample each geom was last posed at
-    count, k = 0, 0
-    while k < n_sample:
+    count, k = 0, start
+    while k < n_sample and count < out.shape[0]:
         if skip[k]:
             k += 1
             continue
