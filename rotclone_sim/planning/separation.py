@@ -11,7 +11,9 @@ Along a path a pair's proof carries over (conservative advancement): ``reach.pai
 bounds how fast each hinge can change the pair's distance, so a pair proven at sample r
 with a gap g stays proven up to the first later sample where the summed bound over the
 samples after r reaches g - threshold (``reach.first_reaching``); its gap is computed
-again there. A sample where no pair is due is proven without posing anything.
+again there. A sample where no pair is due is proven without posing anything. The
+unproven samples come out in order, as the caller reads them (``SeparationProof.unproven``),
+so a check that stops at its first contact proves nothing beyond it.
 """
 
 from __future__ import annotations
