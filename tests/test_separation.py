@@ -272,3 +272,43 @@ def test_the_first_sample_reaching_a_slack_is_found_as_by_a_scan():
         later = np.flatnonzero((np.arange(n) > r) & (moved >= slack))
         expected = int(later[0]) if len(later) else n
         assert first_reaching(travelled, rate, r, slack) == expected
+
+
+def test_pair_reach_holds_for_an_offset_hinge_a_mesh_and_an_ellipsoid():
+    """The toy arm (a hinge off its body's origin, a mesh off its frame, an ellipsoid, a
+    sphere): no pair's ``mj_geomDistance`` changes by more than ``pair_reach`` . |dq|, and
+    a proof carried along a smooth path never proves a contact free."""
+    model = mujoco.MjModel.from_xml_string(TOY_ARM)
+    data = mujoco.MjData(model)
+    pairs = np.array([(a, b) for a in range(model.ngeom) for b in range(a + 1, model.ngeom)])
+    pairs = pairs[model.geom_bodyid[pairs[:, 0]] != model.geom_bodyid[pairs[:, 1]]]
+    proof = SeparationProof(model, np.array([0, 1]), pairs)
+    rng = np.random.default_rng(9)
+
+    def distances(q):
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        return np.array([mujoco.mj_geomDistance(model, data, a, b, 10.0, None) for a, b in pairs])
+
+    worst = -np.inf
+    for q in rng.uniform(-np.pi, np.pi, (200, 2)):
+        dq = rng.uniform(-0.5, 0.5, 2)
+        before, after = distances(q), distances(q + dq)
+        apart = (before >= 0) & (after >= 0)
+        worst = max(
+            worst, float((np.abs(after - before)[apart] / (proof.reach[apart] @ np.abs(dq))).max())
+        )
+    assert worst < 1.0
+    path = np.concatenate(
+        [np.linspace(a, b, 300) for a, b in rng.uniform(-np.pi, np.pi, (8, 2, 2))]
+    )
+    colliding = []
+    for q in path:
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)
+        colliding.append(data.ncon > 0)
+    unproven = np.zeros(len(path), dtype=bool)
+    unproven[list(proof.unproven(path, np.zeros(len(path), dtype=bool)))] = True
+    assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
+    assert (~unproven).sum() > 500
