@@ -28,14 +28,38 @@ def _configurations(checker, n: int, seed: int) -> np.ndarray:
     return np.random.default_rng(seed).uniform(lo, hi, (n, len(lo)))
 
 
-def _exact(checker, q) -> np.ndarray:
-    """(P,) ``mj_geomDistance`` of every collidable pair at q [m] (up to 0.2 m)."""
-    model, data = checker.model, checker.data
-    data.qpos[checker._qadr] = q
+def _distances(model, data, qadr, pairs, q, distmax: float) -> np.ndarray:
+    """(P,) ``mj_geomDistance`` [m] of each pair (P, 2) at q (written to ``qpos[qadr]``),
+    up to ``distmax`` [m]."""
+    data.qpos[qadr] = q
     mujoco.mj_kinematics(model, data)
-    return np.array(
-        [mujoco.mj_geomDistance(model, data, a, b, 0.2, None) for a, b in checker.pairs]
-    )
+    return np.array([mujoco.mj_geomDistance(model, data, a, b, distmax, None) for a, b in pairs])
+
+
+def _exact(checker, q, distmax: float = 0.2) -> np.ndarray:
+    """(P,) ``mj_geomDistance`` of every collidable pair at q [m] (up to ``distmax``)."""
+    return _distances(checker.model, checker.data, checker._qadr, checker.pairs, q, distmax)
+
+
+def _unproven_mask(proof, path) -> np.ndarray:
+    """(S,) whether each sample of ``path`` (S, n) [rad] is left unproven (none skipped)."""
+    unproven = np.zeros(len(path), dtype=bool)
+    unproven[list(proof.unproven(path, np.zeros(len(path), dtype=bool)))] = True
+    return unproven
+
+
+def _worst_reach_ratio(proof, distances, configurations, rng, scale: float) -> float:
+    """The largest |change of a pair's exact distance| / (``proof.reach`` . |dq|) over steps
+    dq uniform in +-``scale`` [rad] from each configuration, pairs apart at both ends
+    (``distances(q)``: (P,) [m])."""
+    worst = -np.inf
+    for q in configurations:
+        dq = rng.uniform(-scale, scale, len(q))
+        before, after = distances(q), distances(q + dq)
+        apart = (before >= 0) & (after >= 0)
+        ratio = np.abs(after - before)[apart] / (proof.reach[apart] @ np.abs(dq))
+        worst = max(worst, float(ratio.max()))
+    return worst
 
 
 def test_poses_are_mujocos(checker):
@@ -82,8 +106,7 @@ def test_every_contact_mujoco_reports_is_left_unproven(checker):
     checker.set_slice_xy((0.45, 0.10))
     q = _configurations(checker, 600, 3)
     colliding = np.array([checker.collides(c) for c in q])
-    unproven = np.zeros(len(q), dtype=bool)
-    unproven[list(proof.unproven(q, np.zeros(len(q), dtype=bool)))] = True
+    unproven = _unproven_mask(proof, q)
     assert colliding.sum() > 50
     assert unproven[colliding].all()
     assert (~unproven[~colliding]).mean() > 0.5
@@ -98,8 +121,7 @@ def test_a_wrong_pose_would_prove_a_contact_free():
     wrong._joint_ref = wrong._joint_ref + 0.3
     q = _configurations(checker, 600, 3)
     colliding = np.array([checker.collides(c) for c in q])
-    unproven = np.zeros(len(q), dtype=bool)
-    unproven[list(wrong.unproven(q, np.zeros(len(q), dtype=bool)))] = True
+    unproven = _unproven_mask(wrong, q)
     assert not unproven[colliding].all()
 
 
@@ -160,22 +182,31 @@ TOY_ARM = """
 """
 
 
+def _toy_arm():
+    """The toy arm's model, data, geom pairs of different bodies (P, 2) and their proof."""
+    model = mujoco.MjModel.from_xml_string(TOY_ARM)
+    pairs = np.array([(a, b) for a in range(model.ngeom) for b in range(a + 1, model.ngeom)])
+    pairs = pairs[model.geom_bodyid[pairs[:, 0]] != model.geom_bodyid[pairs[:, 1]]]
+    return model, mujoco.MjData(model), pairs, SeparationProof(model, np.array([0, 1]), pairs)
+
+
+def _in_contact(model, data, q) -> bool:
+    """Whether MuJoCo reports a contact at the toy arm's configuration q (2,) [rad]."""
+    data.qpos[:] = q
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_collision(model, data)
+    return data.ncon > 0
+
+
 def test_mesh_ellipsoid_and_sphere_gaps_are_lower_bounds():
     """A toy arm with the shapes the UR arms lack (a mesh off its frame, an ellipsoid, a
     sphere, joints with a reference angle): gaps below ``mj_geomDistance``, poses as
     MuJoCo's, and no configuration with a contact proven free."""
-    model = mujoco.MjModel.from_xml_string(TOY_ARM)
-    data = mujoco.MjData(model)
-    pairs = np.array([(a, b) for a in range(model.ngeom) for b in range(a + 1, model.ngeom)])
-    pairs = pairs[model.geom_bodyid[pairs[:, 0]] != model.geom_bodyid[pairs[:, 1]]]
-    proof = SeparationProof(model, np.array([0, 1]), pairs)
+    model, data, pairs, proof = _toy_arm()
     q = np.random.default_rng(4).uniform(-np.pi, np.pi, (400, 2))
     colliding, worst = [], -np.inf
     for config in q:
-        data.qpos[:] = config
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_collision(model, data)
-        colliding.append(data.ncon > 0)
+        colliding.append(_in_contact(model, data, config))
         pos, _ = proof.geom_poses(config)  # a mesh's: its bounding box's centre
         xmat = data.geom_xmat[proof.geoms].reshape(-1, 3, 3)
         centre = data.geom_xpos[proof.geoms] + np.einsum(
@@ -184,8 +215,7 @@ def test_mesh_ellipsoid_and_sphere_gaps_are_lower_bounds():
         np.testing.assert_allclose(pos, centre, atol=1e-12)
         exact = [mujoco.mj_geomDistance(model, data, a, b, 1.0, None) for a, b in pairs]
         worst = max(worst, float((proof.gaps(config) - exact).max()))
-    unproven = np.zeros(len(q), dtype=bool)
-    unproven[list(proof.unproven(q, np.zeros(len(q), dtype=bool)))] = True
+    unproven = _unproven_mask(proof, q)
     assert worst < 1e-6  # MuJoCo's convex solver: ccd_tolerance
     assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
     assert (~unproven).sum() > 100
@@ -205,25 +235,15 @@ def _smooth_paths(checker, n_legs: int, seed: int, step: float = 0.004) -> np.nd
 def test_pair_reach_bounds_the_change_of_every_exact_distance(checker):
     """Between two configurations no pair's ``mj_geomDistance`` changes by more than
     ``pair_reach`` . |dq|, for steps of 0.01 rad and of up to 1 rad."""
-    proof, model, data = checker._separation, checker.model, checker.data
     checker.set_slice_xy((0.45, 0.10))
     rng = np.random.default_rng(5)
-
-    def distances(q):
-        data.qpos[checker._qadr] = q
-        mujoco.mj_kinematics(model, data)
-        return np.array(
-            [mujoco.mj_geomDistance(model, data, a, b, 10.0, None) for a, b in checker.pairs]
+    configurations = _configurations(checker, 40, 6)
+    worst = max(
+        _worst_reach_ratio(
+            checker._separation, lambda q: _exact(checker, q, 10.0), configurations, rng, scale
         )
-
-    worst = -np.inf
-    for q in _configurations(checker, 40, 6):
-        for scale in (0.01, 1.0):
-            dq = rng.uniform(-scale, scale, len(q))
-            before, after = distances(q), distances(q + dq)
-            apart = (before >= 0) & (after >= 0)
-            ratio = np.abs(after - before)[apart] / (proof.reach[apart] @ np.abs(dq))
-            worst = max(worst, float(ratio.max()))
+        for scale in (0.01, 1.0)
+    )
     assert worst < 1.0
     assert worst > 0.05  # the bound is not so loose that it proves nothing along a path
 
@@ -235,14 +255,13 @@ def test_a_proof_carried_along_a_path_never_proves_a_contact_free(checker, scale
     and the carried proof leaves no sample unproven that a proof at every sample proves.
     Negative control (``scale`` 0.02): a reach bound 50 times too small carries proofs into
     contacts."""
-    proof, model, data = checker._separation, checker.model, checker.data
+    proof, model = checker._separation, checker.model
     checker.set_slice_xy((0.45, 0.10))
     path = _smooth_paths(checker, 12, 7)
     true_reach = proof.reach
     proof.reach = true_reach * scale
     try:
-        unproven = np.zeros(len(path), dtype=bool)
-        unproven[list(proof.unproven(path, np.zeros(len(path), dtype=bool)))] = True
+        unproven = _unproven_mask(proof, path)
     finally:
         proof.reach = true_reach
     colliding = np.array([checker.collides(q) for q in path])
@@ -255,10 +274,7 @@ def test_a_proof_carried_along_a_path_never_proves_a_contact_free(checker, scale
     assert not (unproven & ~each).any()
     margin = model.geom_margin[checker.pairs].max(axis=1)
     for k in np.flatnonzero(~unproven)[::25]:
-        data.qpos[checker._qadr] = path[k]
-        mujoco.mj_kinematics(model, data)
-        exact = [mujoco.mj_geomDistance(model, data, a, b, 0.05, None) for a, b in checker.pairs]
-        assert (np.array(exact) > margin).all()
+        assert (_exact(checker, path[k], 0.05) > margin).all()
 
 
 def test_the_first_sample_reaching_a_slack_is_found_as_by_a_scan():
@@ -278,37 +294,18 @@ def test_pair_reach_holds_for_an_offset_hinge_a_mesh_and_an_ellipsoid():
     """The toy arm (a hinge off its body's origin, a mesh off its frame, an ellipsoid, a
     sphere): no pair's ``mj_geomDistance`` changes by more than ``pair_reach`` . |dq|, and
     a proof carried along a smooth path never proves a contact free."""
-    model = mujoco.MjModel.from_xml_string(TOY_ARM)
-    data = mujoco.MjData(model)
-    pairs = np.array([(a, b) for a in range(model.ngeom) for b in range(a + 1, model.ngeom)])
-    pairs = pairs[model.geom_bodyid[pairs[:, 0]] != model.geom_bodyid[pairs[:, 1]]]
-    proof = SeparationProof(model, np.array([0, 1]), pairs)
+    model, data, pairs, proof = _toy_arm()
     rng = np.random.default_rng(9)
+    configurations = rng.uniform(-np.pi, np.pi, (200, 2))
 
     def distances(q):
-        data.qpos[:] = q
-        mujoco.mj_kinematics(model, data)
-        return np.array([mujoco.mj_geomDistance(model, data, a, b, 10.0, None) for a, b in pairs])
+        return _distances(model, data, np.array([0, 1]), pairs, q, 10.0)
 
-    worst = -np.inf
-    for q in rng.uniform(-np.pi, np.pi, (200, 2)):
-        dq = rng.uniform(-0.5, 0.5, 2)
-        before, after = distances(q), distances(q + dq)
-        apart = (before >= 0) & (after >= 0)
-        worst = max(
-            worst, float((np.abs(after - before)[apart] / (proof.reach[apart] @ np.abs(dq))).max())
-        )
-    assert worst < 1.0
+    assert _worst_reach_ratio(proof, distances, configurations, rng, 0.5) < 1.0
     path = np.concatenate(
         [np.linspace(a, b, 300) for a, b in rng.uniform(-np.pi, np.pi, (8, 2, 2))]
     )
-    colliding = []
-    for q in path:
-        data.qpos[:] = q
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_collision(model, data)
-        colliding.append(data.ncon > 0)
-    unproven = np.zeros(len(path), dtype=bool)
-    unproven[list(proof.unproven(path, np.zeros(len(path), dtype=bool)))] = True
-    assert sum(colliding) > 20 and unproven[np.array(colliding)].all()
+    colliding = np.array([_in_contact(model, data, q) for q in path])
+    unproven = _unproven_mask(proof, path)
+    assert colliding.sum() > 20 and unproven[colliding].all()
     assert (~unproven).sum() > 500

@@ -61,31 +61,32 @@ def pair_reach(
 
 
 @numba.njit(cache=True, inline="always")
+def _moved(travelled, rate, k, base):
+    """``rate`` (n,) [m/rad] . ``travelled[k]`` (S, n) [rad], less ``base`` [m]."""
+    moved = -base
+    for i in range(rate.shape[0]):
+        moved += rate[i] * travelled[k, i]
+    return moved
+
+
+@numba.njit(cache=True, inline="always")
 def first_reaching(travelled, rate, r, slack):
     """The first sample k > r at which ``rate`` (n,) [m/rad] . (``travelled[k]`` -
     ``travelled[r]``) reaches ``slack`` [m] (``travelled`` (S, n) [rad] grows along the
     samples); S if none does. Found by doubling the step from r, then bisection: a window
     of w samples costs about 2 log2(w) tries."""
     n_sample = travelled.shape[0]
-    base = 0.0
-    for i in range(rate.shape[0]):
-        base += rate[i] * travelled[r, i]
+    base = _moved(travelled, rate, r, 0.0)
     lo, hi, step = r + 1, n_sample, 1  # every sample before lo is inside the window
     while lo < n_sample:
         k = min(r + step, n_sample - 1)
-        moved = -base
-        for i in range(rate.shape[0]):
-            moved += rate[i] * travelled[k, i]
-        if moved >= slack:
+        if _moved(travelled, rate, k, base) >= slack:
             hi = k
             break
         lo, step = k + 1, 2 * step
     while lo < hi:
         mid = (lo + hi) // 2
-        moved = -base
-        for i in range(rate.shape[0]):
-            moved += rate[i] * travelled[mid, i]
-        if moved >= slack:
+        if _moved(travelled, rate, mid, base) >= slack:
             hi = mid
         else:
             lo = mid + 1

@@ -99,12 +99,16 @@ class SeparationProof:
         samples a call and starts afresh after the last one, so a check that stops at its
         first contact proves nothing beyond it."""
         path = np.ascontiguousarray(path, dtype=float)
+        if not len(path):
+            return
+        steps = np.abs(np.diff(path, axis=0))
+        travelled = np.concatenate([np.zeros((1, path.shape[1])), np.add.accumulate(steps)])
         start, batch, chain = 0, 1, self._chain()
         while start < len(path):
             out = np.empty(batch, dtype=np.int64)
             count = _unproven_samples(
-                path, skip, start, chain, self._shapes, self._pairs, self._threshold,
-                self.reach, out,
+                path, travelled, skip, start, chain, self._shapes, self._pairs,
+                self._threshold, self.reach, out,
             )  # fmt: skip
             yield from out[:count].tolist()
             if count < batch:
@@ -237,21 +241,18 @@ def _pair_gaps(q, chain, shapes, pairs, out):
 
 
 @numba.njit(cache=True)
-def _unproven_samples(path, skip, start, chain, shapes, pairs, threshold, reach, out):
+def _unproven_samples(path, travelled, skip, start, chain, shapes, pairs, threshold, reach, out):
     """Writes to ``out`` the samples of ``path`` (S, n) [rad] from ``start`` on not proven
     free (some pair's ``lower_bound`` at most its ``threshold`` (P,) [m]), ``skip`` (S,)
     left out, up to ``len(out)`` of them; returns their count. A pair proven at a sample is
     tried again only at the first sample where its travel bound (``reach`` (P, n) [m/rad]
-    times each joint's travel) reaches its gap's excess over the threshold (the module
-    docstring); samples where no pair is due are proven without posing anything."""
+    times each joint's travel, ``travelled`` (S, n) [rad] summed |dq| along the path)
+    reaches its gap's excess over the threshold (the module docstring); samples where no
+    pair is due are proven without posing anything."""
     shape, size, moving = shapes[3], shapes[4], shapes[5]
     n_geom, n_body, n_sample = shape.shape[0], chain[1].shape[0], path.shape[0]
     pos, mat, box = np.empty((n_geom, 3)), np.empty((n_geom, 3, 3)), np.empty((n_geom, 3, 2))
     xpos, xmat = np.empty((n_body, 3)), np.empty((n_body, 3, 3))
-    travelled = np.zeros(path.shape)  # [rad] each joint's travel from ``start``
-    for k in range(start + 1, n_sample):
-        for i in range(path.shape[1]):
-            travelled[k, i] = travelled[k - 1, i] + abs(path[k, i] - path[k - 1, i])
     due = np.zeros(pairs.shape[0], dtype=np.int64)  # the sample each pair is tried again at
     placed = np.full(n_geom, -1)  # the sample each geom was last posed at
     count, k = 0, start
@@ -268,10 +269,10 @@ def _unproven_samples(path, skip, start, chain, shapes, pairs, threshold, reach,
                 _body_frames(path[k], chain, xpos, xmat)
                 framed = True
             a, b, t = pairs[p, 0], pairs[p, 1], threshold[p]
-            if placed[a] < 0 or (moving[a] and placed[a] != k):
+            if placed[a] < 0 or (moving[a] and placed[a] != k):  # not posed at k yet
                 _place_geom(a, xpos, xmat, shapes, pos, mat, box)
                 placed[a] = k
-            if placed[b] < 0 or (moving[b] and placed[b] != k):
+            if placed[b] < 0 or (moving[b] and placed[b] != k):  # a helper for both: 1.8x slower
                 _place_geom(b, xpos, xmat, shapes, pos, mat, box)
                 placed[b] = k
             gap = box_gap(box, a, b)  # the cheapest direction first
