@@ -164,7 +164,15 @@ def _sigint_held() -> Iterator[None]:
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued tasks and stop the running ones (``stop_processes``)."""
+    """Cancel the queued tasks, stop the running ones (``stop_processes``), then wait for
+    the executor's manager thread. Left running, it races the interpreter's exit: CPython
+    3.11 closes the thread's wake-up pipe at exit while the thread may still write to it,
+    and 1 exit in 30 printed an ``OSError: Bad file descriptor`` traceback after the resume
+    line. With its workers gone the thread has nothing left to wait for; the join's bound
+    (``STOP_GRACE_S``) is a hang guard only."""
     processes = list((pool._processes or {}).values())
+    manager = pool._executor_manager_thread
     pool.shutdown(wait=False, cancel_futures=True)
     stop_processes(processes)
+    if manager is not None:
+        manager.join(STOP_GRACE_S)
