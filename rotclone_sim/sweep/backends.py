@@ -96,10 +96,14 @@ def _run_ray(work: Work, tasks: list[Task], workers: int) -> Rows:
             pending += [remote.remote(work, task) for task in itertools.islice(queue, 1)]
             yield ray.get(done[0])
     finally:
-        for ref in pending:  # left by Ctrl-C, SIGTERM or an error
-            ray.cancel(ref, force=True)
         if started_here:
+            # shutting the cluster down stops its tasks; cancelling them first raced their
+            # replies (Ray 2.61 aborts the driver with "Tried to complete task that was not
+            # pending", a known cancel/reply race: ray-project/ray#54798)
             ray.shutdown()
+        else:
+            for ref in pending:  # left by Ctrl-C, SIGTERM or an error
+                ray.cancel(ref, force=True)
 
 
 def _run_inline(work: Work, tasks: list[Task], workers: int) -> Rows:
