@@ -7,7 +7,7 @@ import pytest
 
 from rotclone_sim.kinematics.ur5_dh import forward
 from rotclone_sim.kinematics.ur5_ik import ur5_ik, wrap_angle
-from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_branch, ur5_ik_numba
 
 AGREE_RAD = 1e-9
 """Kernel and reference differ only in rounding; near a singularity the formulas amplify
@@ -144,3 +144,25 @@ def test_without_a_cache_folder_the_kernel_is_compiled_in_the_process(monkeypatc
     monkeypatch.setattr(module.numba, "njit", njit)
     add = module._jit(lambda x: x + 1.0)
     assert add(1.0) == 2.0 and type(add._cache).__name__ == "NullCache"
+
+
+@pytest.mark.parametrize("branch", range(8))
+def test_one_branch_is_that_branch_of_all_eight_bit_for_bit(branch):
+    """Random poses and poses near both singularities (the FK edge check's band): the one
+    branch's angles and validity are those of the eight-branch call, NaN where invalid."""
+    rng = np.random.default_rng(branch)
+    T = np.concatenate(
+        [forward(rng.uniform(-np.pi, np.pi, (2000, 6))), _near_singular_poses(4, 1e-7, 500)]
+    ).reshape(5, 500, 4, 4)
+    q_all, v_all = ur5_ik_numba(T)
+    q, v = ur5_ik_branch(T, branch)
+    assert q.shape == (5, 500, 6) and v.shape == (5, 500)
+    np.testing.assert_array_equal(v, v_all[..., branch])
+    np.testing.assert_array_equal(q, q_all[..., branch, :])  # NaN where both are invalid
+    assert 0 < v.sum() < v.size
+
+
+@pytest.mark.parametrize("branch", [-1, 8, 2.0, None])
+def test_a_branch_outside_0_to_7_is_refused(branch):
+    with pytest.raises(ValueError, match="branch: .*give an IK branch 0-7"):
+        ur5_ik_branch(np.eye(4), branch)

@@ -18,7 +18,7 @@ from rotclone_sim.planning.freeyaw import FreeYawPlanner, FreeYawSettings
 from rotclone_sim.planning.ladder import LadderGraph, LadderSolver, PathMeasure
 from rotclone_sim.planning.refined import RefinedPlanner
 from rotclone_sim.planning.tube import TubePlanner, TubeSettings
-from rotclone_sim.planning.tube_offsets import star_lattice
+from rotclone_sim.planning.tube_offsets import offset_poses, star_lattice, tilt_axes
 from tests.conftest import PICKUP_DEMO
 
 CELLS = [(0.45, 0.10), (0.0, 0.55), (2.0, 0.0)]
@@ -129,6 +129,26 @@ def test_lattice_nests():
     small, big = star_lattice(0.004, 5.0), star_lattice(0.01, 10.0)
     assert {tuple(r) for r in small} <= {tuple(r) for r in big}
     assert len(star_lattice(0, 0)) == 1 and len(big) == 1 + 30 + 16
+
+
+def test_offset_poses_turn_the_fork_axis_by_the_tilt_and_take_given_axes():
+    """A tilt (a1, a2) turns the tip's z by |(a1, a2)| rad and keeps it perpendicular to
+    the axis a1 e1 + a2 e2; the position moves by (dx, dy, dz); axes computed once (the
+    polish's batch of six perturbed paths) give the same poses, bit for bit."""
+    rng = np.random.default_rng(3)
+    T = np.tile(np.eye(4), (7, 1, 1))
+    T[:, :3, :3] = np.linalg.qr(rng.normal(size=(7, 3, 3)))[0]
+    T[:, :3, :3] *= np.sign(np.linalg.det(T[:, :3, :3]))[:, None, None]
+    T[:, :3, 3] = rng.normal(size=(7, 3))
+    x = rng.uniform(-0.3, 0.3, (6, 7, 5))
+    moved = offset_poses(T, x)
+    np.testing.assert_array_equal(moved, offset_poses(T, x, tilt_axes(T)))
+    z0, z1 = T[:, :3, 2], moved[..., :3, 2]
+    angle = np.arccos(np.clip((z0 * z1).sum(-1), -1, 1))
+    np.testing.assert_allclose(angle, np.linalg.norm(x[..., 3:], axis=-1), atol=1e-12)
+    axis = np.einsum("...k,...kj->...j", x[..., 3:], tilt_axes(T))
+    np.testing.assert_allclose((axis * z1).sum(-1), 0, atol=1e-12)
+    np.testing.assert_allclose(moved[..., :3, 3] - T[:, :3, 3], x[..., :3], atol=1e-15)
 
 
 def test_registered():

@@ -137,9 +137,11 @@ def _fk_residual(q, T, k):
 
 
 @_jit
-def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
+def _ik_kernel(T, tool, has_tool, residual_tol, k, only, q, valid):
     """Fill q (n, 8, 6) and valid (n, 8) for poses T (n, 4, 4), times ``tool`` (4, 4) on
-    the right if ``has_tool``, with the constants k (``_K``); see ``ur5_ik``."""
+    the right if ``has_tool``, with the constants k (``_K``); see ``ur5_ik``. With
+    ``only`` a branch (0-7, not -1), solve that branch alone into q (n, 1, 6) and valid
+    (n, 1): the other branches' loops are skipped, so its numbers are the same."""
     d1, d4, d5, d6 = k[0], k[3], k[4], k[5]
     a2, a3 = k[7], k[8]
     edge, singular_sin5 = k[24], k[25]
@@ -158,6 +160,8 @@ def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
         cpsi, spsi = (x05 / r, y05 / r) if r > 0 else (1.0, 0.0)
         near1 = r - abs_d4 < edge
         for i1 in range(2):
+            if only >= 0 and i1 != only // 4:
+                continue
             sign1 = 1.0 if i1 == 0 else -1.0
             th1 = (psi + sign1 * phi) + math.pi / 2
             # sin, cos of psi +- phi + pi/2 by the angle-sum identities
@@ -172,6 +176,8 @@ def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
             M = _mul(_inv(_dh(c1, s1, d1, k[6], k[12], k[18])), Tn)
             s5_pos = _sin_of_acos(c5)
             for i5 in range(2):
+                if only >= 0 and i5 != only // 2 % 2:
+                    continue
                 th5 = acos5 if i5 == 0 else -acos5
                 s5 = s5_pos if i5 == 0 else -s5_pos
                 y6 = (-Tn[1] * s1 + Tn[5] * c1) / s5
@@ -200,7 +206,9 @@ def _ik_kernel(T, tool, has_tool, residual_tol, k, q, valid):
                 asin2_pos = math.asin(min(max(arg2_pos, -1.0), 1.0))
                 near2 = near3 or abs(arg2_pos) > 1 - edge
                 for i3 in range(2):
-                    b = 4 * i1 + 2 * i5 + i3
+                    if only >= 0 and i3 != only % 2:
+                        continue
+                    b = 4 * i1 + 2 * i5 + i3 if only < 0 else 0
                     th3 = acos3 if i3 == 0 else -acos3
                     th2 = base2 - (asin2_pos if i3 == 0 else -asin2_pos)
                     th4 = base4 - th2 - th3
@@ -239,8 +247,38 @@ def ur5_ik_numba(
     X = _IDENTITY if tool is None else np.ascontiguousarray(tool, dtype=float)
     if X.shape != (4, 4):
         raise ValueError(f"tool: shape {X.shape}; give a (4, 4) transform")
-    q = np.empty((len(flat), N_BRANCHES, 6))
-    valid = np.empty((len(flat), N_BRANCHES), dtype=bool)
-    k = _K if dh is None else kernel_constants(dh)
-    _ik_kernel(flat, X, tool is not None, float(residual_tol), k, q, valid)
+    q, valid = _solve(flat, X, tool is not None, residual_tol, dh, -1)
     return q.reshape(*batch, N_BRANCHES, 6), valid.reshape(*batch, N_BRANCHES)
+
+
+def ur5_ik_branch(
+    T_base_flange: np.ndarray, branch: int, residual_tol: float = 1e-8, dh: UrDh | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """One branch of ``ur5_ik_numba``: ``ur5_ik_branch(T, b)`` is ``q[..., b, :],
+    valid[..., b]`` of ``ur5_ik_numba(T)``, bit for bit, for about a third of its time
+    (only that branch's formulas run).
+
+    Args:
+        T_base_flange: (..., 4, 4) flange poses in the DH base frame.
+        branch: 0-7, ``ur5_ik``'s branch order.
+    Returns:
+        q: (..., 6) joint angles [rad], NaN where invalid; valid: (...) bool.
+    """
+    if not (isinstance(branch, (int, np.integer)) and 0 <= branch < N_BRANCHES):
+        raise ValueError(f"branch: {branch!r}; give an IK branch 0-{N_BRANCHES - 1}")
+    T = np.asarray(T_base_flange, dtype=float)
+    batch = T.shape[:-2]
+    flat = np.ascontiguousarray(T.reshape(-1, 4, 4))
+    q, valid = _solve(flat, _IDENTITY, False, residual_tol, dh, int(branch))
+    return q.reshape(*batch, 6), valid.reshape(batch)
+
+
+def _solve(flat, tool, has_tool, residual_tol, dh, only):
+    """The kernel's q (n, B, 6) and valid (n, B) for poses flat (n, 4, 4), B = 8 branches
+    (``only`` -1) or the one branch ``only``."""
+    branches = N_BRANCHES if only < 0 else 1
+    q = np.empty((len(flat), branches, 6))
+    valid = np.empty((len(flat), branches), dtype=bool)
+    k = _K if dh is None else kernel_constants(dh)
+    _ik_kernel(flat, tool, has_tool, float(residual_tol), k, only, q, valid)
+    return q, valid

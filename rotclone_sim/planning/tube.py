@@ -48,7 +48,13 @@ from rotclone_sim.planning.ladder import (
 from rotclone_sim.planning.plan import Verdict, cost_key
 from rotclone_sim.planning.prechecks import fit_joint_limits
 from rotclone_sim.planning.refined import RefinedPlan, RefinedPlanner, RefineSettings
-from rotclone_sim.planning.tube_offsets import LATTICE_DEG, LATTICE_M, offset_poses, star_lattice
+from rotclone_sim.planning.tube_offsets import (
+    LATTICE_DEG,
+    LATTICE_M,
+    offset_poses,
+    star_lattice,
+    tilt_axes,
+)
 from rotclone_sim.planning.tube_polish import TubePolish
 
 POLISHED_COST = "path_length"
@@ -268,9 +274,10 @@ class TubePlanner(RefinedPlanner):
         if verdict.q is None:
             raise RuntimeError(f"tube: candidate {verdict} to polish has no joint path")
         Tw = self.waypoints.slice_frame_poses(xy, theta)
+        axes = tilt_axes(Tw)  # the same for every step of the polish
 
         def flange_poses(x: np.ndarray) -> np.ndarray:
-            return self._world(xy, theta, offset_poses(Tw, x)) @ self.T_tip_flange
+            return self._world(xy, theta, offset_poses(Tw, x, axes)) @ self.T_tip_flange
 
         polish = TubePolish(
             flange_poses, verdict.start_index, verdict.q[0], eps_i, delta_i, self.spec.dh

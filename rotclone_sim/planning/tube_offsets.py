@@ -29,9 +29,13 @@ def tilt_axes(T_slice_tip: np.ndarray) -> np.ndarray:
     return np.stack([e1, np.cross(f, e1)], axis=-2)
 
 
-def offset_poses(T_slice_tip: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Tip poses (..., 4, 4) moved by offsets (..., 5) (module docstring), slice frame."""
-    axes = tilt_axes(T_slice_tip)  # (..., 2, 3)
+def offset_poses(
+    T_slice_tip: np.ndarray, offsets: np.ndarray, axes: np.ndarray | None = None
+) -> np.ndarray:
+    """Tip poses (..., 4, 4) moved by offsets (..., 5) (module docstring), slice frame;
+    ``axes`` (..., 2, 3) the poses' ``tilt_axes``, when already computed."""
+    if axes is None:
+        axes = tilt_axes(T_slice_tip)
     rotvec = np.einsum("...k,...kj->...j", offsets[..., 3:], axes)
     from scipy.spatial.transform import Rotation  # here: a grid sweep never loads it
 

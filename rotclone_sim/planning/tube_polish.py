@@ -13,7 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_branch
 from rotclone_sim.models.ur_arms import UrDh
 
 PENALTY = 1e3
@@ -52,15 +52,14 @@ class TubePolish:
     def paths(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Unwrapped paths (..., T, 6) [rad] of the branch through offsets x (..., T, 5),
         and (...) whether the branch reaches every pose."""
-        a, ok = ur5_ik_numba(self.flange_poses(x), dh=self.dh)
-        a = a[..., self.branch, :]
+        a, ok = ur5_ik_branch(self.flange_poses(x), self.branch, dh=self.dh)
         q = np.empty_like(a)
         d0 = a[..., 0, :] - self.q0
         q[..., 0, :] = self.q0 + (d0 - 2 * np.pi * np.round(d0 / (2 * np.pi)))
         steps = np.diff(a, axis=-2)
         steps -= 2 * np.pi * np.round(steps / (2 * np.pi))
         q[..., 1:, :] = q[..., :1, :] + np.cumsum(steps, axis=-2)
-        return q, np.asarray(ok[..., self.branch].all(axis=-1))
+        return q, np.asarray(ok.all(axis=-1))
 
     def joints(self, x: np.ndarray) -> np.ndarray | None:
         """(T, 6) the unwrapped path through offsets x (T, 5) [rad], None if lost."""
