@@ -5,12 +5,13 @@ world tip poses it solves for each cell: every waypoint of every rotation, (N, T
 The numpy path is what the planner called before, ``ur5_ik(W @ T_tip_flange)`` (the
 reference, the tests' oracle). Both run in the same process on the same poses: the cells of
 a 0.1 m grid over the table, the planner's 16 rotations. The bare kernel on batches of FK
-poses of random configurations is printed beside them. Each figure is the best of several
-repeats, by the process's CPU time (the machine is shared: wall time counts the other
-jobs' share of the core too; the planner's call is printed by wall time as well). The
-first call's time in this (fresh) process is printed too: the compile, or the load from
-numba's disk cache. Last, the numeric IK starts of the arms without a closed form (the Niryo
-One, the Panda): the damped least-squares solve of every seed, the compiled kernel
+poses of random configurations is printed beside them, and one branch of it
+(``ur5_ik_branch``, what the tube's polish calls) against all eight. Each figure is the
+best of several repeats, by the process's CPU time (the machine is shared: wall time counts
+the other jobs' share of the core too; the planner's call is printed by wall time as well).
+The first call's time in this (fresh) process is printed too: the compile, or the load from
+numba's disk cache. Last, the numeric IK starts of the arms without a closed form (the
+Niryo One, the Panda): the damped least-squares solve of every seed, the compiled kernel
 (``NumericIK.solve``, what the planner calls) against the numpy reference
 (``NumericIK.solve_reference``), on FK poses of random configurations. And the closed-form
 tracker's walk over those solutions (``ClosedFormTracker.track_solutions``, compiled)
@@ -28,7 +29,7 @@ import numpy as np
 
 from rotclone_sim.kinematics.ur5_dh import forward
 from rotclone_sim.kinematics.ur5_ik import ur5_ik
-from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_numba
+from rotclone_sim.kinematics.ur5_ik_numba import ur5_ik_branch, ur5_ik_numba
 
 BATCHES = (1000, 10_000)
 REPEATS = 7
@@ -103,9 +104,12 @@ def main() -> None:
     for batch in BATCHES:
         T = forward(rng.uniform(-np.pi, np.pi, (batch, 6)))
         ref, kernel = poses_per_second(ur5_ik, T), poses_per_second(ur5_ik_numba, T)
+        one = poses_per_second(lambda T: ur5_ik_branch(T, 3), T)
         print(
             f"bare kernel, batch {batch:6d}: numpy {ref / 1e6:6.3f} M poses/s, numba "
-            f"{kernel / 1e6:6.3f} M poses/s, ratio {kernel / ref:5.1f}x (CPU time)"
+            f"{kernel / 1e6:6.3f} M poses/s, ratio {kernel / ref:5.1f}x; one branch "
+            f"(ur5_ik_branch, the tube's polish) {one / 1e6:6.3f} M poses/s, "
+            f"{one / kernel:4.1f}x all eight (CPU time)"
         )
 
     for name in ("niryo_one", "panda"):
