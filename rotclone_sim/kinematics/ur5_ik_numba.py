@@ -139,11 +139,9 @@ def _fk_residual(q, T, k):
 @_jit
 def _ik_kernel(T, tool, has_tool, residual_tol, k, only, q, valid):
     """Fill q (n, 8, 6) and valid (n, 8) for poses T (n, 4, 4), times ``tool`` (4, 4) on
-    the right if ``has_tool``, with the constants k (``_K``); see ``ur5_ik``. With
-    ``only`` a branch (0-7, not -1), solve that branch alone into q (n, 1, 6) and valid
-    (n, 1): the other branches' loops are skipped, so its numbers are the same."""
-    d1, d4, d5, d6 = k[0], k[3], k[4], k[5]
-    a2, a3 = k[7], k[8]
+    the right if ``has_tool``, with the constants k (``_K``); see ``ur5_ik``. ``only`` a
+    branch (0-7, not -1): that branch alone into q (n, 1, 6), valid (n, 1), the same bits."""
+    d1, d4, d5, d6, a2, a3 = k[0], k[3], k[4], k[5], k[7], k[8]
     edge, singular_sin5 = k[24], k[25]
     abs_d4 = abs(d4)
     X = _rows(tool)
