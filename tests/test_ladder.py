@@ -15,7 +15,7 @@ from rotclone_sim.constants import SLICE_THICKNESS
 from rotclone_sim.motion.trajectory import TaskTrajectory
 from rotclone_sim.planning import PLANNERS, PlannerConfig
 from rotclone_sim.planning.freeyaw import FreeYawPlanner, FreeYawSettings
-from rotclone_sim.planning.ladder import LadderGraph, LadderSolver, PathMeasure
+from rotclone_sim.planning.ladder import LadderGraph, LadderSolver, Obstruction, PathMeasure
 from rotclone_sim.planning.refined import RefinedPlanner
 from rotclone_sim.planning.tube import TubePlanner, TubeSettings
 from rotclone_sim.planning.tube_offsets import offset_poses, star_lattice, tilt_axes
@@ -119,10 +119,65 @@ def test_forbidden_node_is_avoided():
     g = _random_graph(1, invalid=0.0)
     solver = LadderSolver(g, -WIDE, WIDE)
     first = solver.solve()
-    solver.forbid_node[1, first.samples[1], first.branch] = True
+    solver.forbid_node_at(1, first.samples[1], first.branch)
     second = solver.solve()
     assert second.cost >= first.cost
     assert (second.samples[1], second.branch) != (first.samples[1], first.branch)
+
+
+class _RedoNothing(LadderSolver):
+    """Negative control: a solver that never redoes a layer after a forbid."""
+
+    def _changed(self, relaxation):
+        pass
+
+
+def _lazy_solves(solver_cls, g, limits, seed):
+    """Solve, forbid a random node or edge of the winner, solve again, ...: each winner
+    (cost, samples, branch, q), with the same solves by a fresh solver given the same
+    forbids (its first solve runs every layer)."""
+    rng = np.random.default_rng(seed)
+    solver, done, out = solver_cls(g, -limits, limits), [], []
+    for _ in range(12):
+        path = solver.solve()
+        fresh = LadderSolver(g, -limits, limits)
+        for forbidden in done:
+            fresh.forbid(*forbidden)
+        out.append((path, fresh.solve()))
+        if path is None:
+            break
+        obstruction = Obstruction(int(rng.integers(0, len(path.samples) - 1)), rng.random() < 0.5)
+        done.append((path, obstruction))
+        solver.forbid(path, obstruction)
+    return out
+
+
+def _same(a, b) -> bool:
+    if a is None or b is None:
+        return a is b
+    return (a.cost, a.branch) == (b.cost, b.branch) and (
+        np.array_equal(a.samples, b.samples) and np.array_equal(a.q, b.q)
+    )
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_solve_after_forbidding_redoes_only_later_layers_to_the_same_bits(seed):
+    """The solver keeps its DP tables and redoes only the layers a forbid changes: every
+    winner equals, bit for bit, a fresh solver's with the same forbids, also when the
+    winner needs the 2 pi variants (joint 1's limits at 3.3 rad)."""
+    g = _random_graph(seed, L=5, S=6, invalid=0.0)
+    for limits in (WIDE, np.array([3.3, 2 * np.pi, np.pi, 2 * np.pi, 2 * np.pi, 2 * np.pi])):
+        pairs = _lazy_solves(LadderSolver, g, limits, seed)
+        assert len(pairs) >= 4 and all(_same(kept, fresh) for kept, fresh in pairs)
+
+
+def test_a_solver_that_redoes_nothing_after_a_forbid_fails_the_test_above():
+    stale = [
+        not _same(kept, fresh)
+        for seed in range(6)
+        for kept, fresh in _lazy_solves(_RedoNothing, _random_graph(seed, 5, 6, 0.0), WIDE, seed)
+    ]
+    assert any(stale)
 
 
 def test_lattice_nests():

@@ -181,5 +181,5 @@ class FreeYawPlanner(Planner):
         """(S, 4, 4) world tip poses of the executed path: yaw interpolated in time."""
         yaw = np.interp(self.trajectory.t, self.waypoints.t, yaws)
         center = np.array([xy[0], xy[1], self.config.slice_center_z])
-        M = np.stack([make_transform(rot_z(a), center) for a in yaw])
+        M = make_transform(rot_z(yaw), center)  # (S, 4, 4)
         return M @ self.trajectory.slice_frame_poses(xy, yaw)

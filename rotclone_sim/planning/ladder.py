@@ -136,6 +136,11 @@ class LadderSolver:
         self.edges = 0
         """Feasible edges of the first solve (speed and jump limits, same branch)."""
         self.solves = 0
+        self._tables: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+        """The DP's (cost, back) per variant set (``vary``), kept between solves."""
+        self._redo: dict[bytes, int] = {}
+        """Per variant set, the first relaxation the forbidden nodes and edges since its
+        last solve change (``ladder_dp.forward_pass``'s ``first``)."""
 
     def solve(self) -> LadderPath | None:
         """The cheapest path inside the joint limits avoiding the forbidden nodes and
@@ -151,17 +156,27 @@ class LadderSolver:
         return self._solve(wide)
 
     def _solve(self, vary: np.ndarray) -> LadderPath | None:
+        """The DP with the 2 pi variants of joints ``vary``, again only from the first layer
+        that what was forbidden since its last solve changes (the same bits as a solve
+        from layer 0: the layers before it do not depend on it)."""
         g = self.graph
         L, S = g.valid.shape[:2]
-        V = 1 << len(vary)
-        cost = np.empty((L, S, N_BRANCHES, V))
-        back = np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64)
+        key = vary.tobytes()
+        if key not in self._tables:
+            V = 1 << len(vary)
+            self._tables[key] = (
+                np.empty((L, S, N_BRANCHES, V)),
+                np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64),
+            )
+            self._redo[key] = -1
+        cost, back = self._tables[key]
         m = g.measure
         measure = (m.aggregate, m.step_norm, np.asarray(m.step_weights, float), m.node_cost)
         edges = forward_pass(
             g.angles, g.valid, g.pairs, g.step_max, self.forbid_node, self.forbid_edge,
-            self.lower, self.upper, vary, measure, cost, back,
+            self.lower, self.upper, vary, measure, self._redo[key], cost, back,
         )  # fmt: skip
+        self._redo[key] = L - 1  # nothing to redo until something is forbidden
         if self.solves == 0:
             self.edges = edges
         self.solves += 1
@@ -189,8 +204,22 @@ class LadderSolver:
         if obstruction.edge:
             p = self._pair_index[(int(path.samples[i]), int(path.samples[i + 1]))]
             self.forbid_edge[i, p, b] = True
+            self._changed(i)
         else:
-            self.forbid_node[i, path.samples[i], b] = True
+            self.forbid_node_at(i, int(path.samples[i]), b)
+
+    def forbid_node_at(self, layer: int, sample: int, branch: int) -> None:
+        """Forbid node (sample, branch) of ``layer``. Forbid through this method or
+        ``forbid``, not by writing ``forbid_node``: a later solve redoes only the layers
+        that what they forbid changes."""
+        self.forbid_node[layer, sample, branch] = True
+        self._changed(layer - 1)
+
+    def _changed(self, relaxation: int) -> None:
+        """Relaxation ``relaxation`` (layer i into i + 1; -1: layer 0 itself) and those
+        after it are to be redone by every variant set's next solve."""
+        for key, first in self._redo.items():
+            self._redo[key] = min(first, relaxation)
 
     def solve_lazily(
         self,
@@ -217,7 +246,7 @@ class LadderSolver:
                 i, b = obstruction.layer, path.branch
                 for s in np.flatnonzero(self.graph.valid[i, :, b] & ~self.forbid_node[i, :, b]):
                     if node_collides(self.graph.angles[i, s, b]):
-                        self.forbid_node[i, s, b] = True
+                        self.forbid_node_at(i, int(s), b)
         return None, "max_solves"
 
 

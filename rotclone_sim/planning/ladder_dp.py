@@ -17,30 +17,29 @@ _TWO_PI = 2 * math.pi
 
 @numba.njit(cache=True, error_model="numpy")
 def forward_pass(
-    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, measure, cost,
-    back,
+    angles, valid, pairs, step_max, forbid_node, forbid_edge, lower, upper, vary, measure,
+    first, cost, back,
 ):  # fmt: skip
     """Forward DP. cost (L, S, 8, V) and back (L, S, 8, V, 2) (the predecessor's sample
     and variant) are filled in; V = 2 ** len(vary) variants (vary: the joints whose lifts are
     states; none: the relaxation, limits unchecked). measure: (aggregate, step_norm,
-    step_weights, node_cost) of ``PathMeasure``. Returns the number of feasible edges."""
+    step_weights, node_cost) of ``PathMeasure``. first: the first relaxation (layer i into
+    i + 1) to run, the layers up to ``first`` kept as they are in cost and back (a solve
+    again after forbidding nodes or edges from there on); -1 fills layer 0 first. Returns
+    the number of feasible edges of the relaxations run."""
     aggregate, step_norm, weights, node_cost = measure
-    L, S = valid.shape[0], valid.shape[1]
+    L = valid.shape[0]
     V = cost.shape[3]
     n_vary = vary.shape[0]
-    cost[:] = np.inf
-    lift = np.empty(6)
-    for s in range(S):
-        for b in range(N_BRANCHES):
-            if not valid[0, s, b] or forbid_node[0, s, b]:
-                continue
-            start = node_cost[0, s, b] if aggregate == 1 else 0.0
-            for v in range(V):
-                if _lift(angles[0, s, b], v, vary, n_vary, lift, lower, upper):
-                    cost[0, s, b, v] = start
+    if first < 0:
+        cost[:] = np.inf
+        _first_layer(angles, valid, forbid_node, lower, upper, vary, aggregate, node_cost, cost)
+        first = 0
+    else:
+        cost[first + 1 :] = np.inf
     d = np.empty(6)
     edges = 0
-    for i in range(L - 1):
+    for i in range(first, L - 1):
         for p in range(pairs.shape[0]):
             s, s2 = pairs[p, 0], pairs[p, 1]
             for b in range(N_BRANCHES):
@@ -80,6 +79,21 @@ def forward_pass(
                         back[i + 1, s2, b, v2, 0] = s
                         back[i + 1, s2, b, v2, 1] = v
     return edges
+
+
+@numba.njit(cache=True)
+def _first_layer(angles, valid, forbid_node, lower, upper, vary, aggregate, node_cost, cost):
+    """Layer 0 of cost: each allowed node's start (0, or its node cost for a maximum) in
+    every variant inside the limits."""
+    lift = np.empty(6)
+    for s in range(valid.shape[1]):
+        for b in range(N_BRANCHES):
+            if not valid[0, s, b] or forbid_node[0, s, b]:
+                continue
+            start = node_cost[0, s, b] if aggregate == 1 else 0.0
+            for v in range(cost.shape[3]):
+                if _lift(angles[0, s, b], v, vary, vary.shape[0], lift, lower, upper):
+                    cost[0, s, b, v] = start
 
 
 @numba.njit(cache=True, inline="always")
