@@ -143,6 +143,26 @@ def test_rates_with_wilson_intervals_by_hand():
     assert firm.low < 2 / 3 < firm.high and ripe.n == 0
 
 
+def test_a_task_plans_each_planner_location_once_for_every_preset(monkeypatch):
+    """The physics part's task (both presets of a plan, or any jobs after a resume):
+    one plan per (planner, location), each job run on its own plan, rows in job order."""
+    planned, ran = [], []
+
+    class Planner:
+        def plan(self, xy):
+            planned.append(xy)
+            return ("plan of", xy)
+
+    monkeypatch.setattr(pk, "cached_planner", lambda spec, demo, rotations: Planner())
+    monkeypatch.setattr(pk, "run_plan", lambda plan, job: ran.append((plan, job)) or job)
+    jobs = [pk.PickupJob("grid", 0, "firm"), pk.PickupJob("grid", 0, "ripe")]
+    jobs += [pk.PickupJob("refined", 0, "firm"), pk.PickupJob("grid", 3, "ripe")]
+    rows = pk.run_jobs_planning_once((GRID, REFINED), "demo.csv", 16, jobs)
+    assert rows == jobs
+    assert planned == [pk.LOCATIONS[0], pk.LOCATIONS[0], pk.LOCATIONS[3]]  # grid 0 once
+    assert [plan for plan, _ in ran] == [("plan of", pk.LOCATIONS[i]) for i in (0, 0, 0, 3)]
+
+
 @pytest.mark.study
 def test_the_grid_run_is_the_regression_set_run(tmp_path):
     """The grid's run at location 0 plans and draws exactly as the regression set's run 0."""

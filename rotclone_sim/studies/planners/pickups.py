@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotclone_sim.constants import DEFAULT_DEMO
+from rotclone_sim.planning.plan import Plan
 from rotclone_sim.planning.planner import PlannerConfig
 from rotclone_sim.planning.registry import PlannerSpec, cached_planner
 from rotclone_sim.provenance import demo_identity
@@ -64,15 +65,31 @@ class PlannerPickupRow:
         return PickupJob(self.spec, self.index, self.tomato)
 
 
-def run_job(specs: tuple[PlannerSpec, ...], demo: str, rotations: int, job: PickupJob):
-    """Plan the job's location with its planner and run the plan on the drawn slice."""
+def run_jobs_planning_once(
+    specs: tuple[PlannerSpec, ...], demo: str, rotations: int, jobs: list[PickupJob]
+) -> list[PlannerPickupRow]:
+    """Run a task's jobs (``run_jobs``' batch: the presets of one planner and location, as
+    ``pickup_jobs`` orders them), planning each planner's location once for all of them
+    (a plan is deterministic: the same plan a job would make alone)."""
+    plans: dict[tuple[str, int], Plan] = {}
+    rows = []
+    for job in jobs:
+        if (job.spec, job.index) not in plans:
+            (spec,) = (s for s in specs if s.key == job.spec)
+            plans[job.spec, job.index] = cached_planner(spec, demo, rotations).plan(
+                LOCATIONS[job.index]
+            )
+        rows.append(run_plan(plans[job.spec, job.index], job))
+    return rows
+
+
+def run_plan(plan: Plan, job: PickupJob) -> PlannerPickupRow:
+    """Run the plan of the job's planner at its location on the job's drawn slice."""
     from rotclone_sim.physics.pickup import run_pickup
     from rotclone_sim.physics.population import POPULATION, draw
 
-    (spec,) = (s for s in specs if s.key == job.spec)
     x, y = LOCATIONS[job.index]
     sample = draw(job.tomato, 2 * job.index, POPULATION)  # the regression set's draw
-    plan = cached_planner(spec, demo, rotations).plan((x, y))
     row = functools.partial(PlannerPickupRow, job.spec, job.index, job.tomato, x, y)
     if plan.best is None or plan.path_q is None or plan.path_t is None:
         return row("unplanned", 0.0, None, sample.to_json())
@@ -94,18 +111,20 @@ def run_planner_pickups(
     order. ``locations``: the first that many of ``LOCATIONS`` (fewer for a quick run)."""
     identity, jobs = pickup_jobs(specs, locations, demo, rotations)
 
-    def describe(row: PlannerPickupRow) -> str:
-        return (
+    def describe(rows: list[PlannerPickupRow]) -> str:
+        return ", ".join(
             f"{row.spec} {row.tomato} location {row.index}: {row.outcome} "
             f"({row.carried_fraction:.2f} carried)"
+            for row in rows
         )
 
     return run_jobs(
         Path(out_dir),
         identity,
         jobs,
-        functools.partial(run_job, tuple(specs), demo, rotations),
+        functools.partial(run_jobs_planning_once, tuple(specs), demo, rotations),
         fmt=PICKUPS_FORMAT,
+        batch=len(PRESETS),  # a task: one plan, run on every preset
         workers=workers,
         progress="planner pickups" if progress else None,
         describe=describe,
