@@ -1,8 +1,11 @@
 """Every file in scenes/: compiles, steps with noisy controls without warnings; the
-composed scenes are up to date, the fork sits where the mounting transform says."""
+composed scenes are up to date, the fork sits where the mounting transform says; a pickup
+model's compile against what the process compiled before it (a known MuJoCo dependence)."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
@@ -92,3 +95,32 @@ def test_home_keyframe_has_no_robot_contacts(robot):
         if model.geom_bodyid[c.geom1] in robot_bodies or model.geom_bodyid[c.geom2] in robot_bodies
     ]
     assert touching == []
+
+
+_COMPILE_AFTER = """
+import dataclasses, hashlib, sys
+from rotclone_sim.models.tomato import get_preset
+from rotclone_sim.physics.pickup import build_pickup_model
+if sys.argv[1] == "after":  # a slice of another size first, as a worker of a study does
+    other = dataclasses.replace(get_preset("ripe"), diameter=0.060, thickness=0.0075)
+    build_pickup_model("ur5", (0.30, -0.20), other)
+m = build_pickup_model("ur5", (0.45, 0.10), "firm")
+print(hashlib.sha256(m.body_mass.tobytes() + m.flex_stiffness.tobytes()).hexdigest())
+"""
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="MuJoCo 4.0.1's asset cache (mj_getCache) carries a compile's rounding into the "
+    "next: flex node masses differ by up to 3e-15 of themselves (docs/planners.md); the next "
+    "physics model turns the cache off and regenerates every baseline",
+)
+def test_a_pickup_model_is_the_same_whatever_its_process_compiled_before():
+    """The same slice compiled alone in a fresh process and after a slice of another size:
+    the same node masses and flex stiffness, to the bit."""
+
+    def compiled(order: str) -> str:
+        run = [sys.executable, "-c", _COMPILE_AFTER, order]
+        return subprocess.run(run, capture_output=True, text=True, check=True).stdout
+
+    assert compiled("alone") == compiled("after")
