@@ -253,8 +253,8 @@ def ur5_ik_branch(
     T_base_flange: np.ndarray, branch: int, residual_tol: float = 1e-8, dh: UrDh | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """One branch of ``ur5_ik_numba``: ``ur5_ik_branch(T, b)`` is ``q[..., b, :],
-    valid[..., b]`` of ``ur5_ik_numba(T)``, bit for bit, for about a third of its time
-    (only that branch's formulas run).
+    valid[..., b]`` of ``ur5_ik_numba(T)``, bit for bit, 3.5-4.5x the poses a second
+    (only that branch's formulas run; ``benchmarks/bench_ik.py``).
 
     Args:
         T_base_flange: (..., 4, 4) flange poses in the DH base frame.
