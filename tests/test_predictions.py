@@ -6,6 +6,8 @@ each computed before the runs, each with a negative control that a wrong model f
    the range does;
 2. the vertical take follows its law: a run holds exactly when its channels' grip
    ``f_l sum(L)`` at the lift beats ``m (g + a_z)``; the shipped vertical take releases;
+   hung on the vertical tines, a slice holds 0.95 of its engaged channels' grip and not
+   1.05 (the law's static case);
 3. mass: 0.5 m* holds, 2 m* does not;
 4. balance: every held run carries ``m (g + a_z)`` within 5 %, nothing pushes it down.
 
@@ -22,7 +24,7 @@ import pytest
 
 from rotclone_sim.models import tomato
 from rotclone_sim.physics import skewer
-from rotclone_sim.physics.rig import SETTLE_S, RigRun, take_lift_acceleration
+from rotclone_sim.physics.rig import SETTLE_S, RigRun, take_lift_acceleration, take_time
 from rotclone_sim.physics.statics import predict
 from rotclone_sim.physics.tissue import STANDARD_GRAVITY
 from rotclone_sim.studies.predictions import (
@@ -190,6 +192,48 @@ def test_a_model_without_the_cut_law_holds_twice_the_failing_mass(rig):
     """Negative control: with no toughness limit the channels carry 2 m*: the test above
     would fail it."""
     assert _load_run(rig, "firm", 2.0, UncutSkewer).outcome == "held"
+
+
+class GripTwiceSkewer(skewer.Skewer):
+    """Negative control: flesh that grips a tine twice as hard as its law says."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.grip_per_length *= 2.0
+
+
+def _hung_then_loaded(rig, depth_mm, load, cls=skewer.Skewer):
+    """The firm slice pierced at its centre on the vertical take to the end of its lift (it
+    hangs on the tines), then its mass raised ``load`` times with the fork standing still."""
+    run = variant_run(Case("nominal", "firm", "vertical", depth_mm))
+    lifted = take_time("vertical", "lift")
+    return rig(dataclasses.replace(run, load=load, load_at_s=lifted, skewer=cls))
+
+
+def _grip_capacity(rig, cls=skewer.Skewer) -> float:
+    """The law's load factor of the firm slice hung at 7.5 mm: ``f_l L / (m g)`` for the
+    channel ``L`` its tines still engage once it hangs (the run at its own mass; flesh that
+    slid off the tips in the lift is not counted)."""
+    preset = tomato.get_preset("firm")
+    engaged = _hung_then_loaded(rig, 7.5, 1.0, cls).embedded_at_end_m
+    return predict(preset, 0.0, 0.0).grip_n_per_m * engaged / (preset.mass * STANDARD_GRAVITY)
+
+
+def test_hung_on_vertical_tines_the_slice_holds_what_its_grip_law_carries_firm(rig):
+    """Prediction 2's static case, the lift's dynamics left out: hung at 7.5 mm, the slice
+    holds 0.95 of the load the grip of its engaged channels carries and not 1.05 (the
+    balance criterion's 5 %). Measured: 28.5 mm of channel at the lift, 26.4 mm still
+    engaged once it hangs (7 % slid off the tips in the board-to-hang transfer)."""
+    capacity = _grip_capacity(rig)
+    assert _hung_then_loaded(rig, 7.5, 0.95 * capacity).outcome == "held"
+    assert _hung_then_loaded(rig, 7.5, 1.05 * capacity).outcome != "held"
+
+
+def test_flesh_that_grips_twice_the_law_holds_past_it(rig):
+    """Negative control of the test above: with twice the grip the slice holds 1.05 of the
+    law's load, which the test rejects."""
+    capacity = _grip_capacity(rig, GripTwiceSkewer)  # the law's factor, its grip not doubled
+    assert _hung_then_loaded(rig, 7.5, 1.05 * capacity, GripTwiceSkewer).outcome == "held"
 
 
 def test_held_runs_balance(rig):
