@@ -239,14 +239,7 @@ def ur5_ik_numba(
         q: (..., 8, 6) joint angles [rad] wrapped to (-pi, pi], NaN where invalid.
         valid: (..., 8) bool.
     """
-    T = np.asarray(T_base_flange, dtype=float)
-    batch = T.shape[:-2]
-    flat = np.ascontiguousarray(T.reshape(-1, 4, 4))
-    X = _IDENTITY if tool is None else np.ascontiguousarray(tool, dtype=float)
-    if X.shape != (4, 4):
-        raise ValueError(f"tool: shape {X.shape}; give a (4, 4) transform")
-    q, valid = _solve(flat, X, tool is not None, residual_tol, dh, -1)
-    return q.reshape(*batch, N_BRANCHES, 6), valid.reshape(*batch, N_BRANCHES)
+    return _solve(T_base_flange, tool, residual_tol, dh, -1)
 
 
 def ur5_ik_branch(
@@ -264,19 +257,22 @@ def ur5_ik_branch(
     """
     if not (isinstance(branch, (int, np.integer)) and 0 <= branch < N_BRANCHES):
         raise ValueError(f"branch: {branch!r}; give an IK branch 0-{N_BRANCHES - 1}")
+    return _solve(T_base_flange, None, residual_tol, dh, int(branch))
+
+
+def _solve(T_base_flange, tool, residual_tol, dh, only):
+    """The kernel on poses (..., 4, 4): q (..., 8, 6) and valid (..., 8) for every branch
+    (``only`` -1), q (..., 6) and valid (...) for the one branch ``only``."""
     T = np.asarray(T_base_flange, dtype=float)
     batch = T.shape[:-2]
     flat = np.ascontiguousarray(T.reshape(-1, 4, 4))
-    q, valid = _solve(flat, _IDENTITY, False, residual_tol, dh, int(branch))
-    return q.reshape(*batch, 6), valid.reshape(batch)
-
-
-def _solve(flat, tool, has_tool, residual_tol, dh, only):
-    """The kernel's q (n, B, 6) and valid (n, B) for poses flat (n, 4, 4), B = 8 branches
-    (``only`` -1) or the one branch ``only``."""
-    branches = N_BRANCHES if only < 0 else 1
-    q = np.empty((len(flat), branches, 6))
-    valid = np.empty((len(flat), branches), dtype=bool)
+    X = _IDENTITY if tool is None else np.ascontiguousarray(tool, dtype=float)
+    if X.shape != (4, 4):
+        raise ValueError(f"tool: shape {X.shape}; give a (4, 4) transform")
+    solved = N_BRANCHES if only < 0 else 1
+    q = np.empty((len(flat), solved, 6))
+    valid = np.empty((len(flat), solved), dtype=bool)
     k = _K if dh is None else kernel_constants(dh)
-    _ik_kernel(flat, tool, has_tool, float(residual_tol), k, only, q, valid)
-    return q, valid
+    _ik_kernel(flat, X, tool is not None, float(residual_tol), k, only, q, valid)
+    kept = (N_BRANCHES,) if only < 0 else ()  # one branch: its axis dropped
+    return q.reshape(*batch, *kept, 6), valid.reshape(*batch, *kept)
