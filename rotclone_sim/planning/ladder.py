@@ -118,6 +118,22 @@ class Obstruction:
     edge: bool
 
 
+@dataclass
+class _DpTables:
+    """One variant set's DP tables, kept between solves: cost (L, S, 8, V), back
+    (L, S, 8, V, 2), and ``redo_from``, the first relaxation that what was forbidden since
+    their last solve changes (``ladder_dp.forward_pass``'s ``first``; -1: all of them)."""
+
+    cost: np.ndarray
+    back: np.ndarray
+    redo_from: int = -1
+
+    @classmethod
+    def empty(cls, layers: int, samples: int, variants: int) -> _DpTables:
+        shape = (layers, samples, N_BRANCHES, variants)
+        return cls(np.empty(shape), np.zeros((*shape, 2), dtype=np.int64))
+
+
 class LadderSolver:
     """Solves one ladder graph, with forbidden nodes and edges added as contacts are found.
 
@@ -136,11 +152,8 @@ class LadderSolver:
         self.edges = 0
         """Feasible edges of the first solve (speed and jump limits, same branch)."""
         self.solves = 0
-        self._tables: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
-        """The DP's (cost, back) per variant set (``vary``), kept between solves."""
-        self._redo: dict[bytes, int] = {}
-        """Per variant set, the first relaxation the forbidden nodes and edges since its
-        last solve change (``ladder_dp.forward_pass``'s ``first``)."""
+        self._tables: dict[bytes, _DpTables] = {}
+        """The DP's tables per variant set (``vary``), kept between solves."""
 
     def solve(self) -> LadderPath | None:
         """The cheapest path inside the joint limits avoiding the forbidden nodes and
@@ -163,20 +176,16 @@ class LadderSolver:
         L, S = g.valid.shape[:2]
         key = vary.tobytes()
         if key not in self._tables:
-            V = 1 << len(vary)
-            self._tables[key] = (
-                np.empty((L, S, N_BRANCHES, V)),
-                np.zeros((L, S, N_BRANCHES, V, 2), dtype=np.int64),
-            )
-            self._redo[key] = -1
-        cost, back = self._tables[key]
+            self._tables[key] = _DpTables.empty(L, S, 1 << len(vary))
+        tables = self._tables[key]
+        cost, back = tables.cost, tables.back
         m = g.measure
         measure = (m.aggregate, m.step_norm, np.asarray(m.step_weights, float), m.node_cost)
         edges = forward_pass(
             g.angles, g.valid, g.pairs, g.step_max, self.forbid_node, self.forbid_edge,
-            self.lower, self.upper, vary, measure, self._redo[key], cost, back,
+            self.lower, self.upper, vary, measure, tables.redo_from, cost, back,
         )  # fmt: skip
-        self._redo[key] = L - 1  # nothing to redo until something is forbidden
+        tables.redo_from = L - 1  # nothing to redo until something is forbidden
         if self.solves == 0:
             self.edges = edges
         self.solves += 1
@@ -218,8 +227,8 @@ class LadderSolver:
     def _changed(self, relaxation: int) -> None:
         """Relaxation ``relaxation`` (layer i into i + 1; -1: layer 0 itself) and those
         after it are to be redone by every variant set's next solve."""
-        for key, first in self._redo.items():
-            self._redo[key] = min(first, relaxation)
+        for tables in self._tables.values():
+            tables.redo_from = min(tables.redo_from, relaxation)
 
     def solve_lazily(
         self,
