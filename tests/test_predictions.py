@@ -112,16 +112,22 @@ def test_a_model_that_captures_at_any_depth_fails_the_tilt_test(rig):
     )
 
 
+def grip_over_load(preset, length: float, lift_accel: float) -> float:
+    """The law's grip of channels ``length`` [m] long in all over the load it lifts,
+    ``f_l sum(L) / (m (g + a_z))``."""
+    grip = predict(preset, lift_accel, 0.0).grip_n_per_m  # where it pierces is moot
+    return grip * length / (preset.mass * (STANDARD_GRAVITY + lift_accel))
+
+
 def vertical_law(result, preset, lift_accel) -> bool | None:
     """Prediction 2 for one run: held exactly when the grip of the channels that lift the
     slice beats its weight and inertia (None: within 10 % of the threshold, undecided)."""
-    p = predict(preset, lift_accel, 0.0)  # the grip per metre: where it pierces is moot
     length = (
         result.embedded_at_lift_m
         if result.embedded_at_lift_m is not None
         else (result.embedded_at_end_m)
     )
-    ratio = p.grip_n_per_m * length / (preset.mass * (STANDARD_GRAVITY + lift_accel))
+    ratio = grip_over_load(preset, length, lift_accel)
     if abs(ratio - 1.0) < 0.1:
         return None
     return (result.outcome == "held") == (ratio > 1.0)
@@ -143,8 +149,7 @@ def test_a_model_that_captures_at_any_depth_breaks_the_vertical_law(rig):
     r = _series(rig, "nominal", "firm", "vertical", (3.0,), AnyDepthSkewer)[3.0]
     a = take_lift_acceleration("vertical")
     real_length = 4 * 0.003  # the control's reported channels are longer than the pierce
-    grip = predict(preset, a, 0.0).grip_n_per_m * real_length
-    assert r.outcome == "held" and grip < preset.mass * (STANDARD_GRAVITY + a)
+    assert r.outcome == "held" and grip_over_load(preset, real_length, a) < 1.0
 
 
 def _load_run(rig, preset, load, cls=skewer.Skewer):
@@ -214,9 +219,8 @@ def _grip_capacity(rig, cls=skewer.Skewer) -> float:
     """The law's load factor of the firm slice hung at 7.5 mm: ``f_l L / (m g)`` for the
     channel ``L`` its tines still engage once it hangs (the run at its own mass; flesh that
     slid off the tips in the lift is not counted)."""
-    preset = tomato.get_preset("firm")
     engaged = _hung_then_loaded(rig, 7.5, 1.0, cls).embedded_at_end_m
-    return predict(preset, 0.0, 0.0).grip_n_per_m * engaged / (preset.mass * STANDARD_GRAVITY)
+    return grip_over_load(tomato.get_preset("firm"), engaged, 0.0)  # standing still
 
 
 def test_hung_on_vertical_tines_the_slice_holds_what_its_grip_law_carries_firm(rig):

@@ -111,6 +111,7 @@ print(hashlib.sha256(m.body_mass.tobytes() + m.flex_stiffness.tobytes()).hexdige
 
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,  # the two hashes differ; a script that fails is an error
     reason="MuJoCo 4.0.1's asset cache (mj_getCache) carries a compile's rounding into the "
     "next: flex node masses differ by up to 3e-15 of themselves (docs/planners.md); the next "
     "physics model turns the cache off and regenerates every baseline",
